@@ -1,0 +1,119 @@
+cmake_minimum_required(VERSION 3.25)
+project(meshdenoise VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Triangle-mesh denoising by diffusing the gradient field (Wu, Xu, Xia 2011)")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(MDN_BUILD_TOOLS "Build the meshdenoise command-line tools" ON)
+option(MDN_BUILD_TESTS "Build the test suite" ON)
+option(MDN_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for the factorisation (GPL parts: off by default)" OFF)
+option(MDN_WITH_OPENMP "Parallelise with OpenMP" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(MDN_WITH_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+if(MDN_WITH_CHOLMOD)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CHOLMOD REQUIRED IMPORTED_TARGET cholmod)
+endif()
+
+set(MDN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
+
+# ---- the library: one object library, packaged as shared and static --------------------------
+file(GLOB_RECURSE MDN_CORE_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/api/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/solve/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/methods/*.cpp)
+add_library(mdn_objects OBJECT ${MDN_CORE_SOURCES})
+target_include_directories(mdn_objects
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_compile_definitions(mdn_objects PRIVATE MDN_BUILDING_LIBRARY)
+target_compile_options(mdn_objects PRIVATE ${MDN_WARNINGS})
+target_link_libraries(mdn_objects PUBLIC Eigen3::Eigen)
+if(MDN_WITH_OPENMP)
+  target_link_libraries(mdn_objects PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(MDN_WITH_CHOLMOD)
+  target_compile_definitions(mdn_objects PUBLIC MDN_WITH_CHOLMOD)
+  target_link_libraries(mdn_objects PUBLIC PkgConfig::CHOLMOD)
+endif()
+
+# Both packagings take the objects; neither links mdn_objects itself (that would add the
+# objects a second time).
+set(MDN_PRIVATE_DEPS $<$<BOOL:${MDN_WITH_OPENMP}>:OpenMP::OpenMP_CXX>
+                     $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
+add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
+add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
+set_target_properties(meshdenoise PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
+# Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out).
+target_link_options(meshdenoise PRIVATE
+  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map"
+  "LINKER:--no-undefined")
+target_link_libraries(meshdenoise PRIVATE ${MDN_PRIVATE_DEPS})
+
+add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
+add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)
+set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+target_link_libraries(meshdenoise_static PUBLIC ${MDN_PRIVATE_DEPS})
+
+foreach(target meshdenoise meshdenoise_static)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endforeach()
+
+# In-tree tools and tests may use the internal C++ headers on top of the static archive.
+add_library(mdn_internal INTERFACE)
+target_include_directories(mdn_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mdn_internal INTERFACE meshdenoise_static Eigen3::Eigen)
+
+# ---- tools --------------------------------------------------------------------------------------
+if(MDN_BUILD_TOOLS)
+  add_subdirectory(src/tools)
+endif()
+
+# ---- install and packaging ---------------------------------------------------------------------
+install(TARGETS meshdenoise meshdenoise_static EXPORT meshdenoiseTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/meshdenoise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT meshdenoiseTargets NAMESPACE meshdenoise::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+configure_package_config_file(cmake/meshdenoiseConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+configure_file(pkgconfig/meshdenoise.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- tests --------------------------------------------------------------------------------------
+if(MDN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,279 @@
+/*
+ * meshdenoise: triangle-mesh denoising as a C library.
+ *
+ * The default method is Wu, Xu and Xia, "Surface mesh denoising via diffusing gradient field"
+ * (2011): non-local means filtering of the mesh's gradient field followed by a Poisson
+ * reconstruction with barycenter constraints. Classic smoothers are offered beside it.
+ *
+ * Conventions of the whole interface:
+ *  - Every fallible function returns an mdn_status. On failure, mdn_last_error() returns a message
+ *    for the calling thread that names the offending value.
+ *  - Handles are opaque. Whoever creates one destroys it; mdn_*_destroy(NULL) does nothing.
+ *  - Caller buffers are copied on create and written only on fetch; the library keeps no pointer
+ *    to them.
+ *  - A failed or cancelled mdn_denoise() leaves the mesh's vertices exactly as they were.
+ *  - Distinct handles may be used from different threads at once; one handle must not be used by
+ *    two threads at once (it is safe to move a handle between threads). The library may use its
+ *    own threads inside a call; the "threads" parameter caps them. Progress callbacks run on the
+ *    calling thread.
+ *  - The library never prints, reads no environment variables or files, and keeps no global state
+ *    beyond the thread-local error message.
+ *  - Enum values are frozen: new ones are only appended.
+ *
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#ifndef MESHDENOISE_MESHDENOISE_H
+#define MESHDENOISE_MESHDENOISE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#if defined(_WIN32)
+#  if defined(MDN_BUILDING_LIBRARY)
+#    define MDN_API __declspec(dllexport)
+#  elif defined(MDN_STATIC)
+#    define MDN_API
+#  else
+#    define MDN_API __declspec(dllimport)
+#  endif
+#else
+#  define MDN_API __attribute__((visibility("default")))
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------------ */
+/* Versions                                                                                     */
+/* ------------------------------------------------------------------------------------------ */
+
+#define MDN_VERSION_MAJOR 0
+#define MDN_VERSION_MINOR 1
+#define MDN_VERSION_PATCH 0
+/* The version this header belongs to, encoded like mdn_version(). */
+#define MDN_VERSION ((MDN_VERSION_MAJOR << 16) | (MDN_VERSION_MINOR << 8) | MDN_VERSION_PATCH)
+
+/* The run-time library's version, (major << 16) | (minor << 8) | patch. Compare it with
+ * MDN_VERSION to detect a header/library mismatch. Never fails. */
+MDN_API unsigned mdn_version(void);
+
+/* The run-time library's version as "major.minor.patch", a static string. Never fails. */
+MDN_API const char *mdn_version_string(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Status and errors                                                                            */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum mdn_status {
+    MDN_OK = 0,
+    MDN_ERROR_INVALID_ARGUMENT = 1, /* null pointer, unknown name, value out of bounds */
+    MDN_ERROR_INVALID_MESH = 2,     /* NaN/Inf, bad index, too few elements, unsupported topology */
+    MDN_ERROR_OUT_OF_MEMORY = 3,
+    MDN_ERROR_NUMERICAL = 4, /* the solve failed or produced non-finite values */
+    MDN_ERROR_CANCELLED = 5, /* the progress callback asked to stop */
+    MDN_ERROR_INTERNAL = 6
+} mdn_status;
+
+/* A static, human-readable name of a status ("ok", "invalid argument", ...). An unknown value
+ * gives "unknown status". Never NULL, never fails. */
+MDN_API const char *mdn_status_string(mdn_status status);
+
+/* The message of the last failed call made by the calling thread (thread-local), or "" if none
+ * failed yet. The string stays valid until the calling thread's next failing call into the
+ * library; successful calls do not clear it. Never NULL. */
+MDN_API const char *mdn_last_error(void);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Meshes                                                                                       */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A triangle mesh owned by the library: vertex positions plus fixed connectivity. */
+typedef struct mdn_mesh mdn_mesh;
+
+typedef enum mdn_scalar { MDN_FLOAT32 = 0, MDN_FLOAT64 = 1 } mdn_scalar;
+typedef enum mdn_index { MDN_UINT32 = 0, MDN_UINT64 = 1 } mdn_index;
+
+/* Creates a mesh from tightly packed xyz doubles (3 * vertex_count values) and tightly packed
+ * uint32 triangles (3 * triangle_count indices, zero-based). Both buffers are copied; the caller
+ * keeps ownership. On success *out receives a new handle to release with mdn_mesh_destroy().
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL pointer or a count whose byte size overflows;
+ * MDN_ERROR_INVALID_MESH for zero vertices or triangles, a NaN/Inf coordinate, an index out of
+ * range, a triangle that repeats a vertex, or more than 2^31 - 1 vertices or triangles;
+ * MDN_ERROR_OUT_OF_MEMORY. On failure *out is set to NULL.
+ * Vertices no triangle uses are kept and never moved. */
+MDN_API mdn_status mdn_mesh_create(const double *xyz, size_t vertex_count,
+                                   const uint32_t *triangles, size_t triangle_count,
+                                   mdn_mesh **out);
+
+/* Like mdn_mesh_create() for any scalar and index type and byte strides, e.g. an interleaved
+ * vertex buffer (position at the start of each element). A stride of 0 means packed (3 elements
+ * of the given type). A non-zero stride smaller than 3 elements is MDN_ERROR_INVALID_ARGUMENT.
+ * Float32 positions are widened to double exactly. Same errors and ownership as
+ * mdn_mesh_create(). */
+MDN_API mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_type,
+                                           size_t position_stride, size_t vertex_count,
+                                           const void *triangles, mdn_index index_type,
+                                           size_t triangle_stride, size_t triangle_count,
+                                           mdn_mesh **out);
+
+/* Releases a mesh. NULL is a no-op. */
+MDN_API void mdn_mesh_destroy(mdn_mesh *mesh);
+
+/* Number of vertices (0 for NULL). */
+MDN_API size_t mdn_mesh_vertex_count(const mdn_mesh *mesh);
+
+/* Number of triangles (0 for NULL). */
+MDN_API size_t mdn_mesh_triangle_count(const mdn_mesh *mesh);
+
+/* Copies the current vertex positions into xyz, 3 packed doubles per vertex. vertex_capacity is
+ * the number of vertices xyz has room for; it must be at least mdn_mesh_vertex_count().
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or a too small capacity (xyz is then untouched). */
+MDN_API mdn_status mdn_mesh_get_vertices(const mdn_mesh *mesh, double *xyz,
+                                         size_t vertex_capacity);
+
+/* Copies the current vertex positions as float32 or float64 with a byte stride (0 = packed);
+ * only the 3 position values of each element are written, the rest of a strided element is left
+ * as it was. Float32 output is rounded to nearest. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL,
+ * a too small capacity, a stride smaller than 3 elements or an overflowing byte size. */
+MDN_API mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
+                                                 mdn_scalar position_type,
+                                                 size_t position_stride,
+                                                 size_t vertex_capacity);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Methods and parameters                                                                       */
+/* ------------------------------------------------------------------------------------------ */
+
+typedef enum mdn_method {
+    MDN_METHOD_GRADIENT_NLM = 0, /* Wu et al. 2011, the default */
+    MDN_METHOD_BILATERAL = 1,    /* Fleishman et al. 2003 */
+    MDN_METHOD_VERTEX_NLM = 2,   /* Yoshizawa et al. 2006 */
+    MDN_METHOD_TAUBIN = 3,       /* Taubin 1995, lambda|mu smoothing */
+    MDN_METHOD_LAPLACIAN = 4     /* explicit Laplacian smoothing */
+} mdn_method;
+
+/* Number of methods (valid mdn_method values are 0 .. mdn_method_count() - 1). */
+MDN_API size_t mdn_method_count(void);
+
+/* The method's static name ("gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian"),
+ * also used by the CLI's --method. NULL for an unknown value. */
+MDN_API const char *mdn_method_name(mdn_method method);
+
+/* Looks a method up by its name. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown
+ * name (the message lists the valid ones); *method is then untouched. */
+MDN_API mdn_status mdn_method_from_name(const char *name, mdn_method *method);
+
+/* A method's parameter set: named, typed values with bounds, filled with defaults on create. */
+typedef struct mdn_params mdn_params;
+
+typedef enum mdn_param_type {
+    MDN_PARAM_INT = 0,    /* an integer; set with mdn_params_set_int() */
+    MDN_PARAM_DOUBLE = 1, /* a real number; set with mdn_params_set_double() or _set_int() */
+    MDN_PARAM_CHOICE = 2  /* one of named options; set with mdn_params_set_choice() or by index
+                             with mdn_params_set_int() */
+} mdn_param_type;
+
+/* Creates the parameter set of a method, filled with its defaults. Release it with
+ * mdn_params_destroy(). Errors: MDN_ERROR_INVALID_ARGUMENT for NULL out or an unknown method;
+ * MDN_ERROR_OUT_OF_MEMORY. */
+MDN_API mdn_status mdn_params_create(mdn_method method, mdn_params **out);
+
+/* Releases a parameter set. NULL is a no-op. */
+MDN_API void mdn_params_destroy(mdn_params *params);
+
+/* The method a parameter set belongs to (MDN_METHOD_GRADIENT_NLM for NULL). */
+MDN_API mdn_method mdn_params_method(const mdn_params *params);
+
+/* Sets an integer or choice parameter (a choice by its index), or a double parameter to an
+ * integer value. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL, an unknown name (the message lists
+ * the valid ones) or a value outside the bounds; the parameter is then left as it was. */
+MDN_API mdn_status mdn_params_set_int(mdn_params *params, const char *name, long long value);
+
+/* Sets a double parameter. An integer or choice parameter given a double is the wrong type:
+ * MDN_ERROR_INVALID_ARGUMENT, like an unknown name, NaN or a value outside the bounds. The
+ * parameter is then left as it was. */
+MDN_API mdn_status mdn_params_set_double(mdn_params *params, const char *name, double value);
+
+/* Sets a choice parameter by the name of the option (e.g. "weights" to "cotangent").
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL, an unknown parameter, a parameter that is not a
+ * choice, or an unknown option (the message lists the valid ones). */
+MDN_API mdn_status mdn_params_set_choice(mdn_params *params, const char *name,
+                                         const char *option);
+
+/* Reads any parameter as a double (a choice gives its index). Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name; *value is then untouched. */
+MDN_API mdn_status mdn_params_get_double(const mdn_params *params, const char *name,
+                                         double *value);
+
+/* Reads an integer or choice parameter. A double parameter is the wrong type. Errors:
+ * MDN_ERROR_INVALID_ARGUMENT; *value is then untouched. */
+MDN_API mdn_status mdn_params_get_int(const mdn_params *params, const char *name,
+                                      long long *value);
+
+/* Reads a choice parameter's current option name (a static string). Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL, an unknown name or a parameter that is not a choice. */
+MDN_API mdn_status mdn_params_get_choice(const mdn_params *params, const char *name,
+                                         const char **option);
+
+/* Number of parameters of the set's method (0 for NULL); for introspection by bindings. */
+MDN_API size_t mdn_params_count(const mdn_params *params);
+
+/* The name of parameter number index (0 .. count - 1), a static string; NULL past the end. */
+MDN_API const char *mdn_params_name(const mdn_params *params, size_t index);
+
+/* The inclusive bounds of a parameter (a choice: 0 .. options - 1). Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name. */
+MDN_API mdn_status mdn_params_bounds(const mdn_params *params, const char *name, double *lo,
+                                     double *hi);
+
+/* The type of a parameter. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name. */
+MDN_API mdn_status mdn_params_type(const mdn_params *params, const char *name,
+                                   mdn_param_type *type);
+
+/* The default of a parameter (a choice: the index of its default option). Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name. */
+MDN_API mdn_status mdn_params_default(const mdn_params *params, const char *name,
+                                      double *value);
+
+/* A one-line description of a parameter including its unit, a static string; NULL for NULL or
+ * an unknown name. */
+MDN_API const char *mdn_params_description(const mdn_params *params, const char *name);
+
+/* The name of option number index of a choice parameter, a static string; NULL past the end, for
+ * an unknown name or a parameter that is not a choice. */
+MDN_API const char *mdn_params_choice_name(const mdn_params *params, const char *name,
+                                           size_t index);
+
+/* The name of preset number index of the set's method (e.g. "paper"), NULL past the end. */
+MDN_API const char *mdn_params_preset_name(const mdn_params *params, size_t index);
+
+/* Resets every parameter to its default, then applies the named preset (e.g. "paper": the
+ * settings of the method's original publication). Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or
+ * a preset the method does not have (parameters then unchanged). */
+MDN_API mdn_status mdn_params_apply_preset(mdn_params *params, const char *preset);
+
+/* ------------------------------------------------------------------------------------------ */
+/* Denoising                                                                                    */
+/* ------------------------------------------------------------------------------------------ */
+
+/* Progress callback: fraction in [0, 1] (non-decreasing over one call of mdn_denoise), stage a
+ * short static string naming the current step ("smooth", "filter", "solve", ...). Return
+ * non-zero to cancel. It is called on the thread that called mdn_denoise(). */
+typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
+
+/* Denoises the mesh in place with the method and parameters of params (NULL params: the
+ * default method, gradient-nlm, with its defaults). progress may be NULL; user is passed to it
+ * unchanged. Vertices that no triangle uses, and boundary vertices unless the method's
+ * fix_boundary parameter is 0, keep their positions.
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or a method not available in this build;
+ * MDN_ERROR_CANCELLED when progress returned non-zero; MDN_ERROR_NUMERICAL when the result would
+ * not be finite; MDN_ERROR_OUT_OF_MEMORY. On any failure the vertices are exactly as before. */
+MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params,
+                               mdn_progress_fn progress, void *user);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MESHDENOISE_MESHDENOISE_H */

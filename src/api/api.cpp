@@ -1,0 +1,290 @@
+// The C entry points: argument checks, one guarded() try/catch each, and delegation to the
+// internal C++ code. Nothing else lives here.
+#include "api/error.hpp"
+#include "api/params.hpp"
+#include "core/buffers.hpp"
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+#include "methods/methods.hpp"
+
+#include <cstring>
+#include <memory>
+#include <new>
+
+using mdn::Error;
+using mdn::guarded;
+using mdn::require_not_null;
+
+extern "C" {
+
+unsigned mdn_version(void) { return MDN_VERSION; }
+
+const char *mdn_version_string(void) {
+#define MDN_STR2(x) #x
+#define MDN_STR(x) MDN_STR2(x)
+    return MDN_STR(MDN_VERSION_MAJOR) "." MDN_STR(MDN_VERSION_MINOR) "." MDN_STR(MDN_VERSION_PATCH);
+#undef MDN_STR
+#undef MDN_STR2
+}
+
+const char *mdn_status_string(mdn_status status) {
+    switch (status) {
+    case MDN_OK: return "ok";
+    case MDN_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case MDN_ERROR_INVALID_MESH: return "invalid mesh";
+    case MDN_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case MDN_ERROR_NUMERICAL: return "numerical failure";
+    case MDN_ERROR_CANCELLED: return "cancelled";
+    case MDN_ERROR_INTERNAL: return "internal error";
+    }
+    return "unknown status";
+}
+
+/* ---- meshes ---- */
+
+mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_type,
+                                   size_t position_stride, size_t vertex_count,
+                                   const void *triangles, mdn_index index_type,
+                                   size_t triangle_stride, size_t triangle_count, mdn_mesh **out) {
+    return guarded([&] {
+        require_not_null(out, "out");
+        *out = nullptr;
+        mdn::Mesh mesh = mdn::import_mesh({positions, position_type, position_stride, vertex_count},
+                                          {triangles, index_type, triangle_stride, triangle_count});
+        *out = new mdn_mesh{std::move(mesh)};
+    });
+}
+
+mdn_status mdn_mesh_create(const double *xyz, size_t vertex_count, const uint32_t *triangles,
+                           size_t triangle_count, mdn_mesh **out) {
+    return mdn_mesh_create_strided(xyz, MDN_FLOAT64, 0, vertex_count, triangles, MDN_UINT32, 0,
+                                   triangle_count, out);
+}
+
+void mdn_mesh_destroy(mdn_mesh *mesh) { delete mesh; }
+
+size_t mdn_mesh_vertex_count(const mdn_mesh *mesh) {
+    return mesh ? static_cast<size_t>(mesh->mesh.vertex_count()) : 0;
+}
+
+size_t mdn_mesh_triangle_count(const mdn_mesh *mesh) {
+    return mesh ? static_cast<size_t>(mesh->mesh.triangle_count()) : 0;
+}
+
+mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
+                                         mdn_scalar position_type, size_t position_stride,
+                                         size_t vertex_capacity) {
+    return guarded([&] {
+        require_not_null(mesh, "mesh");
+        mdn::export_positions(mesh->mesh.positions, positions, position_type, position_stride,
+                              vertex_capacity);
+    });
+}
+
+mdn_status mdn_mesh_get_vertices(const mdn_mesh *mesh, double *xyz, size_t vertex_capacity) {
+    return mdn_mesh_get_vertices_strided(mesh, xyz, MDN_FLOAT64, 0, vertex_capacity);
+}
+
+/* ---- methods ---- */
+
+size_t mdn_method_count(void) { return mdn::method_table().size(); }
+
+const char *mdn_method_name(mdn_method method) {
+    const mdn::MethodSpec *spec = mdn::find_method(method);
+    return spec ? spec->name : nullptr;
+}
+
+mdn_status mdn_method_from_name(const char *name, mdn_method *method) {
+    return guarded([&] {
+        require_not_null(name, "name");
+        require_not_null(method, "method");
+        std::string valid;
+        for (const mdn::MethodSpec &spec : mdn::method_table()) {
+            if (std::strcmp(spec.name, name) == 0) {
+                *method = spec.id;
+                return;
+            }
+            valid += (valid.empty() ? "" : ", ") + std::string(spec.name);
+        }
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("unknown method '") + name + "'; valid methods: " + valid);
+    });
+}
+
+/* ---- parameters ---- */
+
+namespace {
+
+const mdn::MethodSpec &method_spec(mdn_method method) {
+    const mdn::MethodSpec *spec = mdn::find_method(method);
+    if (spec == nullptr)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    "unknown method " + std::to_string(static_cast<int>(method)));
+    return *spec;
+}
+
+// The spec of a named parameter without touching the thread's error message on failure.
+const mdn::ParamSpec *find_param(const mdn_params *params, const char *name) {
+    return params && name ? params->set.spec().find(name) : nullptr;
+}
+
+} // namespace
+
+mdn_status mdn_params_create(mdn_method method, mdn_params **out) {
+    return guarded([&] {
+        require_not_null(out, "out");
+        *out = nullptr;
+        *out = new mdn_params{mdn::ParamSet(method_spec(method))};
+    });
+}
+
+void mdn_params_destroy(mdn_params *params) { delete params; }
+
+mdn_method mdn_params_method(const mdn_params *params) {
+    return params ? params->set.spec().id : MDN_METHOD_GRADIENT_NLM;
+}
+
+mdn_status mdn_params_set_int(mdn_params *params, const char *name, long long value) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        params->set.set_int(name, value);
+    });
+}
+
+mdn_status mdn_params_set_double(mdn_params *params, const char *name, double value) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        params->set.set_double(name, value);
+    });
+}
+
+mdn_status mdn_params_set_choice(mdn_params *params, const char *name, const char *option) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        params->set.set_choice(name, option);
+    });
+}
+
+mdn_status mdn_params_get_double(const mdn_params *params, const char *name, double *value) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(value, "value");
+        params->set.lookup(name);
+        *value = params->set.real(name);
+    });
+}
+
+mdn_status mdn_params_get_int(const mdn_params *params, const char *name, long long *value) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(value, "value");
+        if (params->set.lookup(name).type == MDN_PARAM_DOUBLE)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name +
+                                                        "' is a double; read it with "
+                                                        "mdn_params_get_double");
+        *value = params->set.integer(name);
+    });
+}
+
+mdn_status mdn_params_get_choice(const mdn_params *params, const char *name, const char **option) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(option, "option");
+        const mdn::ParamSpec &p = params->set.lookup(name);
+        if (p.type != MDN_PARAM_CHOICE)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        std::string("parameter '") + name + "' is not a choice");
+        *option = p.options[static_cast<size_t>(params->set.integer(name))];
+    });
+}
+
+size_t mdn_params_count(const mdn_params *params) {
+    return params ? params->set.spec().params.size() : 0;
+}
+
+const char *mdn_params_name(const mdn_params *params, size_t index) {
+    if (params == nullptr || index >= params->set.spec().params.size()) return nullptr;
+    return params->set.spec().params[index].name;
+}
+
+mdn_status mdn_params_bounds(const mdn_params *params, const char *name, double *lo, double *hi) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(lo, "lo");
+        require_not_null(hi, "hi");
+        const mdn::ParamSpec &p = params->set.lookup(name);
+        *lo = p.lo;
+        *hi = p.hi;
+    });
+}
+
+mdn_status mdn_params_type(const mdn_params *params, const char *name, mdn_param_type *type) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(type, "type");
+        *type = params->set.lookup(name).type;
+    });
+}
+
+mdn_status mdn_params_default(const mdn_params *params, const char *name, double *value) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        require_not_null(value, "value");
+        *value = params->set.lookup(name).default_value;
+    });
+}
+
+const char *mdn_params_description(const mdn_params *params, const char *name) {
+    const mdn::ParamSpec *p = find_param(params, name);
+    return p ? p->description : nullptr;
+}
+
+const char *mdn_params_choice_name(const mdn_params *params, const char *name, size_t index) {
+    const mdn::ParamSpec *p = find_param(params, name);
+    return p && index < p->options.size() ? p->options[index] : nullptr;
+}
+
+const char *mdn_params_preset_name(const mdn_params *params, size_t index) {
+    if (params == nullptr || index >= params->set.spec().presets.size()) return nullptr;
+    return params->set.spec().presets[index].name;
+}
+
+mdn_status mdn_params_apply_preset(mdn_params *params, const char *preset) {
+    return guarded([&] {
+        require_not_null(params, "params");
+        params->set.apply_preset(preset);
+    });
+}
+
+/* ---- denoising ---- */
+
+mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn progress,
+                       void *user) {
+    return guarded([&] {
+        require_not_null(mesh, "mesh");
+        std::unique_ptr<mdn_params> defaults;
+        if (params == nullptr) {
+            defaults.reset(new mdn_params{mdn::ParamSet(method_spec(MDN_METHOD_GRADIENT_NLM))});
+            params = defaults.get();
+        }
+        const mdn::ParamSet &set = params->set;
+        if (!set.spec().available)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + set.spec().name +
+                                                        " is not built yet in this version");
+        mdn::Progress tracker(progress, user);
+        mdn::Points result;
+        switch (set.spec().id) {
+        case MDN_METHOD_TAUBIN: mdn::run_taubin(mesh->mesh, set, tracker, result); break;
+        case MDN_METHOD_LAPLACIAN: mdn::run_laplacian(mesh->mesh, set, tracker, result); break;
+        default: throw Error(MDN_ERROR_INTERNAL, "method without an implementation");
+        }
+        if (!result.allFinite())
+            throw Error(MDN_ERROR_NUMERICAL, std::string("method ") + set.spec().name +
+                                                 " produced non-finite coordinates");
+        tracker.enter(1.0, 1.0);
+        tracker.report(1.0, "done");
+        mesh->mesh.positions.swap(result); // the only write to the mesh: all or nothing
+    });
+}
+
+} // extern "C"

@@ -1,0 +1,99 @@
+#include "api/params.hpp"
+
+#include "api/error.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace mdn {
+
+ParamSet::ParamSet(const MethodSpec &spec) : spec_(&spec) {
+    values_.reserve(spec.params.size());
+    for (const ParamSpec &p : spec.params) values_.push_back(p.default_value);
+}
+
+std::size_t ParamSet::index_of(const char *name) const {
+    require_not_null(name, "parameter name");
+    for (std::size_t i = 0; i < spec_->params.size(); ++i)
+        if (std::strcmp(spec_->params[i].name, name) == 0) return i;
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + spec_->name +
+                                                " has no parameter '" + name +
+                                                "'; its parameters are: " + spec_->param_names());
+}
+
+const ParamSpec &ParamSet::lookup(const char *name) const { return spec_->params[index_of(name)]; }
+
+void ParamSet::store(const ParamSpec &p, double value) {
+    if (!(value >= p.lo && value <= p.hi)) { // also rejects NaN
+        std::ostringstream msg;
+        msg << "parameter '" << p.name << "' of method " << spec_->name << " must lie in [" << p.lo
+            << ", " << p.hi << "], got " << value;
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
+    }
+    values_[index_of(p.name)] = value;
+}
+
+void ParamSet::set_int(const char *name, long long value) {
+    const ParamSpec &p = lookup(name);
+    store(p, static_cast<double>(value));
+}
+
+void ParamSet::set_double(const char *name, double value) {
+    const ParamSpec &p = lookup(name);
+    if (p.type != MDN_PARAM_DOUBLE)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("parameter '") + name + "' of method " + spec_->name + " is " +
+                        (p.type == MDN_PARAM_INT ? "an integer" : "a choice") +
+                        "; set it with " +
+                        (p.type == MDN_PARAM_INT ? "mdn_params_set_int"
+                                                 : "mdn_params_set_choice"));
+    store(p, value);
+}
+
+void ParamSet::set_choice(const char *name, const char *option) {
+    const ParamSpec &p = lookup(name);
+    require_not_null(option, "option");
+    if (p.type != MDN_PARAM_CHOICE)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("parameter '") + name + "' of method " + spec_->name +
+                        " is not a choice");
+    std::string valid;
+    for (std::size_t i = 0; i < p.options.size(); ++i) {
+        if (std::strcmp(p.options[i], option) == 0) {
+            store(p, static_cast<double>(i));
+            return;
+        }
+        valid += (i ? ", " : "") + std::string(p.options[i]);
+    }
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name + "' has no option '" +
+                                                option + "'; valid options: " + valid);
+}
+
+void ParamSet::apply_preset(const char *preset) {
+    require_not_null(preset, "preset");
+    for (const Preset &candidate : spec_->presets) {
+        if (std::strcmp(candidate.name, preset) != 0) continue;
+        ParamSet fresh(*spec_);
+        for (const PresetSetting &s : candidate.settings) fresh.store(fresh.lookup(s.name), s.value);
+        *this = fresh;
+        return;
+    }
+    std::string valid;
+    for (const Preset &candidate : spec_->presets) valid += (valid.empty() ? "" : ", ") + std::string(candidate.name);
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + spec_->name +
+                                                " has no preset '" + preset + "'" +
+                                                (valid.empty() ? std::string("; it has none")
+                                                               : "; its presets: " + valid));
+}
+
+double ParamSet::real(const char *name) const {
+    for (std::size_t i = 0; i < spec_->params.size(); ++i)
+        if (std::strcmp(spec_->params[i].name, name) == 0) return values_[i];
+    throw Error(MDN_ERROR_INTERNAL, std::string("method ") + spec_->name +
+                                        " reads undeclared parameter '" + name + "'");
+}
+
+int ParamSet::integer(const char *name) const { return static_cast<int>(std::lround(real(name))); }
+
+} // namespace mdn

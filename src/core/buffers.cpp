@@ -1,0 +1,157 @@
+#include "core/buffers.hpp"
+
+#include "api/error.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+namespace mdn {
+namespace {
+
+constexpr std::size_t kMaxElements = static_cast<std::size_t>(std::numeric_limits<int>::max());
+
+std::size_t scalar_size(mdn_scalar type) {
+    switch (type) {
+    case MDN_FLOAT32: return sizeof(float);
+    case MDN_FLOAT64: return sizeof(double);
+    }
+    throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                "unknown scalar type " + std::to_string(static_cast<int>(type)) +
+                    " (use MDN_FLOAT32 or MDN_FLOAT64)");
+}
+
+std::size_t index_size(mdn_index type) {
+    switch (type) {
+    case MDN_UINT32: return sizeof(std::uint32_t);
+    case MDN_UINT64: return sizeof(std::uint64_t);
+    }
+    throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                "unknown index type " + std::to_string(static_cast<int>(type)) +
+                    " (use MDN_UINT32 or MDN_UINT64)");
+}
+
+// The effective stride of a buffer of count elements of 3 values each, after checking that the
+// stride holds an element and that the buffer's byte size fits in size_t.
+std::size_t checked_stride(const char *what, std::size_t stride, std::size_t value_size,
+                           std::size_t count) {
+    const std::size_t element = 3 * value_size;
+    if (stride == 0) stride = element;
+    if (stride < element) {
+        std::ostringstream msg;
+        msg << what << " stride " << stride << " is smaller than one element (" << element
+            << " bytes)";
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
+    }
+    if (count > 0 && (count - 1) > (std::numeric_limits<std::size_t>::max() - element) / stride) {
+        std::ostringstream msg;
+        msg << what << " count " << count << " with stride " << stride
+            << " bytes overflows the address space";
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
+    }
+    return stride;
+}
+
+template <class T> T load(const unsigned char *bytes) {
+    T value;
+    std::memcpy(&value, bytes, sizeof value); // caller buffers need not be aligned
+    return value;
+}
+
+const char *axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
+
+} // namespace
+
+Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
+    const std::size_t pstride =
+        checked_stride("position", positions.stride, scalar_size(positions.type), positions.count);
+    const std::size_t tstride =
+        checked_stride("triangle", triangles.stride, index_size(triangles.type), triangles.count);
+    if (positions.count == 0) throw Error(MDN_ERROR_INVALID_MESH, "the mesh has no vertices");
+    if (triangles.count == 0) throw Error(MDN_ERROR_INVALID_MESH, "the mesh has no triangles");
+    require_not_null(positions.data, "positions");
+    require_not_null(triangles.data, "triangles");
+    if (positions.count > kMaxElements || triangles.count > kMaxElements) {
+        std::ostringstream msg;
+        msg << "the mesh has " << positions.count << " vertices and " << triangles.count
+            << " triangles; at most " << kMaxElements << " of each are supported";
+        throw Error(MDN_ERROR_INVALID_MESH, msg.str());
+    }
+
+    Mesh mesh;
+    const int n = static_cast<int>(positions.count);
+    mesh.positions.resize(n, 3);
+    const auto *pbytes = static_cast<const unsigned char *>(positions.data);
+    for (int v = 0; v < n; ++v) {
+        const unsigned char *element = pbytes + static_cast<std::size_t>(v) * pstride;
+        for (int axis = 0; axis < 3; ++axis) {
+            const double value = positions.type == MDN_FLOAT64
+                                     ? load<double>(element + axis * sizeof(double))
+                                     : static_cast<double>(load<float>(element + axis * sizeof(float)));
+            if (!std::isfinite(value)) {
+                std::ostringstream msg;
+                msg << "vertex " << v << " has a non-finite coordinate (" << axis_name(axis)
+                    << " = " << value << ")";
+                throw Error(MDN_ERROR_INVALID_MESH, msg.str());
+            }
+            mesh.positions(v, axis) = value;
+        }
+    }
+
+    const auto *tbytes = static_cast<const unsigned char *>(triangles.data);
+    mesh.triangles.resize(triangles.count);
+    for (std::size_t t = 0; t < triangles.count; ++t) {
+        const unsigned char *element = tbytes + t * tstride;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t index =
+                triangles.type == MDN_UINT64
+                    ? load<std::uint64_t>(element + k * sizeof(std::uint64_t))
+                    : load<std::uint32_t>(element + k * sizeof(std::uint32_t));
+            if (index >= positions.count) {
+                std::ostringstream msg;
+                msg << "triangle " << t << " uses vertex " << index << " but the mesh has "
+                    << positions.count << " vertices";
+                throw Error(MDN_ERROR_INVALID_MESH, msg.str());
+            }
+            mesh.triangles[t][k] = static_cast<int>(index);
+        }
+        const Triangle &tri = mesh.triangles[t];
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+            std::ostringstream msg;
+            msg << "triangle " << t << " repeats a vertex (" << tri[0] << ", " << tri[1] << ", "
+                << tri[2] << ")";
+            throw Error(MDN_ERROR_INVALID_MESH, msg.str());
+        }
+    }
+    mesh.topology = build_topology(n, mesh.triangles);
+    return mesh;
+}
+
+void export_positions(const Points &positions, void *data, mdn_scalar type, std::size_t stride,
+                      std::size_t capacity) {
+    require_not_null(data, "positions");
+    const std::size_t n = static_cast<std::size_t>(positions.rows());
+    stride = checked_stride("position", stride, scalar_size(type), capacity);
+    if (capacity < n) {
+        std::ostringstream msg;
+        msg << "the buffer holds " << capacity << " vertices but the mesh has " << n;
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
+    }
+    auto *bytes = static_cast<unsigned char *>(data);
+    for (std::size_t v = 0; v < n; ++v) {
+        unsigned char *element = bytes + v * stride;
+        for (int axis = 0; axis < 3; ++axis) {
+            const double value = positions(static_cast<Eigen::Index>(v), axis);
+            if (type == MDN_FLOAT64) {
+                std::memcpy(element + axis * sizeof(double), &value, sizeof value);
+            } else {
+                const float narrow = static_cast<float>(value);
+                std::memcpy(element + axis * sizeof(float), &narrow, sizeof narrow);
+            }
+        }
+    }
+}
+
+} // namespace mdn

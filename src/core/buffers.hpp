@@ -1,0 +1,33 @@
+// Copying caller buffers in (with validation) and out, for any scalar/index type and stride.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <meshdenoise/meshdenoise.h>
+
+namespace mdn {
+
+struct PositionBuffer {
+    const void *data;
+    mdn_scalar type;
+    std::size_t stride; // bytes; 0 = packed
+    std::size_t count;  // vertices
+};
+
+struct TriangleBuffer {
+    const void *data;
+    mdn_index type;
+    std::size_t stride; // bytes; 0 = packed
+    std::size_t count;  // triangles
+};
+
+// Validates and copies both buffers into a new mesh with its topology. Throws Error with
+// MDN_ERROR_INVALID_ARGUMENT (bad type, stride, NULL, byte-size overflow) or
+// MDN_ERROR_INVALID_MESH (empty, NaN/Inf, index out of range, repeated vertex, too large).
+Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles);
+
+// Writes the mesh's positions into a caller buffer after checking it is large enough.
+void export_positions(const Points &positions, void *data, mdn_scalar type, std::size_t stride,
+                      std::size_t capacity);
+
+} // namespace mdn

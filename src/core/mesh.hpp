@@ -1,0 +1,69 @@
+// The library's internal mesh: flat arrays of positions and triangles plus the connectivity
+// facts every method needs, computed once when the mesh is created (connectivity never changes).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace mdn {
+
+using Vec3 = Eigen::Vector3d;
+// n x 3, one row per vertex, rows contiguous (xyz xyz ...), like callers' buffers.
+using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using Triangle = std::array<int, 3>;
+
+inline Vec3 point(const Points &p, int i) { return p.row(i).transpose(); }
+
+// Compressed adjacency lists: the items of element i are items[offsets[i] .. offsets[i + 1]).
+struct Adjacency {
+    std::vector<int> offsets;
+    std::vector<int> items;
+
+    int begin(int i) const { return offsets[i]; }
+    int end(int i) const { return offsets[i + 1]; }
+    int size(int i) const { return offsets[i + 1] - offsets[i]; }
+};
+
+enum VertexFlag : std::uint8_t {
+    kVertexBoundary = 1,     // on an edge with one triangle
+    kVertexNonManifold = 2,  // on an edge with three or more triangles, or a bow-tie vertex
+    kVertexIsolated = 4,     // used by no triangle
+};
+
+struct Topology {
+    Adjacency vertex_faces;      // triangles around each vertex
+    Adjacency vertex_neighbours; // vertices sharing an edge with each vertex, sorted, unique
+    Adjacency face_neighbours;   // triangles sharing an edge with each triangle
+    std::vector<std::uint8_t> vertex_flags;
+    std::size_t boundary_edge_count = 0;
+    std::size_t non_manifold_edge_count = 0;
+
+    bool is(int vertex, VertexFlag flag) const { return (vertex_flags[vertex] & flag) != 0; }
+};
+
+struct Mesh {
+    Points positions;
+    std::vector<Triangle> triangles;
+    Topology topology;
+
+    int vertex_count() const { return static_cast<int>(positions.rows()); }
+    int triangle_count() const { return static_cast<int>(triangles.size()); }
+};
+
+// Builds the topology of a triangle list over vertex_count vertices (indices already valid).
+Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles);
+
+// Vertices a method must not move: isolated and non-manifold ones always, boundary ones when
+// fix_boundary is set. One byte per vertex, 1 = fixed.
+std::vector<std::uint8_t> fixed_vertices(const Topology &topology, bool fix_boundary);
+
+} // namespace mdn
+
+// The opaque handle of the C API.
+struct mdn_mesh {
+    mdn::Mesh mesh;
+};

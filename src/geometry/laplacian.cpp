@@ -1,0 +1,66 @@
+#include "geometry/laplacian.hpp"
+
+#include "geometry/measures.hpp"
+
+#include <algorithm>
+
+namespace mdn {
+namespace {
+
+// Index into vertex_neighbours.items of the edge (v, w); the lists are sorted.
+int neighbour_slot(const Adjacency &nb, int v, int w) {
+    const auto first = nb.items.begin() + nb.begin(v), last = nb.items.begin() + nb.end(v);
+    return static_cast<int>(std::lower_bound(first, last, w) - nb.items.begin());
+}
+
+} // namespace
+
+void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
+                  std::vector<double> &weights) {
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    weights.assign(nb.items.size(), kind == EdgeWeights::Uniform ? 1.0 : 0.0);
+    if (kind == EdgeWeights::Uniform) return;
+    const int n = mesh.vertex_count();
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < n; ++v) {
+        for (int s = vf.begin(v); s < vf.end(v); ++s) {
+            const Triangle &t = mesh.triangles[vf.items[s]];
+            const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
+            const int a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+            const Vec3 pv = point(positions, v), pa = point(positions, a), pb = point(positions, b);
+            // Edge (v, a) is opposite the corner at b, edge (v, b) opposite the corner at a.
+            weights[neighbour_slot(nb, v, a)] += 0.5 * robust_cotangent(pv - pb, pa - pb);
+            weights[neighbour_slot(nb, v, b)] += 0.5 * robust_cotangent(pv - pa, pb - pa);
+        }
+    }
+}
+
+void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
+                   double step, const std::vector<std::uint8_t> &fixed, int threads, Points &out) {
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    const int n = mesh.vertex_count();
+    out.resize(n, 3);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < n; ++v) {
+        if (fixed[v] || nb.size(v) == 0) {
+            out.row(v) = p.row(v);
+            continue;
+        }
+        Vec3 sum = Vec3::Zero();
+        double total = 0.0;
+        for (int s = nb.begin(v); s < nb.end(v); ++s) {
+            const double w = std::max(weights[s], 0.0);
+            sum += w * point(p, nb.items[s]);
+            total += w;
+        }
+        if (!(total > 0.0)) {
+            sum.setZero();
+            for (int s = nb.begin(v); s < nb.end(v); ++s) sum += point(p, nb.items[s]);
+            total = nb.size(v);
+        }
+        out.row(v) = p.row(v) + step * (sum / total - point(p, v)).transpose();
+    }
+}
+
+} // namespace mdn

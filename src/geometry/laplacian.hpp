@@ -1,0 +1,25 @@
+// Discrete Laplacians on the vertex-neighbour structure of a mesh.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mdn {
+
+enum class EdgeWeights { Uniform = 0, Cotangent = 1 };
+
+// Weights w_ij aligned with topology.vertex_neighbours.items: 1 for Uniform; for Cotangent
+// (cot alpha_ij + cot beta_ij) / 2 summed over the triangles of edge ij, with robust cotangents.
+// Computed per vertex in parallel (deterministic: each slot is written by one thread).
+void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
+                  std::vector<double> &weights);
+
+// One explicit umbrella step, out_i = p_i + step * sum_j w_ij (p_j - p_i) / sum_j w_ij with
+// negative weights clamped to 0 (falling back to uniform where all are 0). Fixed vertices
+// (fixed[i] != 0) are copied unchanged. out must not alias p.
+void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
+                   double step, const std::vector<std::uint8_t> &fixed, int threads, Points &out);
+
+} // namespace mdn

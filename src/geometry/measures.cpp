@@ -1,0 +1,56 @@
+#include "geometry/measures.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mdn {
+
+double mean_edge_length(const Mesh &mesh, const Points &positions) {
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        for (int s = nb.begin(v); s < nb.end(v); ++s)
+            if (nb.items[s] > v) {
+                sum += (positions.row(v) - positions.row(nb.items[s])).norm();
+                ++count;
+            }
+    return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+double bounding_box_diagonal(const Mesh &mesh, const Points &positions) {
+    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.topology.is(v, kVertexIsolated)) continue;
+        lo = lo.cwiseMin(point(positions, v));
+        hi = hi.cwiseMax(point(positions, v));
+    }
+    return (hi - lo).allFinite() ? (hi - lo).norm() : 0.0;
+}
+
+double signed_volume(const Mesh &mesh, const Points &positions) {
+    double volume = 0.0;
+    for (const Triangle &t : mesh.triangles)
+        volume += point(positions, t[0]).dot(point(positions, t[1]).cross(point(positions, t[2])));
+    return volume / 6.0;
+}
+
+double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.topology.is(v, kVertexIsolated)) continue;
+        sum += (a.row(v) - b.row(v)).norm();
+        ++count;
+    }
+    return count ? sum / static_cast<double>(count) : 0.0;
+}
+
+double robust_cotangent(const Vec3 &a, const Vec3 &b) {
+    const double scale = a.norm() * b.norm();
+    if (!(scale > 0.0)) return 0.0;
+    const double sine = std::max(a.cross(b).norm(), 1e-3 * scale);
+    return a.dot(b) / sine;
+}
+
+} // namespace mdn

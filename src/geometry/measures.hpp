@@ -1,0 +1,25 @@
+// Per-face quantities and whole-mesh measures shared by methods and tools.
+#pragma once
+
+#include "core/mesh.hpp"
+
+namespace mdn {
+
+// Mean length of the mesh's edges (each undirected edge once); 0 for a mesh without edges.
+double mean_edge_length(const Mesh &mesh, const Points &positions);
+
+// Diagonal of the axis-aligned bounding box of the vertices that triangles use.
+double bounding_box_diagonal(const Mesh &mesh, const Points &positions);
+
+// Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for
+// closed, consistently oriented meshes.
+double signed_volume(const Mesh &mesh, const Points &positions);
+
+// Mean distance |a_i - b_i| over the vertices that triangles use.
+double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);
+
+// Cotangent of the angle between a and b, robust for degenerate corners: the sine is floored
+// at 1e-3 (|cot| <= 1000) and a zero-length side gives 0, so no NaN or Inf can come out.
+double robust_cotangent(const Vec3 &a, const Vec3 &b);
+
+} // namespace mdn

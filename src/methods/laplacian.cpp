@@ -1,0 +1,11 @@
+// Explicit Laplacian smoothing: p <- p + lambda * L(p), iterated. Shrinks the mesh; the
+// baseline every other method is measured against.
+#include "methods/umbrella_iteration.hpp"
+
+namespace mdn {
+
+void run_laplacian(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
+    iterate_umbrella(mesh, params, {params.real("lambda")}, progress, out);
+}
+
+} // namespace mdn

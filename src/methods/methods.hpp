@@ -1,0 +1,14 @@
+// The denoisers. Each reads mesh.positions, writes its result into out and never modifies the
+// mesh, so the caller can commit the result only when the whole run succeeded.
+#pragma once
+
+#include "api/params.hpp"
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+
+namespace mdn {
+
+void run_laplacian(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
+void run_taubin(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
+
+} // namespace mdn

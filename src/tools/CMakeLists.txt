@@ -1,0 +1,13 @@
+find_package(OpenMesh REQUIRED)
+
+# Mesh files, shapes, noise and metrics: shared by the CLI, the tests and the benchmarks.
+add_library(mdn_tools STATIC mesh_data.cpp mesh_io.cpp)
+target_include_directories(mdn_tools PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(mdn_tools PRIVATE ${MDN_WARNINGS})
+target_link_libraries(mdn_tools PUBLIC mdn_internal OpenMeshCore)
+
+add_executable(meshdenoise_cli meshdenoise_cli.cpp)
+set_target_properties(meshdenoise_cli PROPERTIES OUTPUT_NAME meshdenoise)
+target_compile_options(meshdenoise_cli PRIVATE ${MDN_WARNINGS})
+target_link_libraries(meshdenoise_cli PRIVATE mdn_tools)
+install(TARGETS meshdenoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

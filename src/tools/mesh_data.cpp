@@ -1,0 +1,183 @@
+#include "tools/mesh_data.hpp"
+
+#include "core/buffers.hpp"
+#include "geometry/measures.hpp"
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <tuple>
+
+namespace mdn::tools {
+
+Mesh to_mesh(const MeshData &data) {
+    return import_mesh({data.xyz.data(), MDN_FLOAT64, 0, data.vertex_count()},
+                       {data.triangles.data(), MDN_UINT32, 0, data.triangle_count()});
+}
+
+Points to_points(const MeshData &data) {
+    return Eigen::Map<const Points>(data.xyz.data(), static_cast<Eigen::Index>(data.vertex_count()), 3);
+}
+
+namespace {
+
+void add_triangle(MeshData &data, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    data.triangles.insert(data.triangles.end(), {a, b, c});
+}
+
+std::uint32_t add_vertex(MeshData &data, double x, double y, double z) {
+    data.xyz.insert(data.xyz.end(), {x, y, z});
+    return static_cast<std::uint32_t>(data.vertex_count() - 1);
+}
+
+} // namespace
+
+MeshData icosphere(int level, double radius) {
+    MeshData data;
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    const double base[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    for (const auto &v : base) add_vertex(data, v[0], v[1], v[2]);
+    data.triangles = {0, 11, 5, 0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                      4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4, 2, 3, 2, 6, 3,
+                      6, 8,  3, 8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8, 6, 7, 9, 8, 1};
+    for (int l = 0; l < level; ++l) {
+        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
+        auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+            const auto key = std::minmax(a, b);
+            auto found = midpoints.find(key);
+            if (found != midpoints.end()) return found->second;
+            const std::uint32_t m =
+                add_vertex(data, (data.xyz[3 * a] + data.xyz[3 * b]) / 2,
+                           (data.xyz[3 * a + 1] + data.xyz[3 * b + 1]) / 2,
+                           (data.xyz[3 * a + 2] + data.xyz[3 * b + 2]) / 2);
+            midpoints.emplace(key, m);
+            return m;
+        };
+        std::vector<std::uint32_t> coarse;
+        coarse.swap(data.triangles);
+        for (std::size_t f = 0; f < coarse.size(); f += 3) {
+            const std::uint32_t a = coarse[f], b = coarse[f + 1], c = coarse[f + 2];
+            const std::uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+            add_triangle(data, a, ab, ca);
+            add_triangle(data, b, bc, ab);
+            add_triangle(data, c, ca, bc);
+            add_triangle(data, ab, bc, ca);
+        }
+    }
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        double *p = &data.xyz[3 * v];
+        const double scale = radius / std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+        for (int k = 0; k < 3; ++k) p[k] *= scale;
+    }
+    return data;
+}
+
+MeshData torus(double major_radius, double minor_radius, int nu, int nv) {
+    MeshData data;
+    const double pi = std::acos(-1.0);
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+            add_vertex(data, (major_radius + minor_radius * std::cos(v)) * std::cos(u),
+                       (major_radius + minor_radius * std::cos(v)) * std::sin(u),
+                       minor_radius * std::sin(v));
+        }
+    auto id = [&](int i, int j) { return static_cast<std::uint32_t>((i % nu) * nv + (j % nv)); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            add_triangle(data, id(i, j), id(i + 1, j), id(i + 1, j + 1));
+            add_triangle(data, id(i, j), id(i + 1, j + 1), id(i, j + 1));
+        }
+    return data;
+}
+
+MeshData box(int n, double size) {
+    MeshData data;
+    std::map<std::tuple<int, int, int>, std::uint32_t> index;
+    const double h = size / 2;
+    auto vertex = [&](int i, int j, int k) {
+        const auto key = std::make_tuple(i, j, k);
+        auto found = index.find(key);
+        if (found != index.end()) return found->second;
+        const std::uint32_t v = add_vertex(data, -h + size * i / n, -h + size * j / n, -h + size * k / n);
+        index.emplace(key, v);
+        return v;
+    };
+    // Each face: fixed axis at 0 or n; (a, b) run over the two other axes, ordered so that the
+    // normal points outwards.
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side)
+            for (int a = 0; a < n; ++a)
+                for (int b = 0; b < n; ++b) {
+                    auto grid = [&](int da, int db) {
+                        int c[3];
+                        c[axis] = side * n;
+                        c[(axis + 1) % 3] = a + da;
+                        c[(axis + 2) % 3] = b + db;
+                        return vertex(c[0], c[1], c[2]);
+                    };
+                    const std::uint32_t v00 = grid(0, 0), v10 = grid(1, 0), v11 = grid(1, 1),
+                                        v01 = grid(0, 1);
+                    if (side == 1) {
+                        add_triangle(data, v00, v10, v11);
+                        add_triangle(data, v00, v11, v01);
+                    } else {
+                        add_triangle(data, v00, v11, v10);
+                        add_triangle(data, v00, v01, v11);
+                    }
+                }
+    return data;
+}
+
+MeshData grid_patch(int n, double size) {
+    MeshData data;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) add_vertex(data, size * i / n, size * j / n, 0.0);
+    auto id = [&](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            add_triangle(data, id(i, j), id(i + 1, j), id(i + 1, j + 1));
+            add_triangle(data, id(i, j), id(i + 1, j + 1), id(i, j + 1));
+        }
+    return data;
+}
+
+void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed) {
+    const Mesh mesh = to_mesh(data);
+    const double sigma = level * mean_edge_length(mesh, mesh.positions);
+    std::mt19937_64 engine(seed);
+    const double pi = std::acos(-1.0);
+    auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        if (mesh.topology.is(static_cast<int>(v), kVertexIsolated)) continue;
+        for (int k = 0; k < 3; k += 2) {
+            // Box-Muller: two independent normals per pair of uniforms.
+            const double r = std::sqrt(-2.0 * std::log(uniform())), angle = 2 * pi * uniform();
+            data.xyz[3 * v + k] += sigma * r * std::cos(angle);
+            if (k + 1 < 3) data.xyz[3 * v + k + 1] += sigma * r * std::sin(angle);
+        }
+    }
+}
+
+Comparison compare(const MeshData &reference, const MeshData &result) {
+    const Mesh mesh = to_mesh(reference);
+    const Points ref = mesh.positions, res = to_points(result);
+    Comparison c{};
+    c.volume_ratio = signed_volume(mesh, res) / signed_volume(mesh, ref);
+    c.mean_vertex_distance = mean_vertex_distance(mesh, ref, res);
+    c.bbox_diagonal = bounding_box_diagonal(mesh, ref);
+    double angle_sum = 0.0;
+    for (const Triangle &t : mesh.triangles) {
+        auto normal = [&](const Points &p) {
+            return Vec3((point(p, t[1]) - point(p, t[0])).cross(point(p, t[2]) - point(p, t[0])));
+        };
+        const Vec3 a = normal(ref), b = normal(res);
+        angle_sum += std::atan2(a.cross(b).norm(), a.dot(b));
+    }
+    c.mean_normal_error_deg = angle_sum / mesh.triangle_count() * 180.0 / std::acos(-1.0);
+    return c;
+}
+
+} // namespace mdn::tools

@@ -1,0 +1,53 @@
+// Plain vertex/triangle arrays as the tools and tests hand them to the C API, and the helpers
+// around them: file I/O, shapes generated in code, noise, comparison metrics.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mdn::tools {
+
+struct MeshData {
+    std::vector<double> xyz;             // 3 per vertex
+    std::vector<std::uint32_t> triangles; // 3 per triangle
+
+    std::size_t vertex_count() const { return xyz.size() / 3; }
+    std::size_t triangle_count() const { return triangles.size() / 3; }
+};
+
+// The library's internal mesh of the data (validated like mdn_mesh_create; throws mdn::Error).
+Mesh to_mesh(const MeshData &data);
+// Positions as the library's n x 3 matrix.
+Points to_points(const MeshData &data);
+
+// ---- files (OpenMesh): OBJ, OFF, PLY, STL by extension; throws std::runtime_error ----
+MeshData read_mesh(const std::string &path);
+void write_mesh(const std::string &path, const MeshData &data);
+
+// ---- shapes generated in code ----
+// Subdivided icosahedron on a sphere: 10 * 4^level + 2 vertices.
+MeshData icosphere(int level, double radius);
+// Torus around z, major radius R, minor radius r, nu x nv quads split in two.
+MeshData torus(double major_radius, double minor_radius, int nu, int nv);
+// Closed box [-h, h]^3 (h = size / 2) with each face an n x n grid: sharp 90 degree edges.
+MeshData box(int n, double size);
+// Open flat square [0, size]^2 at z = 0, an n x n grid: a patch with a boundary.
+MeshData grid_patch(int n, double size);
+
+// ---- noise: isotropic Gaussian, sigma = level x mean edge length, on vertices that triangles
+// use; deterministic for a seed (own Box-Muller over mt19937_64, portable across libstdc++).
+void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed);
+
+// ---- metrics against a reference with the same connectivity ----
+struct Comparison {
+    double volume_ratio;        // volume(result) / volume(reference)
+    double mean_vertex_distance; // mean |r_i - p_i|
+    double bbox_diagonal;       // of the reference
+    double mean_normal_error_deg; // mean angle between face normals, degrees
+};
+Comparison compare(const MeshData &reference, const MeshData &result);
+
+} // namespace mdn::tools

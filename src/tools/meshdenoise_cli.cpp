@@ -1,0 +1,218 @@
+// meshdenoise: denoise a mesh file from the command line through the C API.
+// Parameter flags are generated from the library's parameter table (introspection API), so
+// --help and the accepted flags always match the library.
+#include "tools/mesh_data.hpp"
+
+#include <meshdenoise/meshdenoise.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+#include <utility>
+#include <vector>
+
+namespace {
+
+using mdn::tools::MeshData;
+
+struct ParamsHandle {
+    mdn_params *params = nullptr;
+    ~ParamsHandle() { mdn_params_destroy(params); }
+};
+struct MeshHandle {
+    mdn_mesh *mesh = nullptr;
+    ~MeshHandle() { mdn_mesh_destroy(mesh); }
+};
+
+[[noreturn]] void fail(const std::string &message) {
+    std::fprintf(stderr, "meshdenoise: %s\n", message.c_str());
+    std::exit(1);
+}
+
+void check(mdn_status status) {
+    if (status != MDN_OK) fail(std::string(mdn_status_string(status)) + ": " + mdn_last_error());
+}
+
+const char *type_name(mdn_param_type type) {
+    return type == MDN_PARAM_INT ? "int" : type == MDN_PARAM_DOUBLE ? "real" : "choice";
+}
+
+void print_help() {
+    std::printf(
+        "usage: meshdenoise INPUT [-o OUTPUT] [options] [--PARAMETER VALUE ...]\n"
+        "       meshdenoise --generate SHAPE [-o OUTPUT] [options]\n\n"
+        "Denoises a triangle mesh (OBJ, OFF, PLY, STL by extension) and prints a summary.\n\n"
+        "options:\n"
+        "  -o, --output FILE     write the denoised mesh\n"
+        "  --method NAME         the denoiser (default gradient-nlm)\n"
+        "  --preset NAME         start from a named preset of the method (e.g. paper)\n"
+        "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
+        "  --seed S              seed of --add-noise (default 1)\n"
+        "  --noisy-output FILE   also write the noisy mesh\n"
+        "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
+        "  -q, --quiet           no progress bar\n"
+        "  -h, --help            this help\n\n"
+        "methods and their parameters (--name value; defaults and bounds from the library):\n");
+    for (size_t m = 0; m < mdn_method_count(); ++m) {
+        ParamsHandle params;
+        if (mdn_params_create(static_cast<mdn_method>(m), &params.params) != MDN_OK) continue;
+        std::printf("\n  %s\n", mdn_method_name(static_cast<mdn_method>(m)));
+        for (size_t p = 0; p < mdn_params_count(params.params); ++p) {
+            const char *name = mdn_params_name(params.params, p);
+            mdn_param_type type;
+            double lo, hi, def;
+            mdn_params_type(params.params, name, &type);
+            mdn_params_bounds(params.params, name, &lo, &hi);
+            mdn_params_default(params.params, name, &def);
+            std::printf("    --%-20s %-6s ", name, type_name(type));
+            if (type == MDN_PARAM_CHOICE) {
+                std::printf("default %s, one of", mdn_params_choice_name(params.params, name, (size_t)def));
+                for (size_t c = 0; mdn_params_choice_name(params.params, name, c); ++c)
+                    std::printf(" %s", mdn_params_choice_name(params.params, name, c));
+            } else {
+                std::printf("default %g, in [%g, %g]", def, lo, hi);
+            }
+            std::printf("\n        %s\n", mdn_params_description(params.params, name));
+        }
+        for (size_t s = 0; mdn_params_preset_name(params.params, s); ++s)
+            std::printf("    preset: %s\n", mdn_params_preset_name(params.params, s));
+    }
+}
+
+void set_parameter(mdn_params *params, const char *name, const char *value) {
+    mdn_param_type type;
+    if (mdn_params_type(params, name, &type) != MDN_OK)
+        fail(std::string("unknown option --") + name + " (" + mdn_last_error() + ")");
+    char *end = nullptr;
+    if (type == MDN_PARAM_DOUBLE) {
+        const double v = std::strtod(value, &end);
+        if (end == value || *end) fail(std::string("--") + name + " expects a number, got '" + value + "'");
+        check(mdn_params_set_double(params, name, v));
+        return;
+    }
+    const long long v = std::strtoll(value, &end, 10);
+    if (end != value && *end == '\0') {
+        check(mdn_params_set_int(params, name, v));
+    } else if (type == MDN_PARAM_CHOICE) {
+        check(mdn_params_set_choice(params, name, value));
+    } else {
+        fail(std::string("--") + name + " expects an integer, got '" + value + "'");
+    }
+}
+
+int draw_progress(void *, double fraction, const char *stage) {
+    const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-12s", filled, "##############################",
+                 width - filled, "", static_cast<int>(fraction * 100 + 0.5), stage);
+    return 0;
+}
+
+MeshData generate(const std::string &shape) {
+    if (shape == "box") return mdn::tools::box(24, 1.0);
+    if (shape == "sphere") return mdn::tools::icosphere(4, 1.0);
+    if (shape == "torus") return mdn::tools::torus(1.0, 0.35, 96, 36);
+    fail("unknown shape '" + shape + "' (box, sphere, torus)");
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    std::string input, output, noisy_output, method_name = "gradient-nlm", preset, shape;
+    double noise_level = 0.0;
+    unsigned long long seed = 1;
+    bool quiet = false;
+    std::vector<std::pair<std::string, std::string>> settings;
+
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        auto value = [&]() -> const char * {
+            if (i + 1 >= argc) fail("option " + arg + " needs a value");
+            return argv[++i];
+        };
+        if (arg == "-h" || arg == "--help") {
+            print_help();
+            return 0;
+        } else if (arg == "-o" || arg == "--output") output = value();
+        else if (arg == "--method") method_name = value();
+        else if (arg == "--preset") preset = value();
+        else if (arg == "--add-noise") noise_level = std::atof(value());
+        else if (arg == "--seed") seed = std::strtoull(value(), nullptr, 10);
+        else if (arg == "--noisy-output") noisy_output = value();
+        else if (arg == "--generate") shape = value();
+        else if (arg == "-q" || arg == "--quiet") quiet = true;
+        else if (arg.rfind("--", 0) == 0) settings.emplace_back(arg.substr(2), value());
+        else if (input.empty()) input = arg;
+        else fail("unexpected argument '" + arg + "' (see --help)");
+    }
+    if (input.empty() == shape.empty()) fail("give one input file or --generate SHAPE (see --help)");
+    if (!(noise_level >= 0.0)) fail("--add-noise expects a level >= 0");
+
+    mdn_method method;
+    check(mdn_method_from_name(method_name.c_str(), &method));
+    ParamsHandle params;
+    check(mdn_params_create(method, &params.params));
+    if (!preset.empty()) check(mdn_params_apply_preset(params.params, preset.c_str()));
+    for (const auto &[name, value] : settings) set_parameter(params.params, name.c_str(), value.c_str());
+
+    MeshData clean;
+    try {
+        clean = shape.empty() ? mdn::tools::read_mesh(input) : generate(shape);
+    } catch (const std::exception &e) {
+        fail(e.what());
+    }
+    MeshData noisy = clean;
+    try {
+        if (noise_level > 0) mdn::tools::add_gaussian_noise(noisy, noise_level, seed);
+        if (!noisy_output.empty()) mdn::tools::write_mesh(noisy_output, noisy);
+    } catch (const std::exception &e) {
+        fail(e.what());
+    }
+
+    MeshHandle mesh;
+    check(mdn_mesh_create(noisy.xyz.data(), noisy.vertex_count(), noisy.triangles.data(),
+                          noisy.triangle_count(), &mesh.mesh));
+    const bool bar = !quiet && isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    const mdn_status status = mdn_denoise(mesh.mesh, params.params, bar ? draw_progress : nullptr, nullptr);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (bar) std::fprintf(stderr, "\n");
+    check(status);
+
+    MeshData result = noisy;
+    check(mdn_mesh_get_vertices(mesh.mesh, result.xyz.data(), result.vertex_count()));
+    if (!output.empty()) {
+        try {
+            mdn::tools::write_mesh(output, result);
+        } catch (const std::exception &e) {
+            fail(e.what());
+        }
+    }
+
+    const mdn::tools::Comparison vs_input = mdn::tools::compare(noisy, result);
+    std::printf("input             %s\n", shape.empty() ? input.c_str() : ("generated " + shape).c_str());
+    std::printf("method            %s\n", method_name.c_str());
+    std::printf("vertices          %zu\n", result.vertex_count());
+    std::printf("triangles         %zu\n", result.triangle_count());
+    std::printf("seconds           %.3f\n", seconds);
+    std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
+    std::printf("method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
+                vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+    if (noise_level > 0) {
+        const mdn::tools::Comparison noisy_vs_clean = mdn::tools::compare(clean, noisy);
+        const mdn::tools::Comparison result_vs_clean = mdn::tools::compare(clean, result);
+        std::printf("against the clean mesh       noisy      denoised\n");
+        std::printf("  volume ratio           %9.5f     %9.5f\n", noisy_vs_clean.volume_ratio,
+                    result_vs_clean.volume_ratio);
+        std::printf("  vertex distance / diag %9.3e     %9.3e\n",
+                    noisy_vs_clean.mean_vertex_distance / noisy_vs_clean.bbox_diagonal,
+                    result_vs_clean.mean_vertex_distance / result_vs_clean.bbox_diagonal);
+        std::printf("  face normal error deg  %9.3f     %9.3f\n", noisy_vs_clean.mean_normal_error_deg,
+                    result_vs_clean.mean_normal_error_deg);
+    }
+    return 0;
+}
