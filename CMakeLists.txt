@@ -108,6 +108,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVe
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+# Relocatable: the prefix is found relative to the .pc file, so installing with --prefix works.
+file(RELATIVE_PATH MDN_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(pkgconfig/meshdenoise.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -1,1 +1,43 @@
+find_package(cmocka REQUIRED CONFIG)
+if(NOT TARGET cmocka::cmocka)
+  add_library(cmocka::cmocka UNKNOWN IMPORTED)
+  set_target_properties(cmocka::cmocka PROPERTIES IMPORTED_LOCATION "${CMOCKA_LIBRARY}"
+                        INTERFACE_INCLUDE_DIRECTORIES "${CMOCKA_INCLUDE_DIR}")
+endif()
 
+# cmocka tests: one executable per concern.
+function(mdn_add_cmocka_test name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${MDN_WARNINGS})
+  target_link_libraries(${name} PRIVATE mdn_tools cmocka::cmocka)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+mdn_add_cmocka_test(test_api)
+mdn_add_cmocka_test(test_smoothing)
+
+# The header in strict C11, linked against the shared library as a C program would be.
+add_executable(test_header_c11 test_header_c11.c)
+set_target_properties(test_header_c11 PROPERTIES C_STANDARD 11 C_EXTENSIONS OFF)
+target_compile_options(test_header_c11 PRIVATE -Wall -Wextra -pedantic -Werror)
+target_link_libraries(test_header_c11 PRIVATE meshdenoise)
+add_test(NAME test_header_c11 COMMAND test_header_c11)
+
+# The same header as C++17.
+add_library(test_header_cxx17 OBJECT test_header_cxx17.cpp)
+target_compile_options(test_header_cxx17 PRIVATE -Wall -Wextra -pedantic -Werror)
+target_include_directories(test_header_cxx17 PRIVATE ${PROJECT_SOURCE_DIR}/include)
+
+# The shared object exports only mdn_* and carries the SONAME.
+add_test(NAME test_exports
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:meshdenoise>)
+
+# The command-line tool: help, formats, errors.
+add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
+         $<TARGET_FILE:meshdenoise_cli>)
+
+# Install into a temporary prefix; build a pkg-config C consumer and a find_package consumer.
+add_test(NAME test_install_consumers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_consumers.sh
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-prefix
+                 ${CMAKE_CURRENT_SOURCE_DIR}/packaging)

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the build, the tests and the benchmark need. As root it runs
+# apt-get; otherwise it prints the command to run. Usage: scripts/install_deps.sh [test|bench]
+set -euo pipefail
+packages=(build-essential cmake pkg-config libeigen3-dev libopenmesh-dev libcmocka-dev)
+case "${1:-test}" in
+  test) packages+=(python3 valgrind) ;;
+  bench) packages+=(libcgal-dev python3 python3-numpy python3-matplotlib) ;;
+esac
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+if [ "$(id -u)" -eq 0 ]; then
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  echo "missing Debian packages; run as root: apt-get install ${missing[*]}" >&2
+  exit 1
+fi

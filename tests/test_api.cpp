@@ -1,0 +1,442 @@
+// Every C API function, its error paths and its contract (ownership, atomicity, thread-local
+// errors), on small meshes made in code.
+#include "support.hpp"
+
+#include <cmath>
+#include <limits>
+#include <thread>
+
+using test::MeshData;
+
+namespace {
+
+// A tetrahedron plus one isolated vertex (index 4).
+MeshData tetrahedron_with_isolated_vertex() {
+    MeshData m;
+    m.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 5, 5, 5};
+    m.triangles = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    return m;
+}
+
+mdn_status create_status(const MeshData &m) {
+    mdn_mesh *mesh = reinterpret_cast<mdn_mesh *>(0x1);
+    const mdn_status status =
+        mdn_mesh_create(m.xyz.data(), m.vertex_count(), m.triangles.data(), m.triangle_count(), &mesh);
+    if (status != MDN_OK) assert_null(mesh); // *out is NULL on failure
+    mdn_mesh_destroy(status == MDN_OK ? mesh : nullptr);
+    return status;
+}
+
+void test_versions(void **) {
+    assert_int_equal(mdn_version(), MDN_VERSION);
+    assert_int_equal(mdn_version() >> 16, MDN_VERSION_MAJOR);
+    char expected[32];
+    std::snprintf(expected, sizeof expected, "%d.%d.%d", MDN_VERSION_MAJOR, MDN_VERSION_MINOR,
+                  MDN_VERSION_PATCH);
+    assert_string_equal(mdn_version_string(), expected);
+}
+
+void test_status_strings(void **) {
+    assert_string_equal(mdn_status_string(MDN_OK), "ok");
+    assert_string_equal(mdn_status_string(MDN_ERROR_INVALID_ARGUMENT), "invalid argument");
+    assert_string_equal(mdn_status_string(MDN_ERROR_INVALID_MESH), "invalid mesh");
+    assert_string_equal(mdn_status_string(MDN_ERROR_OUT_OF_MEMORY), "out of memory");
+    assert_string_equal(mdn_status_string(MDN_ERROR_NUMERICAL), "numerical failure");
+    assert_string_equal(mdn_status_string(MDN_ERROR_CANCELLED), "cancelled");
+    assert_string_equal(mdn_status_string(MDN_ERROR_INTERNAL), "internal error");
+    assert_string_equal(mdn_status_string(static_cast<mdn_status>(77)), "unknown status");
+}
+
+void test_last_error_is_thread_local(void **) {
+    MeshData bad = tetrahedron_with_isolated_vertex();
+    bad.triangles[5] = 99;
+    assert_int_equal(create_status(bad), MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "triangle 1 uses vertex 99 but the mesh has 5 vertices"));
+    std::string other_thread_message = "unset";
+    std::thread([&] { other_thread_message = mdn_last_error(); }).join();
+    assert_string_equal(other_thread_message.c_str(), "");
+    // A successful call does not clear the message.
+    mdn_params *p = test::params(MDN_METHOD_TAUBIN);
+    mdn_params_destroy(p);
+    assert_true(test::contains(mdn_last_error(), "uses vertex 99"));
+}
+
+void test_create_and_fetch_packed(void **) {
+    const MeshData m = tetrahedron_with_isolated_vertex();
+    mdn_mesh *mesh = test::create(m);
+    assert_int_equal(mdn_mesh_vertex_count(mesh), 5);
+    assert_int_equal(mdn_mesh_triangle_count(mesh), 4);
+    assert_int_equal(mdn_mesh_vertex_count(nullptr), 0);
+    assert_int_equal(mdn_mesh_triangle_count(nullptr), 0);
+    assert_true(test::bit_identical(test::fetch(mesh, m), m));
+    mdn_mesh_destroy(mesh);
+    mdn_mesh_destroy(nullptr);
+}
+
+// An interleaved vertex record as a renderer would keep it: position, then other attributes.
+struct Vertex32 {
+    float position[3];
+    float normal[3];
+    std::uint32_t colour;
+    float pad;
+};
+struct Triangle64 {
+    std::uint64_t index[3];
+    std::uint64_t material;
+};
+
+void test_create_strided_interleaved(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(2, 1.0), 0.1, 3);
+    std::vector<Vertex32> vertices(m.vertex_count());
+    std::vector<Triangle64> triangles(m.triangle_count());
+    MeshData rounded = m;
+    for (std::size_t v = 0; v < vertices.size(); ++v)
+        for (int k = 0; k < 3; ++k) {
+            vertices[v].position[k] = static_cast<float>(m.xyz[3 * v + k]);
+            rounded.xyz[3 * v + k] = vertices[v].position[k];
+        }
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) triangles[t].index[k] = m.triangles[3 * t + k];
+
+    mdn_mesh *strided = nullptr;
+    assert_int_equal(mdn_mesh_create_strided(vertices.data(), MDN_FLOAT32, sizeof(Vertex32),
+                                             vertices.size(), triangles.data(), MDN_UINT64,
+                                             sizeof(Triangle64), triangles.size(), &strided),
+                     MDN_OK);
+    // Float input widens exactly: the same mesh as the packed doubles of the rounded values.
+    assert_true(test::bit_identical(test::fetch(strided, m), rounded));
+
+    // The float and double paths denoise identically when given the same values.
+    mdn_mesh *packed = test::create(rounded);
+    mdn_params *p = test::params(MDN_METHOD_TAUBIN);
+    assert_int_equal(mdn_denoise(strided, p, nullptr, nullptr), MDN_OK);
+    assert_int_equal(mdn_denoise(packed, p, nullptr, nullptr), MDN_OK);
+    const MeshData a = test::fetch(strided, m), b = test::fetch(packed, m);
+    assert_true(test::bit_identical(a, b));
+
+    // Strided float output writes only the positions and rounds to nearest.
+    for (Vertex32 &v : vertices) v.colour = 0xdeadbeef;
+    assert_int_equal(mdn_mesh_get_vertices_strided(strided, vertices.data(), MDN_FLOAT32,
+                                                   sizeof(Vertex32), vertices.size()),
+                     MDN_OK);
+    for (std::size_t v = 0; v < vertices.size(); ++v) {
+        assert_int_equal(vertices[v].colour, 0xdeadbeef);
+        for (int k = 0; k < 3; ++k)
+            assert_true(vertices[v].position[k] == static_cast<float>(a.xyz[3 * v + k]));
+    }
+    // Strided double output with padding between records.
+    std::vector<double> wide(4 * m.vertex_count(), -7.0);
+    assert_int_equal(mdn_mesh_get_vertices_strided(strided, wide.data(), MDN_FLOAT64,
+                                                   4 * sizeof(double), m.vertex_count()),
+                     MDN_OK);
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+        assert_true(wide[4 * v + 3] == -7.0);
+        for (int k = 0; k < 3; ++k) assert_true(wide[4 * v + k] == a.xyz[3 * v + k]);
+    }
+    mdn_params_destroy(p);
+    mdn_mesh_destroy(strided);
+    mdn_mesh_destroy(packed);
+}
+
+void test_invalid_meshes(void **) {
+    const MeshData good = tetrahedron_with_isolated_vertex();
+    MeshData m = good;
+    m.xyz[3 * 3 + 1] = std::nan("");
+    assert_int_equal(create_status(m), MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "vertex 3 has a non-finite coordinate (y"));
+
+    m = good;
+    m.xyz[2] = std::numeric_limits<double>::infinity();
+    assert_int_equal(create_status(m), MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "vertex 0 has a non-finite coordinate (z"));
+
+    m = good;
+    m.triangles[11] = 5;
+    assert_int_equal(create_status(m), MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "triangle 3 uses vertex 5 but the mesh has 5 vertices"));
+
+    m = good;
+    m.triangles[4] = m.triangles[3];
+    assert_int_equal(create_status(m), MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "triangle 1 repeats a vertex"));
+
+    mdn_mesh *mesh = nullptr;
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 0, good.triangles.data(), 4, &mesh),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "no vertices"));
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, good.triangles.data(), 0, &mesh),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "no triangles"));
+    assert_null(mesh);
+
+    // A float32 NaN is caught too, naming the vertex.
+    std::vector<float> f(good.xyz.begin(), good.xyz.end());
+    f[4 * 3] = std::nanf("");
+    assert_int_equal(mdn_mesh_create_strided(f.data(), MDN_FLOAT32, 0, 5, good.triangles.data(),
+                                             MDN_UINT32, 0, 4, &mesh),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "vertex 4 has a non-finite coordinate (x"));
+    // A uint64 index beyond 32 bits is out of range, not truncated.
+    std::vector<std::uint64_t> wide(good.triangles.begin(), good.triangles.end());
+    wide[0] = (1ull << 32);
+    assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 0, 5, wide.data(),
+                                             MDN_UINT64, 0, 4, &mesh),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "triangle 0 uses vertex 4294967296"));
+}
+
+void test_invalid_arguments(void **) {
+    const MeshData good = tetrahedron_with_isolated_vertex();
+    mdn_mesh *mesh = nullptr;
+    assert_int_equal(mdn_mesh_create(nullptr, 5, good.triangles.data(), 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "positions is NULL"));
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, nullptr, 4, &mesh), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "triangles is NULL"));
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, good.triangles.data(), 4, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "out is NULL"));
+
+    // Strides smaller than one element.
+    assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 16, 5,
+                                             good.triangles.data(), MDN_UINT32, 0, 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "position stride 16 is smaller than one element (24 bytes)"));
+    assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 0, 5,
+                                             good.triangles.data(), MDN_UINT32, 8, 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "triangle stride 8"));
+    // Counts whose byte size overflows size_t: rejected before any memory is read.
+    const std::size_t huge = std::numeric_limits<std::size_t>::max() / 8;
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), huge, good.triangles.data(), 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "overflows"));
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, good.triangles.data(), huge, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "triangle count"));
+    // Counts that fit in memory arithmetic but exceed the library's index range.
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), (std::size_t)1 << 31, good.triangles.data(), 4, &mesh),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "at most 2147483647"));
+    // Unknown enum values.
+    assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), static_cast<mdn_scalar>(9), 0, 5,
+                                             good.triangles.data(), MDN_UINT32, 0, 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "unknown scalar type 9"));
+    assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 0, 5,
+                                             good.triangles.data(), static_cast<mdn_index>(4), 0, 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "unknown index type 4"));
+    assert_null(mesh);
+}
+
+void test_fetch_errors_leave_buffer(void **) {
+    const MeshData m = tetrahedron_with_isolated_vertex();
+    mdn_mesh *mesh = test::create(m);
+    std::vector<double> small(3 * 4, 42.0);
+    assert_int_equal(mdn_mesh_get_vertices(mesh, small.data(), 4), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "holds 4 vertices but the mesh has 5"));
+    for (double v : small) assert_true(v == 42.0);
+    assert_int_equal(mdn_mesh_get_vertices(nullptr, small.data(), 4), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_get_vertices(mesh, nullptr, 5), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_get_vertices_strided(mesh, small.data(), MDN_FLOAT32, 8, 5),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    mdn_mesh_destroy(mesh);
+}
+
+void test_methods_by_name(void **) {
+    assert_int_equal(mdn_method_count(), 5);
+    const char *names[] = {"gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian"};
+    for (int m = 0; m < 5; ++m) {
+        assert_string_equal(mdn_method_name(static_cast<mdn_method>(m)), names[m]);
+        mdn_method found = MDN_METHOD_LAPLACIAN;
+        assert_int_equal(mdn_method_from_name(names[m], &found), MDN_OK);
+        assert_int_equal(found, m);
+    }
+    assert_null(mdn_method_name(static_cast<mdn_method>(5)));
+    mdn_method unchanged = MDN_METHOD_TAUBIN;
+    assert_int_equal(mdn_method_from_name("gaussian", &unchanged), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(unchanged, MDN_METHOD_TAUBIN);
+    assert_true(test::contains(mdn_last_error(), "valid methods: gradient-nlm, bilateral"));
+    assert_int_equal(mdn_method_from_name(nullptr, &unchanged), MDN_ERROR_INVALID_ARGUMENT);
+}
+
+void test_params_introspection(void **) {
+    for (std::size_t m = 0; m < mdn_method_count(); ++m) {
+        mdn_params *p = test::params(static_cast<mdn_method>(m));
+        assert_int_equal(mdn_params_method(p), m);
+        const std::size_t count = mdn_params_count(p);
+        assert_true(count >= 1);
+        assert_null(mdn_params_name(p, count));
+        for (std::size_t i = 0; i < count; ++i) {
+            const char *name = mdn_params_name(p, i);
+            assert_non_null(name);
+            double lo, hi, def, value;
+            mdn_param_type type;
+            assert_int_equal(mdn_params_bounds(p, name, &lo, &hi), MDN_OK);
+            assert_int_equal(mdn_params_default(p, name, &def), MDN_OK);
+            assert_int_equal(mdn_params_get_double(p, name, &value), MDN_OK);
+            assert_int_equal(mdn_params_type(p, name, &type), MDN_OK);
+            assert_true(lo <= def && def <= hi);
+            assert_true(value == def);
+            assert_non_null(mdn_params_description(p, name));
+            assert_true(std::strlen(mdn_params_description(p, name)) > 10);
+            if (type == MDN_PARAM_CHOICE) {
+                assert_non_null(mdn_params_choice_name(p, name, static_cast<std::size_t>(hi)));
+                assert_null(mdn_params_choice_name(p, name, static_cast<std::size_t>(hi) + 1));
+            } else {
+                assert_null(mdn_params_choice_name(p, name, 0));
+            }
+        }
+        mdn_params_destroy(p);
+    }
+    mdn_params *p = nullptr;
+    assert_int_equal(mdn_params_create(static_cast<mdn_method>(17), &p), MDN_ERROR_INVALID_ARGUMENT);
+    assert_null(p);
+    assert_int_equal(mdn_params_create(MDN_METHOD_TAUBIN, nullptr), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_count(nullptr), 0);
+    assert_null(mdn_params_name(nullptr, 0));
+    assert_null(mdn_params_description(nullptr, "iterations"));
+    mdn_params_destroy(nullptr);
+}
+
+void test_params_set_get(void **) {
+    mdn_params *p = test::params(MDN_METHOD_TAUBIN);
+    double value;
+    long long integer;
+    assert_int_equal(mdn_params_set_int(p, "iterations", 7), MDN_OK);
+    assert_int_equal(mdn_params_get_int(p, "iterations", &integer), MDN_OK);
+    assert_int_equal(integer, 7);
+    assert_int_equal(mdn_params_set_double(p, "lambda", 0.25), MDN_OK);
+    assert_int_equal(mdn_params_get_double(p, "lambda", &value), MDN_OK);
+    assert_true(value == 0.25);
+    // An integer is accepted for a double parameter.
+    assert_int_equal(mdn_params_set_int(p, "lambda", 1), MDN_OK);
+    assert_int_equal(mdn_params_get_double(p, "lambda", &value), MDN_OK);
+    assert_true(value == 1.0);
+
+    // Rejections leave the value as it was.
+    assert_int_equal(mdn_params_set_double(p, "lambda", 1.5), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "'lambda' of method taubin must lie in"));
+    assert_int_equal(mdn_params_set_double(p, "lambda", std::nan("")), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_set_int(p, "iterations", 0), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_set_double(p, "iterations", 3.0), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "is an integer"));
+    assert_int_equal(mdn_params_set_double(p, "sigma", 1.0), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "has no parameter 'sigma'; its parameters are: iterations, lambda, mu"));
+    assert_int_equal(mdn_params_set_int(nullptr, "iterations", 3), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_set_int(p, nullptr, 3), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_get_int(p, "lambda", &integer), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_get_double(p, "nope", &value), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_get_int(p, "iterations", &integer), MDN_OK);
+    assert_int_equal(integer, 7);
+    assert_int_equal(mdn_params_get_double(p, "lambda", &value), MDN_OK);
+    assert_true(value == 1.0);
+
+    // Choices by option name or index.
+    const char *option = nullptr;
+    assert_int_equal(mdn_params_get_choice(p, "weights", &option), MDN_OK);
+    assert_string_equal(option, "uniform");
+    assert_int_equal(mdn_params_set_choice(p, "weights", "cotangent"), MDN_OK);
+    assert_int_equal(mdn_params_get_choice(p, "weights", &option), MDN_OK);
+    assert_string_equal(option, "cotangent");
+    assert_int_equal(mdn_params_set_choice(p, "weights", "mean-value"), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "valid options: uniform, cotangent"));
+    assert_int_equal(mdn_params_set_int(p, "weights", 0), MDN_OK);
+    assert_int_equal(mdn_params_get_choice(p, "weights", &option), MDN_OK);
+    assert_string_equal(option, "uniform");
+    assert_int_equal(mdn_params_set_int(p, "weights", 2), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_set_choice(p, "iterations", "uniform"), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_get_choice(p, "iterations", &option), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_set_double(p, "weights", 1.0), MDN_ERROR_INVALID_ARGUMENT);
+
+    // Presets: a method without presets rejects any name and keeps its values.
+    assert_null(mdn_params_preset_name(p, 0));
+    assert_int_equal(mdn_params_apply_preset(p, "paper"), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "has no preset 'paper'"));
+    assert_int_equal(mdn_params_get_int(p, "iterations", &integer), MDN_OK);
+    assert_int_equal(integer, 7);
+    mdn_params_destroy(p);
+}
+
+void test_unbuilt_methods_refuse(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(2, 1.0), 0.2, 1);
+    mdn_mesh *mesh = test::create(m);
+    for (std::size_t method = 0; method < mdn_method_count(); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        const mdn_status status = mdn_denoise(mesh, p, nullptr, nullptr);
+        if (status != MDN_OK) {
+            assert_int_equal(status, MDN_ERROR_INVALID_ARGUMENT);
+            assert_true(test::contains(mdn_last_error(), "not built yet"));
+            assert_true(test::bit_identical(test::fetch(mesh, m), m));
+        } else {
+            assert_false(test::bit_identical(test::fetch(mesh, m), m)); // it really did something
+        }
+        mdn_mesh_destroy(mesh);
+        mesh = test::create(m);
+        mdn_params_destroy(p);
+    }
+    assert_int_equal(mdn_denoise(nullptr, nullptr, nullptr, nullptr), MDN_ERROR_INVALID_ARGUMENT);
+    mdn_mesh_destroy(mesh);
+}
+
+struct ProgressLog {
+    std::vector<double> fractions;
+    double cancel_at = 2.0; // never
+    bool stages_named = true;
+};
+
+int log_progress(void *user, double fraction, const char *stage) {
+    auto *log = static_cast<ProgressLog *>(user);
+    log->fractions.push_back(fraction);
+    log->stages_named = log->stages_named && stage != nullptr && stage[0] != '\0';
+    return fraction >= log->cancel_at;
+}
+
+void test_progress_and_cancellation(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 2);
+    for (mdn_method method : {MDN_METHOD_TAUBIN, MDN_METHOD_LAPLACIAN}) {
+        mdn_params *p = test::params(method);
+        mdn_mesh *mesh = test::create(m);
+        ProgressLog full;
+        assert_int_equal(mdn_denoise(mesh, p, log_progress, &full), MDN_OK);
+        assert_true(full.fractions.size() >= 3);
+        assert_true(full.stages_named);
+        for (std::size_t i = 1; i < full.fractions.size(); ++i)
+            assert_true(full.fractions[i] >= full.fractions[i - 1]);
+        assert_true(full.fractions.front() >= 0.0 && full.fractions.back() == 1.0);
+
+        // Cancelling half-way leaves the vertices bit-identical.
+        mdn_mesh_destroy(mesh);
+        mesh = test::create(m);
+        ProgressLog half;
+        half.cancel_at = 0.5;
+        assert_int_equal(mdn_denoise(mesh, p, log_progress, &half), MDN_ERROR_CANCELLED);
+        assert_true(test::contains(mdn_last_error(), "cancelled"));
+        assert_true(half.fractions.back() >= 0.5 && half.fractions.back() < 1.0);
+        assert_true(test::bit_identical(test::fetch(mesh, m), m));
+        mdn_mesh_destroy(mesh);
+        mdn_params_destroy(p);
+    }
+}
+
+} // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(test_versions),
+        cmocka_unit_test(test_status_strings),
+        cmocka_unit_test(test_last_error_is_thread_local),
+        cmocka_unit_test(test_create_and_fetch_packed),
+        cmocka_unit_test(test_create_strided_interleaved),
+        cmocka_unit_test(test_invalid_meshes),
+        cmocka_unit_test(test_invalid_arguments),
+        cmocka_unit_test(test_fetch_errors_leave_buffer),
+        cmocka_unit_test(test_methods_by_name),
+        cmocka_unit_test(test_params_introspection),
+        cmocka_unit_test(test_params_set_get),
+        cmocka_unit_test(test_unbuilt_methods_refuse),
+        cmocka_unit_test(test_progress_and_cancellation),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The meshdenoise command-line tool: help generated from the parameter table, every file format,
+# parameter flags, and clear failures with a non-zero exit.
+set -euo pipefail
+cli=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0
+check() { # description, then a command that must succeed
+  local what=$1; shift
+  if "$@" >"$work/out" 2>"$work/err"; then echo "ok   $what"; else echo "FAIL $what"; cat "$work/out" "$work/err"; fails=$((fails + 1)); fi
+}
+must_fail() { # description, expected message fragment, command
+  local what=$1 message=$2; shift 2
+  if "$@" >"$work/out" 2>"$work/err"; then echo "FAIL $what (exit 0)"; fails=$((fails + 1));
+  elif ! grep -q -- "$message" "$work/err"; then echo "FAIL $what (message)"; cat "$work/err"; fails=$((fails + 1));
+  else echo "ok   $what"; fi
+}
+
+"$cli" --help >"$work/help"
+for flag in iterations lambda mu weights fix_boundary threads; do
+  check "help lists --$flag" grep -q -- "--$flag" "$work/help"
+done
+check "help lists every method" bash -c "grep -q '^  taubin' '$work/help' && grep -q '^  laplacian' '$work/help' && grep -q '^  gradient-nlm' '$work/help'"
+check "help shows bounds" grep -q 'default 0.5, in \[1e-06, 1\]' "$work/help"
+
+check "generate and write OFF" "$cli" --generate sphere --add-noise 0.2 --seed 3 --method taubin -o "$work/a.off" -q
+for ext in obj ply stl off; do
+  check "read OFF, write $ext" "$cli" "$work/a.off" --method laplacian --iterations 2 -o "$work/b.$ext"
+  check "read $ext back" "$cli" "$work/b.$ext" --method taubin --iterations 1 -o "$work/c.off"
+done
+check "summary printed" bash -c "'$cli' '$work/a.off' --method taubin --weights cotangent --lambda 0.4 | grep -q 'volume ratio'"
+check "noise summary against clean mesh" bash -c "'$cli' --generate box --add-noise 0.2 --method taubin | grep -q 'face normal error deg'"
+check "seeded noise is reproducible" bash -c "'$cli' --generate torus --add-noise 0.3 --seed 5 --method taubin --noisy-output '$work/n1.off' -q >/dev/null && '$cli' --generate torus --add-noise 0.3 --seed 5 --method taubin --noisy-output '$work/n2.off' -q >/dev/null && cmp '$work/n1.off' '$work/n2.off'"
+
+must_fail "unreadable file" "cannot read mesh file" "$cli" "$work/missing.off" --method taubin
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$work/bad.off"
+must_fail "bad index in file" "" "$cli" "$work/bad.off" --method taubin
+must_fail "unknown method" "unknown method 'gauss'" "$cli" "$work/a.off" --method gauss
+must_fail "unknown parameter" "unknown option --sigma" "$cli" "$work/a.off" --method taubin --sigma 2
+must_fail "out of bounds" "must lie in" "$cli" "$work/a.off" --method taubin --lambda 3
+must_fail "not a number" "expects a number" "$cli" "$work/a.off" --method taubin --lambda abc
+must_fail "bad choice" "valid options: uniform, cotangent" "$cli" "$work/a.off" --method taubin --weights fancy
+must_fail "no preset" "has no preset" "$cli" "$work/a.off" --method taubin --preset paper
+must_fail "no input" "give one input file" "$cli" --method taubin
+
+echo "$fails failed"
+[ "$fails" -eq 0 ]
