@@ -10,11 +10,14 @@ function(mdn_add_cmocka_test name)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${MDN_WARNINGS})
   target_link_libraries(${name} PRIVATE mdn_tools cmocka::cmocka)
+  # Real meshes (scripts/fetch_data.sh) make some tests stronger; absent, those tests skip.
+  target_compile_definitions(${name} PRIVATE MDN_DATA_DIR="${PROJECT_SOURCE_DIR}/.cache/data/meshes")
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
 mdn_add_cmocka_test(test_api)
 mdn_add_cmocka_test(test_smoothing)
+mdn_add_cmocka_test(test_gradient_nlm)
 
 # The header in strict C11, linked against the shared library as a C program would be.
 add_executable(test_header_c11 test_header_c11.c)

@@ -24,7 +24,37 @@ const ParamSpec kWeights = {"weights", MDN_PARAM_CHOICE, 0, 0, 1,
 
 std::vector<MethodSpec> build_table() {
     std::vector<MethodSpec> table;
-    table.push_back({MDN_METHOD_GRADIENT_NLM, "gradient-nlm", false, {kThreads}, {}});
+    table.push_back(
+        {MDN_METHOD_GRADIENT_NLM,
+         "gradient-nlm",
+         true,
+         {iterations_param(3, "number of filter + reconstruction rounds (paper: 2-3)"),
+          {"patch_samples", MDN_PARAM_INT, 7, 3, 15,
+           "s: the similarity patch is sampled on an s x s grid (paper: 7)", {}},
+          {"patch_radius", MDN_PARAM_DOUBLE, 2.0, 0.5, 20,
+           "half-width of the similarity patch, in mean edge lengths", {}},
+          {"patch_sigma", MDN_PARAM_DOUBLE, 2.0, 0.1, 100,
+           "a: standard deviation of the Gaussian weighting of patch samples, in samples", {}},
+          {"search_radius", MDN_PARAM_DOUBLE, 3.0, 0, 50,
+           "radius of the search window, in mean edge lengths (0 = no filtering)", {}},
+          {"h_scale", MDN_PARAM_DOUBLE, 10.0, 1e-3, 1000,
+           "h = h_scale x spread of the local edge lengths (paper: 10-15)", {}},
+          {"normal_sigma", MDN_PARAM_DOUBLE, 0.65, 0, 4,
+           "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on face-normal difference "
+           "(0 = off, the paper)", {}},
+          {"reproject", MDN_PARAM_INT, 1, 0, 1,
+           "1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)", {}},
+          {"domain_smoothing", MDN_PARAM_INT, 2, 0, 100,
+           "uniform-Laplacian steps on the copy the first iteration's operators are built on "
+           "(0 = the paper)", {}},
+          {"reuse_domain", MDN_PARAM_INT, 0, 0, 1,
+           "1 = keep the first iteration's Laplacian and divergence operators for all iterations "
+           "(one factorisation); 0 = rebuild them on each iteration's mesh (the paper)", {}},
+          {"barycenter_weight", MDN_PARAM_DOUBLE, 1.0, 1e-3, 1e3,
+           "weight of the face barycenter constraints against the gradient term (paper: 1)", {}},
+          kFixBoundary, kThreads},
+         {{"paper", {{"search_radius", 6.0}, {"h_scale", 10.0}, {"normal_sigma", 0.0},
+                     {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0}}}}});
     table.push_back({MDN_METHOD_BILATERAL, "bilateral", false, {kThreads}, {}});
     table.push_back({MDN_METHOD_VERTEX_NLM, "vertex-nlm", false, {kThreads}, {}});
     table.push_back(

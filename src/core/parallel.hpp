@@ -18,6 +18,15 @@ inline int resolve_threads(int requested) {
 #endif
 }
 
+// The index of the calling thread inside a parallel region (0 outside, or without OpenMP).
+inline int thread_index() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
 // Runs body(begin, end) over [0, count) in chunks of about chunk_size items, with each chunk's
 // items split over threads by body's own "omp parallel for"; between chunks calls
 // between_chunks(done_fraction) on the calling thread (for progress and cancellation).

@@ -1,7 +1,5 @@
 #include "geometry/laplacian.hpp"
 
-#include "geometry/measures.hpp"
-
 #include <algorithm>
 
 namespace mdn {
@@ -13,27 +11,43 @@ int neighbour_slot(const Adjacency &nb, int v, int w) {
     return static_cast<int>(std::lower_bound(first, last, w) - nb.items.begin());
 }
 
+int corner_of(const Triangle &t, int v) { return t[0] == v ? 0 : t[1] == v ? 1 : 2; }
+
 } // namespace
 
 void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
                   std::vector<double> &weights) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
-    const Adjacency &vf = mesh.topology.vertex_faces;
-    weights.assign(nb.items.size(), kind == EdgeWeights::Uniform ? 1.0 : 0.0);
+    weights.assign(nb.items.size(), 1.0);
     if (kind == EdgeWeights::Uniform) return;
+    FaceGradients g;
+    compute_face_gradients(mesh, positions, threads, g);
+    std::fill(weights.begin(), weights.end(), 0.0);
+    const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
 #pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < n; ++v) {
+    for (int v = 0; v < n; ++v)
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
-            const Triangle &t = mesh.triangles[vf.items[s]];
-            const int k = t[0] == v ? 0 : t[1] == v ? 1 : 2;
-            const int a = t[(k + 1) % 3], b = t[(k + 2) % 3];
-            const Vec3 pv = point(positions, v), pa = point(positions, a), pb = point(positions, b);
-            // Edge (v, a) is opposite the corner at b, edge (v, b) opposite the corner at a.
-            weights[neighbour_slot(nb, v, a)] += 0.5 * robust_cotangent(pv - pb, pa - pb);
-            weights[neighbour_slot(nb, v, b)] += 0.5 * robust_cotangent(pv - pa, pb - pa);
+            const int t = vf.items[s];
+            const Triangle &tri = mesh.triangles[t];
+            const int k = corner_of(tri, v);
+            for (int o : {(k + 1) % 3, (k + 2) % 3})
+                weights[neighbour_slot(nb, v, tri[o])] -=
+                    g.areas[t] * g.gradients[t][k].dot(g.gradients[t][o]);
         }
-    }
+}
+
+SparseMatrix stiffness_matrix(const Mesh &mesh, const FaceGradients &g) {
+    std::vector<Eigen::Triplet<double, int>> entries;
+    entries.reserve(9 * static_cast<std::size_t>(mesh.triangle_count()));
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                entries.emplace_back(mesh.triangles[t][a], mesh.triangles[t][b],
+                                     g.areas[t] * g.gradients[t][a].dot(g.gradients[t][b]));
+    SparseMatrix K(mesh.vertex_count(), mesh.vertex_count());
+    K.setFromTriplets(entries.begin(), entries.end());
+    return K;
 }
 
 void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,

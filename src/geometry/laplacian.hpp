@@ -2,6 +2,9 @@
 #pragma once
 
 #include "core/mesh.hpp"
+#include "geometry/face_gradients.hpp"
+
+#include <Eigen/SparseCore>
 
 #include <cstdint>
 #include <vector>
@@ -10,11 +13,19 @@ namespace mdn {
 
 enum class EdgeWeights { Uniform = 0, Cotangent = 1 };
 
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
 // Weights w_ij aligned with topology.vertex_neighbours.items: 1 for Uniform; for Cotangent
-// (cot alpha_ij + cot beta_ij) / 2 summed over the triangles of edge ij, with robust cotangents.
-// Computed per vertex in parallel (deterministic: each slot is written by one thread).
+// (cot alpha_ij + cot beta_ij) / 2, i.e. -sum_t S(t) grad phi_i . grad phi_j from the face
+// gradient operator (robust to degenerate faces). Parallel per vertex, deterministic.
 void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
                   std::vector<double> &weights);
+
+// The cotangent stiffness matrix K, K_ij = sum_t S(t) grad phi_i(t) . grad phi_j(t): symmetric,
+// positive semi-definite, rows summing to 0 (K = -Laplacian, the sign of Eq. 4 flipped so that
+// K x = div(grad x) with the divergence of face_gradients.hpp). n x n; every edge and diagonal
+// entry is stored even when its value is 0, so the pattern depends on connectivity only.
+SparseMatrix stiffness_matrix(const Mesh &mesh, const FaceGradients &g);
 
 // One explicit umbrella step, out_i = p_i + step * sum_j w_ij (p_j - p_i) / sum_j w_ij with
 // negative weights clamped to 0 (falling back to uniform where all are 0). Fixed vertices

@@ -46,11 +46,4 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-double robust_cotangent(const Vec3 &a, const Vec3 &b) {
-    const double scale = a.norm() * b.norm();
-    if (!(scale > 0.0)) return 0.0;
-    const double sine = std::max(a.cross(b).norm(), 1e-3 * scale);
-    return a.dot(b) / sine;
-}
-
 } // namespace mdn

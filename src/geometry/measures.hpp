@@ -18,8 +18,4 @@ double signed_volume(const Mesh &mesh, const Points &positions);
 // Mean distance |a_i - b_i| over the vertices that triangles use.
 double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);
 
-// Cotangent of the angle between a and b, robust for degenerate corners: the sine is floored
-// at 1e-3 (|cot| <= 1000) and a zero-length side gives 0, so no NaN or Inf can come out.
-double robust_cotangent(const Vec3 &a, const Vec3 &b);
-
 } // namespace mdn

@@ -5,6 +5,7 @@
 
 #include <meshdenoise/meshdenoise.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -105,10 +106,28 @@ void set_parameter(mdn_params *params, const char *name, const char *value) {
     }
 }
 
-int draw_progress(void *, double fraction, const char *stage) {
-    const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
-    std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-12s", filled, "##############################",
-                 width - filled, "", static_cast<int>(fraction * 100 + 0.5), stage);
+// Progress callback state: the bar, and the seconds between reports, each charged to the
+// stage named by the report that ends it (the library reports at the end of each work chunk).
+struct ProgressState {
+    bool bar = false;
+    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::string, double>> stage_seconds;
+};
+
+int on_progress(void *user, double fraction, const char *stage) {
+    auto *state = static_cast<ProgressState *>(user);
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - state->last).count();
+    state->last = now;
+    auto found = std::find_if(state->stage_seconds.begin(), state->stage_seconds.end(),
+                              [&](const auto &entry) { return entry.first == stage; });
+    if (found == state->stage_seconds.end()) state->stage_seconds.emplace_back(stage, elapsed);
+    else found->second += elapsed;
+    if (state->bar) {
+        const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
+        std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-12s", filled, "##############################",
+                     width - filled, "", static_cast<int>(fraction * 100 + 0.5), stage);
+    }
     return 0;
 }
 
@@ -176,11 +195,12 @@ int main(int argc, char **argv) {
     MeshHandle mesh;
     check(mdn_mesh_create(noisy.xyz.data(), noisy.vertex_count(), noisy.triangles.data(),
                           noisy.triangle_count(), &mesh.mesh));
-    const bool bar = !quiet && isatty(STDERR_FILENO);
-    const auto start = std::chrono::steady_clock::now();
-    const mdn_status status = mdn_denoise(mesh.mesh, params.params, bar ? draw_progress : nullptr, nullptr);
+    ProgressState progress;
+    progress.bar = !quiet && isatty(STDERR_FILENO);
+    const auto start = progress.last = std::chrono::steady_clock::now();
+    const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &progress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (bar) std::fprintf(stderr, "\n");
+    if (progress.bar) std::fprintf(stderr, "\n");
     check(status);
 
     MeshData result = noisy;
@@ -198,7 +218,11 @@ int main(int argc, char **argv) {
     std::printf("method            %s\n", method_name.c_str());
     std::printf("vertices          %zu\n", result.vertex_count());
     std::printf("triangles         %zu\n", result.triangle_count());
-    std::printf("seconds           %.3f\n", seconds);
+    std::printf("seconds           %.3f  (", seconds);
+    for (std::size_t i = 0; i < progress.stage_seconds.size(); ++i)
+        std::printf("%s%s %.3f", i ? ", " : "", progress.stage_seconds[i].first.c_str(),
+                    progress.stage_seconds[i].second);
+    std::printf(")\n");
     std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
     std::printf("method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
                 vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);

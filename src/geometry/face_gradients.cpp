@@ -1,0 +1,71 @@
+#include "geometry/face_gradients.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mdn {
+
+void compute_face_gradients(const Mesh &mesh, const Points &positions, int threads,
+                            FaceGradients &out) {
+    const int m = mesh.triangle_count();
+    out.normals.resize(m);
+    out.areas.resize(m);
+    out.barycenters.resize(m);
+    out.gradients.resize(m);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int t = 0; t < m; ++t) {
+        const Triangle &tri = mesh.triangles[t];
+        const Vec3 p[3] = {point(positions, tri[0]), point(positions, tri[1]),
+                           point(positions, tri[2])};
+        const Vec3 edge[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]}; // opposite each corner
+        const Vec3 cross = edge[2].cross(-edge[1]);                   // (p1 - p0) x (p2 - p0)
+        const double longest2 = std::max({edge[0].squaredNorm(), edge[1].squaredNorm(),
+                                          edge[2].squaredNorm()});
+        const double area = 0.5 * cross.norm();
+        Vec3 n;
+        if (area > 0.0) {
+            n = cross / (2.0 * area);
+        } else {
+            // Collinear corners: any unit vector perpendicular to the longest edge keeps the
+            // operator finite; with coincident corners everything below is zero anyway.
+            const Vec3 &e = edge[0].squaredNorm() == longest2 ? edge[0]
+                            : edge[1].squaredNorm() == longest2 ? edge[1] : edge[2];
+            n = e.unitOrthogonal();
+            if (!n.allFinite()) n = Vec3::UnitZ();
+        }
+        const double effective = std::max(area, FaceGradients::kAreaFloor * longest2);
+        out.normals[t] = n;
+        out.areas[t] = effective;
+        out.barycenters[t] = (p[0] + p[1] + p[2]) / 3.0;
+        for (int k = 0; k < 3; ++k)
+            out.gradients[t][k] = effective > 0.0 ? Vec3(n.cross(edge[k]) / (2.0 * effective))
+                                                  : Vec3::Zero();
+    }
+}
+
+Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t) {
+    Mat3 G = Mat3::Zero();
+    for (int k = 0; k < 3; ++k)
+        G += g.gradients[t][k] * positions.row(mesh.triangles[t][k]);
+    return G;
+}
+
+void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
+                int threads, Points &out) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    const int n = mesh.vertex_count();
+    out.resize(n, 3);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < n; ++v) {
+        Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+        for (int s = vf.begin(v); s < vf.end(v); ++s) {
+            const int t = vf.items[s];
+            const Triangle &tri = mesh.triangles[t];
+            const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+            sum += g.areas[t] * g.gradients[t][k].transpose() * field[t];
+        }
+        out.row(v) = sum;
+    }
+}
+
+} // namespace mdn

@@ -1,0 +1,44 @@
+// The piecewise-linear gradient operator of a mesh, per face. Everything differential in the
+// library derives from it (the cotangent Laplacian, the gradient field of the coordinates, the
+// divergence of a per-face field), so the three agree exactly: with an unfiltered field,
+// div(grad x) = L x to rounding, even on degenerate faces.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace mdn {
+
+using Mat3 = Eigen::Matrix3d;
+
+struct FaceGradients {
+    // Per face t = (a, b, c): unit normal, effective area S(t), barycenter, and the gradients of
+    // the hat functions of its corners, grad phi_a = n x (p_c - p_b) / (2 S), counter-clockwise.
+    // The effective area is floored at kAreaFloor x (longest edge)^2, which bounds every
+    // cotangent by about 1 / (2 kAreaFloor): near-degenerate faces stay finite, and a face whose
+    // corners coincide contributes nothing.
+    std::vector<Vec3> normals;
+    std::vector<double> areas;
+    std::vector<Vec3> barycenters;
+    std::vector<std::array<Vec3, 3>> gradients;
+
+    static constexpr double kAreaFloor = 5e-4;
+};
+
+void compute_face_gradients(const Mesh &mesh, const Points &positions, int threads,
+                            FaceGradients &out);
+
+// G(t) = sum_a grad phi_a p_a^T: column k is the gradient of coordinate k on face t. For a
+// non-degenerate face this is the tangent projector I - n n^T.
+Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t);
+
+// Divergence of a per-face 3x3 field W (column k a vector field), integrated per vertex:
+// out.row(i) = sum_{t around i} S(t) grad phi_i(t)^T W(t). Parallel over vertices, deterministic.
+void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
+                int threads, Points &out);
+
+} // namespace mdn

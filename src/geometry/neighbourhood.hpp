@@ -1,0 +1,38 @@
+// Neighbourhood walks over a mesh: rings of vertices, and faces or vertices within a metric
+// radius (reached through the mesh, so a window never jumps across a gap to another sheet).
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <vector>
+
+namespace mdn {
+
+// Scratch of one thread: a visit stamp per vertex and per face, so a walk needs neither
+// clearing nor allocation once its output vectors have grown. Not shared between threads.
+class NeighbourhoodWalker {
+public:
+    explicit NeighbourhoodWalker(const Mesh &mesh);
+
+    // Vertices within `rings` edge hops of the corners of face t (rings = 0: the corners).
+    void face_vertex_rings(int t, int rings, std::vector<int> &out);
+    // Vertices within `rings` edge hops of vertex v, v first.
+    void vertex_rings(int v, int rings, std::vector<int> &out);
+    // Faces connected to face t through shared edges whose centres lie within radius of t's,
+    // t first. centres: one point per face (e.g. barycenters).
+    void faces_within(int t, const std::vector<Vec3> &centres, double radius, std::vector<int> &out);
+    // Vertices connected to v through edges that lie within radius of v, v first.
+    void vertices_within(int v, const Points &positions, double radius, std::vector<int> &out);
+
+private:
+    void grow_vertex_rings(std::size_t first, int rings, std::vector<int> &out);
+    bool visit_vertex(int v) { return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true); }
+    bool visit_face(int t) { return face_stamp_[t] == stamp_ ? false : (face_stamp_[t] = stamp_, true); }
+    void next_walk();
+
+    const Mesh &mesh_;
+    std::vector<unsigned> vertex_stamp_, face_stamp_;
+    unsigned stamp_ = 0;
+};
+
+} // namespace mdn

@@ -1,0 +1,60 @@
+// Similarity neighbourhoods (Wu et al. 2011, Sec. 2.2): a local bicubic B-spline height patch,
+// fitted by least squares to the points around a surface point and sampled on an s x s grid,
+// the mesh's counterpart of an image patch for non-local means.
+//
+// Choices the paper leaves open, made here (README, "Reading of the paper", repeats them):
+//  - Frame: centre c and unit normal n are given by the caller (for faces: the barycenter and
+//    the area-weighted mean normal of the faces around the face, less noisy than its own).
+//  - Scale: the patch covers the square [-R, R]^2 of the tangent plane, R a metric radius the
+//    same for every patch (a multiple of the mean edge length), so patches of one mesh are
+//    comparable like pixels of one image. Points outside the square are ignored; the centre
+//    itself (height 0) is always a data point.
+//  - Fit: the 4 x 4 control net of one uniform bicubic B-spline span (Eq. 12) over [0, 1]^2,
+//    least squares plus a small penalty on the net's second differences (thin-plate-like) and a
+//    tiny ridge, so the 16 x 16 system is positive definite with any number of points: the fit
+//    never fails and degrades towards a plane when data is scarce.
+//  - Orientation: image patches share an orientation, surface patches do not. The in-plane
+//    rotation is fixed canonically: the first axis follows the principal direction of the
+//    fitted surface's Hessian at the centre with the largest |curvature|, its sign chosen so
+//    that the first moment sum(h * u) of the samples is >= 0; the second axis is n x first.
+//    The grid is then sampled with half-width R / sqrt(2), so the rotated grid stays inside
+//    the fitted square.
+//  - Values: heights over the tangent plane in metric units (a length), so a patch distance is
+//    comparable with h, which the paper ties to edge lengths.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace mdn {
+
+class PatchDescriptor {
+public:
+    // samples: s (grid s x s); radius: R, metric.
+    PatchDescriptor(int samples, double radius);
+
+    int samples() const { return samples_; }
+    int size() const { return samples_ * samples_; }
+
+    // Writes size() heights to out: the patch around centre with normal (unit), fitted to the
+    // positions of the listed vertices. No heap allocation.
+    void describe(const Vec3 &centre, const Vec3 &normal, const Points &positions,
+                  const std::vector<int> &vertices, double *out) const;
+
+    // Weights of the samples in the patch distance: a Gaussian of standard deviation sigma
+    // (in grid samples) of the distance to the centre sample, normalised to sum 1.
+    static std::vector<double> sample_weights(int samples, double sigma);
+
+private:
+    using Net = Eigen::Matrix<double, 16, 1>;
+    using Normal16 = Eigen::Matrix<double, 16, 16>;
+
+    int samples_;
+    double radius_;
+    Normal16 regulariser_; // second-difference penalty D^T D plus a tiny ridge
+};
+
+} // namespace mdn

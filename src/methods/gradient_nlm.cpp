@@ -1,0 +1,271 @@
+// Gradient-field non-local means (Wu, Xu, Xia 2011), the library's default method.
+//
+// One iteration on the mesh P entering it:
+//  1. the gradient field G(t) = sum_a grad phi_a p_a^T of the coordinates, per face;
+//  2. a similarity descriptor per face (geometry/patch_descriptor.hpp): a bicubic B-spline
+//     height patch over the face's 2-ring, sampled s x s;
+//  3. non-local means of the field (Eqs. 10-11): w(t) = sum c(t,t') G(t') / sum c(t,t') over
+//     the faces t' of a search window, c = exp(-||P_t - P_t'||^2_{2,a} / h_t^2), with
+//     h_t = h_scale x (spread of the edge lengths around t);
+//  4. Poisson reconstruction with barycenter constraints (solve/poisson_reconstruction.hpp),
+//     Laplacian and divergence built on the "domain" mesh, barycenter targets from P.
+//
+// Choices where the paper is silent (also in README):
+//  - The field is per face, so descriptors are built at faces: centre = barycenter, frame normal
+//    = area-weighted mean normal of the faces sharing a vertex with t, data = the vertices
+//    within 2 rings of t's corners.
+//  - Search window: faces reached from t across shared edges whose barycenters lie within
+//    search_radius x (mean edge length) of t's. search_radius 0 leaves the field unfiltered.
+//  - Edge-length spread: the standard deviation of the lengths of the edges at t's corners,
+//    floored at kSpreadFloor x (mean edge length), so a perfectly regular mesh keeps h > 0.
+//  - Patch distance: sum_k g_k (P_t[k] - P_t'[k])^2 with Gaussian sample weights g (standard
+//    deviation patch_sigma, in samples) normalised to sum 1: a weighted mean squared height
+//    difference, in length^2 like h^2.
+// Beyond the paper, each 0 = the paper's behaviour:
+//  - normal_sigma: the weight also has exp(-|n_t - n_t'|^2 / normal_sigma^2), which keeps the
+//    two sides of a sharp edge apart (height patches alone often look alike there);
+//  - reproject: the weighted mean of projectors is not a projector; replace it by the nearest
+//    one, I - m m^T, m the dominant eigenvector of I - w(t) (the filtered normal);
+//  - reuse_domain (beyond the paper for speed): keep the first iteration's domain, so the
+//    system is factorised once and later iterations only re-solve;
+//  - domain_smoothing: the first iteration builds its Laplacian and divergence on a copy of
+//    the mesh smoothed by this many uniform-Laplacian steps (step 0.5), because the projector
+//    field is blind to the orientation of folded noisy triangles, which would otherwise survive
+//    the solve.
+#include "core/parallel.hpp"
+#include "geometry/face_gradients.hpp"
+#include "geometry/laplacian.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/neighbourhood.hpp"
+#include "geometry/patch_descriptor.hpp"
+#include "methods/methods.hpp"
+#include "solve/poisson_reconstruction.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace mdn {
+namespace {
+
+constexpr double kSpreadFloor = 0.02;
+constexpr int kChunk = 4096; // faces between two progress reports
+constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
+
+struct Settings {
+    int iterations, samples, domain_smoothing, threads;
+    bool reuse_domain;
+    double patch_radius, patch_sigma, search_radius, h_scale, normal_sigma, barycenter_weight;
+    bool reproject, fix_boundary;
+
+    explicit Settings(const ParamSet &p)
+        : iterations(p.integer("iterations")), samples(p.integer("patch_samples")),
+          domain_smoothing(p.integer("domain_smoothing")),
+          threads(resolve_threads(p.integer("threads"))), reuse_domain(p.flag("reuse_domain")), patch_radius(p.real("patch_radius")),
+          patch_sigma(p.real("patch_sigma")), search_radius(p.real("search_radius")),
+          h_scale(p.real("h_scale")), normal_sigma(p.real("normal_sigma")),
+          barycenter_weight(p.real("barycenter_weight")), reproject(p.flag("reproject")),
+          fix_boundary(p.flag("fix_boundary")) {}
+};
+
+// Per-thread scratch, created once per run.
+struct Scratch {
+    explicit Scratch(const Mesh &mesh) : walker(mesh) {}
+    NeighbourhoodWalker walker;
+    std::vector<int> items;
+    std::vector<double> heights;
+};
+
+// Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
+void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::vector<Vec3> &out) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    out.resize(mesh.triangle_count());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int t = 0; t < mesh.triangle_count(); ++t) {
+        Vec3 sum = Vec3::Zero();
+        for (int v : mesh.triangles[t])
+            for (int s = vf.begin(v); s < vf.end(v); ++s) sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
+        const double norm = sum.norm();
+        out[t] = norm > 0.0 ? Vec3(sum / norm) : g.normals[t];
+    }
+}
+
+// The standard deviation of the lengths of the edges at each face's corners, floored.
+void edge_spread(const Mesh &mesh, const Points &p, double mean_edge, int threads,
+                 std::vector<double> &out) {
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    std::vector<Eigen::Vector3d> moments(mesh.vertex_count()); // count, sum, sum of squares
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        for (int s = nb.begin(v); s < nb.end(v); ++s) {
+            const double l = (p.row(v) - p.row(nb.items[s])).norm();
+            m += Eigen::Vector3d(1.0, l, l * l);
+        }
+        moments[v] = m;
+    }
+    out.resize(mesh.triangle_count());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int t = 0; t < mesh.triangle_count(); ++t) {
+        const Triangle &tri = mesh.triangles[t];
+        const Eigen::Vector3d m = moments[tri[0]] + moments[tri[1]] + moments[tri[2]];
+        const double mean = m[1] / m[0], variance = std::max(m[2] / m[0] - mean * mean, 0.0);
+        out[t] = std::max(std::sqrt(variance), kSpreadFloor * mean_edge);
+    }
+}
+
+class GradientNlm {
+public:
+    GradientNlm(const Mesh &mesh, const ParamSet &params, Progress &progress)
+        : mesh_(mesh), s_(params), progress_(progress),
+          fixed_(fixed_vertices(mesh.topology, s_.fix_boundary)),
+          poisson_(mesh, fixed_, mesh.positions, s_.barycenter_weight),
+          root_weights_(PatchDescriptor::sample_weights(s_.samples, s_.patch_sigma)) {
+        for (double &w : root_weights_) w = std::sqrt(w);
+        for (int i = 0; i < s_.threads; ++i) scratch_.emplace_back(mesh);
+    }
+
+    void run(Points &out) {
+        Points current = mesh_.positions;
+        for (int it = 0; it < s_.iterations; ++it) {
+            const double begin = static_cast<double>(it) / s_.iterations, span = 1.0 / s_.iterations;
+            iterate(it, current, begin, span);
+        }
+        out.swap(current);
+    }
+
+private:
+    void stage(double begin, double span, double from, double to) {
+        progress_.enter(begin + span * from, begin + span * to);
+    }
+
+    // Runs body(t, scratch) for every face in parallel, reporting progress between chunks.
+    template <class Body> void for_faces(const char *name, Body &&body) {
+        const int m = mesh_.triangle_count();
+        for_chunks(
+            m, kChunk,
+            [&](int first, int last) {
+#pragma omp parallel for schedule(dynamic, 64) num_threads(s_.threads)
+                for (int t = first; t < last; ++t) body(t, scratch_[thread_index()]);
+            },
+            [&](double done) { progress_.report(done, name); });
+    }
+
+    void iterate(int it, Points &current, double begin, double span) {
+        const int m = mesh_.triangle_count();
+        const double mean_edge = mean_edge_length(mesh_, current);
+
+        FaceGradients g;
+        compute_face_gradients(mesh_, current, s_.threads, g);
+        gradient_.resize(m);
+#pragma omp parallel for schedule(static) num_threads(s_.threads)
+        for (int t = 0; t < m; ++t) gradient_[t] = position_gradient(mesh_, g, current, t);
+
+        filtered_ = gradient_;
+        if (s_.search_radius > 0.0) {
+            stage(begin, span, 0.0, 0.35);
+            describe(g, current, mean_edge);
+            stage(begin, span, 0.35, 0.8);
+            filter(g, mean_edge);
+        }
+
+        // The domain mesh: the current one, in the first iteration optionally a smoothed copy,
+        // and with reuse_domain the first iteration's for all (factorised once).
+        stage(begin, span, 0.8, 1.0);
+        progress_.report(0.0, "solve");
+        const bool new_domain = it == 0 || !s_.reuse_domain;
+        if (new_domain) {
+            if (it == 0 && s_.domain_smoothing > 0) {
+                Points smoothed = current, next;
+                std::vector<double> uniform;
+                edge_weights(mesh_, current, EdgeWeights::Uniform, s_.threads, uniform);
+                for (int k = 0; k < s_.domain_smoothing; ++k) {
+                    umbrella_step(mesh_, smoothed, uniform, 0.5, fixed_, s_.threads, next);
+                    smoothed.swap(next);
+                }
+                compute_face_gradients(mesh_, smoothed, s_.threads, domain_);
+            } else {
+                domain_ = g;
+            }
+            poisson_.set_domain(domain_);
+        }
+        Points div, next;
+        divergence(mesh_, domain_, filtered_, s_.threads, div);
+        poisson_.solve(div, g.barycenters, next);
+        current.swap(next);
+        progress_.report(1.0, "solve");
+    }
+
+    // Descriptors are stored as float, pre-multiplied by the square roots of the sample
+    // weights, so a patch distance is a plain (vectorised) squared norm.
+    void describe(const FaceGradients &g, const Points &current, double mean_edge) {
+        const int size = s_.samples * s_.samples;
+        const PatchDescriptor descriptor(s_.samples, s_.patch_radius * mean_edge);
+        frame_normals(mesh_, g, s_.threads, frames_);
+        descriptors_.resize(static_cast<std::size_t>(mesh_.triangle_count()) * size);
+        for_faces("descriptors", [&](int t, Scratch &scratch) {
+            scratch.walker.face_vertex_rings(t, 2, scratch.items);
+            scratch.heights.resize(size);
+            descriptor.describe(g.barycenters[t], frames_[t], current, scratch.items,
+                                scratch.heights.data());
+            float *out = &descriptors_[static_cast<std::size_t>(t) * size];
+            for (int k = 0; k < size; ++k)
+                out[k] = static_cast<float>(root_weights_[k] * scratch.heights[k]);
+        });
+        edge_spread(mesh_, current, mean_edge, s_.threads, spread_);
+    }
+
+    void filter(const FaceGradients &g, double mean_edge) {
+        const int size = s_.samples * s_.samples;
+        const double radius = s_.search_radius * mean_edge;
+        const double inverse_normal2 =
+            s_.normal_sigma > 0 ? 1.0 / (s_.normal_sigma * s_.normal_sigma) : 0.0;
+        for_faces("filter", [&](int t, Scratch &scratch) {
+            scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
+            const Eigen::Map<const Eigen::VectorXf> pt(&descriptors_[std::size_t(t) * size], size);
+            const double inverse_h2 = 1.0 / (s_.h_scale * s_.h_scale * spread_[t] * spread_[t]);
+            Mat3 sum = Mat3::Zero();
+            double total = 0.0;
+            for (int f : scratch.items) {
+                // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
+                double exponent = (g.normals[t] - g.normals[f]).squaredNorm() * inverse_normal2;
+                if (exponent > kNegligibleExponent) continue;
+                const Eigen::Map<const Eigen::VectorXf> pf(&descriptors_[std::size_t(f) * size], size);
+                exponent += static_cast<double>((pt - pf).squaredNorm()) * inverse_h2;
+                if (exponent > kNegligibleExponent) continue;
+                const double c = std::exp(-exponent);
+                sum += c * gradient_[f];
+                total += c;
+            }
+            Mat3 w = sum / total; // total >= 1: t itself has weight 1
+            if (s_.reproject) {
+                Eigen::SelfAdjointEigenSolver<Mat3> eigen;
+                eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));
+                const Vec3 normal = eigen.eigenvectors().col(2);
+                w = Mat3::Identity() - normal * normal.transpose();
+            }
+            filtered_[t] = w;
+        });
+    }
+
+    const Mesh &mesh_;
+    const Settings s_;
+    Progress &progress_;
+    std::vector<std::uint8_t> fixed_;
+    PoissonReconstruction poisson_;
+    FaceGradients domain_;
+    std::vector<double> root_weights_; // square roots of the patch sample weights
+    std::vector<Scratch> scratch_;
+    std::vector<Mat3> gradient_, filtered_;
+    std::vector<Vec3> frames_;
+    std::vector<float> descriptors_;
+    std::vector<double> spread_;
+};
+
+} // namespace
+
+void run_gradient_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
+    GradientNlm(mesh, params, progress).run(out);
+}
+
+} // namespace mdn

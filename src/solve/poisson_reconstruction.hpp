@@ -1,0 +1,44 @@
+// Poisson reconstruction with barycenter constraints (Wu et al. 2011, Eqs. 5-9): the positions
+// x (all three coordinates at once) minimising
+//     || K x - d ||^2 + beta^2 || C x - c ||^2,
+// K the stiffness matrix of the domain mesh (face_gradients.hpp), d the divergence of the
+// filtered gradient field, C the face barycenter operator (1/3 at each corner), c the target
+// barycenters and beta the barycenter weight. Fixed vertices keep their positions (Dirichlet,
+// Eq. 5): they are eliminated, and only the free ones are unknowns. Solved through the normal
+// equations (K_F^T K_F + beta^2 C_F^T C_F) x_F = K_F^T (d - K_B x_B) + beta^2 C_F^T (c - C_B x_B)
+// with a sparse Cholesky factorisation whose symbolic analysis is reused across domains.
+#pragma once
+
+#include "core/mesh.hpp"
+#include "geometry/face_gradients.hpp"
+#include "solve/sparse_cholesky.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mdn {
+
+class PoissonReconstruction {
+public:
+    // fixed_positions supplies the positions of the fixed vertices (the others are ignored).
+    PoissonReconstruction(const Mesh &mesh, const std::vector<std::uint8_t> &fixed,
+                          const Points &fixed_positions, double barycenter_weight);
+
+    // Assembles and factorises the operators of a domain mesh (its face gradients). Every
+    // solve until the next call uses them.
+    void set_domain(const FaceGradients &domain);
+
+    // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face.
+    // Writes all positions to out, the fixed ones unchanged.
+    void solve(const Points &divergence, const std::vector<Vec3> &targets, Points &out) const;
+
+private:
+    const Mesh &mesh_;
+    std::vector<int> free_index_, fixed_index_; // per vertex: its unknown / fixed number, or -1
+    Eigen::MatrixXd fixed_positions_;            // x_B, one row per fixed vertex
+    double weight_;
+    SparseMatrix KFt_, CFt_, KB_, CB_; // K_F^T, beta C_F^T, K_B, beta C_B
+    SparseCholesky cholesky_;
+};
+
+} // namespace mdn

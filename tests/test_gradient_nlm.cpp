@@ -1,0 +1,298 @@
+// The paper's method: the reconstruction identity, fixed points, feature preservation,
+// boundaries, components, cancellation at every stage, volume, determinism, the paper preset,
+// and (when CGAL's data package has been fetched) Fandisk quality at the defaults.
+#include "support.hpp"
+
+#include "geometry/measures.hpp"
+
+#include <cmath>
+#include <fstream>
+
+using test::MeshData;
+
+namespace {
+
+double bbox_diagonal(const MeshData &m) {
+    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    return mdn::bounding_box_diagonal(mesh, mesh.positions);
+}
+
+double max_deviation(const MeshData &a, const MeshData &b) {
+    double worst = 0;
+    for (std::size_t i = 0; i < a.xyz.size(); ++i) worst = std::max(worst, std::abs(a.xyz[i] - b.xyz[i]));
+    return worst;
+}
+
+mdn_params *unfiltered() {
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_double(p, "search_radius", 0.0), MDN_OK);
+    assert_int_equal(mdn_params_set_int(p, "domain_smoothing", 0), MDN_OK);
+    assert_int_equal(mdn_params_set_int(p, "reproject", 0), MDN_OK);
+    return p;
+}
+
+// (a) With the field unfiltered (w = G) the least-squares solve reproduces its input.
+void test_identity_without_filtering(void **) {
+    mdn_params *p = unfiltered();
+    for (const MeshData &m : {test::noisy(mdn::tools::icosphere(3, 1.0), 0.3, 1),
+                              test::noisy(mdn::tools::grid_patch(20, 2.0), 0.3, 2),
+                              test::noisy(mdn::tools::box(10, 3.0), 0.2, 3)}) {
+        const MeshData out = test::denoise(m, p);
+        const double deviation = max_deviation(out, m) / bbox_diagonal(m);
+        print_message("identity: max deviation / diagonal %.3g\n", deviation);
+        assert_true(deviation < 1e-9);
+    }
+    mdn_params_destroy(p);
+}
+
+// (b) A plane and a sphere are (near) fixed points of the defaults.
+void test_plane_and_sphere_are_fixed_points(void **) {
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const MeshData plane = mdn::tools::grid_patch(16, 1.0);
+    const MeshData flat = test::denoise(plane, p);
+    assert_true(max_deviation(flat, plane) < 1e-9 * bbox_diagonal(plane));
+
+    const MeshData sphere = mdn::tools::icosphere(4, 1.0);
+    const MeshData round = test::denoise(sphere, p);
+    // On the sphere vertices may slide tangentially (the uneven icosphere's domain smoothing);
+    // the surface itself must stay put.
+    double worst_radial = 0;
+    for (std::size_t v = 0; v < round.vertex_count(); ++v)
+        worst_radial = std::max(worst_radial, std::abs(Eigen::Map<const Eigen::Vector3d>(&round.xyz[3 * v]).norm() - 1.0));
+    print_message("sphere: mean |r - 1| %.3g, max %.3g (edge length 0.077)\n",
+                  test::sphere_error(round, 1.0), worst_radial);
+    assert_true(test::sphere_error(round, 1.0) < 2e-4);
+    assert_true(worst_radial < 1.2e-3);
+    mdn_params_destroy(p);
+}
+
+// Faces of the clean box: does each touch a cube edge (two coordinates at +-h)?
+bool on_cube_edge(const MeshData &clean, std::uint32_t v, double h) {
+    int extreme = 0;
+    for (int k = 0; k < 3; ++k) extreme += std::abs(std::abs(clean.xyz[3 * v + k]) - h) < 1e-12;
+    return extreme >= 2;
+}
+
+Eigen::Vector3d face_normal(const MeshData &m, std::size_t t) {
+    const auto p = [&](int k) {
+        const std::uint32_t v = m.triangles[3 * t + k];
+        return Eigen::Vector3d(m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2]);
+    };
+    return (p(1) - p(0)).cross(p(2) - p(0)).normalized();
+}
+
+struct BoxQuality {
+    double flat_error_deg; // mean normal error of faces away from the cube's edges
+    double edge_dihedral_deg; // mean angle between the normals across the cube's edges
+};
+
+BoxQuality box_quality(const MeshData &clean, const MeshData &result) {
+    const double h = 0.5 * 2.0, rad = 180.0 / std::acos(-1.0);
+    const mdn::Mesh mesh = mdn::tools::to_mesh(clean);
+    double flat = 0, dihedral = 0;
+    int flat_count = 0, edge_count = 0;
+    for (std::size_t t = 0; t < clean.triangle_count(); ++t) {
+        bool touches = false;
+        for (int k = 0; k < 3; ++k) touches = touches || on_cube_edge(clean, clean.triangles[3 * t + k], h);
+        if (touches) continue;
+        flat += std::acos(std::min(1.0, face_normal(clean, t).dot(face_normal(result, t)))) * rad;
+        ++flat_count;
+    }
+    // Mesh edges on cube edges: both ends on a cube edge and the two faces on different sides.
+    const mdn::Adjacency &ff = mesh.topology.face_neighbours;
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        for (int s = ff.begin(t); s < ff.end(t); ++s) {
+            const int f = ff.items[s];
+            if (f < t || face_normal(clean, t).dot(face_normal(clean, f)) > 0.5) continue;
+            dihedral += std::acos(std::max(-1.0, std::min(1.0, face_normal(result, t).dot(face_normal(result, f))))) * rad;
+            ++edge_count;
+        }
+    return {flat / flat_count, dihedral / edge_count};
+}
+
+// (c) On a noisy box the edges stay sharp while the faces get flat, better than Taubin.
+void test_box_keeps_sharp_edges(void **) {
+    const MeshData clean = mdn::tools::box(16, 2.0);
+    const MeshData noisy = test::noisy(clean, 0.2, 4);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    mdn_params *taubin = test::params(MDN_METHOD_TAUBIN);
+    const BoxQuality before = box_quality(clean, noisy), ours = box_quality(clean, test::denoise(noisy, p)),
+                     smooth = box_quality(clean, test::denoise(noisy, taubin));
+    print_message("box flat-face error: noisy %.2f, gradient-nlm %.2f, taubin %.2f deg\n",
+                  before.flat_error_deg, ours.flat_error_deg, smooth.flat_error_deg);
+    print_message("box edge dihedral:   noisy %.1f, gradient-nlm %.1f, taubin %.1f deg (clean 90)\n",
+                  before.edge_dihedral_deg, ours.edge_dihedral_deg, smooth.edge_dihedral_deg);
+    assert_true(ours.flat_error_deg < 2.0);
+    assert_true(ours.flat_error_deg < 0.25 * before.flat_error_deg);
+    assert_true(ours.edge_dihedral_deg > 80.0);
+    assert_true(ours.edge_dihedral_deg > smooth.edge_dihedral_deg + 10.0);
+    mdn_params_destroy(p);
+    mdn_params_destroy(taubin);
+}
+
+// (d) Boundary vertices keep their positions; the interior is denoised.
+void test_boundary_vertices_fixed(void **) {
+    const MeshData clean = mdn::tools::grid_patch(24, 1.0);
+    const MeshData noisy = test::noisy(clean, 0.25, 5);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const MeshData out = test::denoise(noisy, p);
+    const mdn::Mesh mesh = mdn::tools::to_mesh(clean);
+    double interior_before = 0, interior_after = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.topology.is(v, mdn::kVertexBoundary)) {
+            for (int k = 0; k < 3; ++k) assert_true(out.xyz[3 * v + k] == noisy.xyz[3 * v + k]);
+        } else {
+            interior_before += std::abs(noisy.xyz[3 * v + 2]);
+            interior_after += std::abs(out.xyz[3 * v + 2]);
+        }
+    }
+    print_message("patch |z|: noisy %.4f, denoised %.4f\n", interior_before, interior_after);
+    assert_true(interior_after < 0.3 * interior_before);
+    mdn_params_destroy(p);
+}
+
+// (e) Components are independent: two far-apart copies of a noisy sphere give the result of
+// one sphere alone (translated), and a torus beside them is denoised too.
+void test_components_independent(void **) {
+    const MeshData sphere = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 6);
+    MeshData pair = sphere;
+    const std::uint32_t offset = static_cast<std::uint32_t>(sphere.vertex_count());
+    for (std::size_t v = 0; v < sphere.vertex_count(); ++v)
+        pair.xyz.insert(pair.xyz.end(), {sphere.xyz[3 * v] + 10.0, sphere.xyz[3 * v + 1], sphere.xyz[3 * v + 2]});
+    for (std::uint32_t i : sphere.triangles) pair.triangles.push_back(i + offset);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const MeshData alone = test::denoise(sphere, p), both = test::denoise(pair, p);
+    double worst = 0;
+    for (std::size_t v = 0; v < sphere.vertex_count(); ++v)
+        for (int k = 0; k < 3; ++k) {
+            worst = std::max(worst, std::abs(both.xyz[3 * v + k] - alone.xyz[3 * v + k]));
+            worst = std::max(worst, std::abs(both.xyz[3 * (v + offset) + k] - (k == 0 ? 10.0 : 0.0) -
+                                             alone.xyz[3 * v + k]));
+        }
+    print_message("components: max difference to the single-sphere result %.3g\n", worst);
+    assert_true(worst < 1e-8);
+    assert_true(test::sphere_error(alone, 1.0) < 0.5 * test::sphere_error(sphere, 1.0));
+    mdn_params_destroy(p);
+}
+
+struct CancelAt {
+    int call = 0, cancel_on = -1;
+    std::vector<std::string> stages;
+};
+
+int cancel_at(void *user, double, const char *stage) {
+    auto *c = static_cast<CancelAt *>(user);
+    if (c->stages.empty() || c->stages.back() != stage) c->stages.emplace_back(stage);
+    return c->call++ == c->cancel_on;
+}
+
+// (f) Cancelling at any report, in any stage, leaves the mesh bit-identical.
+void test_cancellation_at_every_stage(void **) {
+    const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 48, 24), 0.2, 7);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    mdn_mesh *mesh = test::create(noisy);
+    CancelAt count;
+    assert_int_equal(mdn_denoise(mesh, p, cancel_at, &count), MDN_OK);
+    const int calls = count.call;
+    bool seen[3] = {false, false, false};
+    for (const std::string &stage : count.stages) {
+        seen[0] = seen[0] || stage == "descriptors";
+        seen[1] = seen[1] || stage == "filter";
+        seen[2] = seen[2] || stage == "solve";
+    }
+    assert_true(seen[0] && seen[1] && seen[2]);
+    for (int k = 0; k < calls; ++k) {
+        mdn_mesh_destroy(mesh);
+        mesh = test::create(noisy);
+        CancelAt c;
+        c.cancel_on = k;
+        assert_int_equal(mdn_denoise(mesh, p, cancel_at, &c), MDN_ERROR_CANCELLED);
+        assert_true(test::bit_identical(test::fetch(mesh, noisy), noisy));
+    }
+    mdn_mesh_destroy(mesh);
+    mdn_params_destroy(p);
+}
+
+double volume(const MeshData &m) {
+    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    return mdn::signed_volume(mesh, mesh.positions);
+}
+
+// (g) The volume of a noisy closed mesh stays within 0.5% of the clean one's.
+void test_volume_preserved(void **) {
+    const MeshData clean = mdn::tools::torus(1.0, 0.45, 96, 40);
+    const MeshData noisy = test::noisy(clean, 0.2, 8);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const double ratio = volume(test::denoise(noisy, p)) / volume(clean);
+    print_message("torus volume ratio %.5f\n", ratio);
+    assert_true(std::abs(ratio - 1.0) < 0.005);
+    mdn_params_destroy(p);
+}
+
+void test_threads_bit_identical(void **) {
+    const MeshData noisy = test::noisy(mdn::tools::box(12, 1.0), 0.2, 9);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(p, "threads", 1), MDN_OK);
+    const MeshData one = test::denoise(noisy, p);
+    assert_int_equal(mdn_params_set_int(p, "threads", 2), MDN_OK);
+    const MeshData two = test::denoise(noisy, p);
+    assert_true(test::bit_identical(one, two));
+    assert_false(test::bit_identical(one, noisy));
+    mdn_params_destroy(p);
+}
+
+void test_paper_preset(void **) {
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_string_equal(mdn_params_preset_name(p, 0), "paper");
+    assert_int_equal(mdn_params_set_int(p, "iterations", 9), MDN_OK);
+    assert_int_equal(mdn_params_apply_preset(p, "paper"), MDN_OK);
+    double value;
+    const std::pair<const char *, double> expected[] = {
+        {"iterations", 3}, {"patch_samples", 7}, {"search_radius", 6}, {"h_scale", 10},
+        {"normal_sigma", 0}, {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0},
+        {"barycenter_weight", 1}};
+    for (const auto &[name, v] : expected) {
+        assert_int_equal(mdn_params_get_double(p, name, &value), MDN_OK);
+        assert_true(value == v);
+    }
+    // The preset still denoises.
+    const MeshData noisy = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 10);
+    assert_true(test::sphere_error(test::denoise(noisy, p), 1.0) < test::sphere_error(noisy, 1.0));
+    mdn_params_destroy(p);
+}
+
+// On the paper's model, at the defaults, when the data package has been fetched.
+void test_fandisk_quality(void **) {
+    const std::string path = std::string(MDN_DATA_DIR) + "/fandisk.off";
+    if (!std::ifstream(path)) {
+        print_message("no %s: run scripts/fetch_data.sh to enable this test\n", path.c_str());
+        skip();
+    }
+    const MeshData clean = mdn::tools::read_mesh(path);
+    MeshData noisy = clean;
+    mdn::tools::add_gaussian_noise(noisy, 0.2, 1);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const mdn::tools::Comparison c = mdn::tools::compare(clean, test::denoise(noisy, p));
+    print_message("fandisk: normal error %.3f deg, volume ratio %.5f\n", c.mean_normal_error_deg, c.volume_ratio);
+    assert_true(c.mean_normal_error_deg < 4.0);
+    assert_true(std::abs(c.volume_ratio - 1.0) < 0.003);
+    mdn_params_destroy(p);
+}
+
+} // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(test_identity_without_filtering),
+        cmocka_unit_test(test_plane_and_sphere_are_fixed_points),
+        cmocka_unit_test(test_box_keeps_sharp_edges),
+        cmocka_unit_test(test_boundary_vertices_fixed),
+        cmocka_unit_test(test_components_independent),
+        cmocka_unit_test(test_cancellation_at_every_stage),
+        cmocka_unit_test(test_volume_preserved),
+        cmocka_unit_test(test_threads_bit_identical),
+        cmocka_unit_test(test_paper_preset),
+        cmocka_unit_test(test_fandisk_quality),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
