@@ -3,6 +3,7 @@
 #include "api/error.hpp"
 #include "api/params.hpp"
 #include "core/buffers.hpp"
+#include "core/locality.hpp"
 #include "core/mesh.hpp"
 #include "core/progress.hpp"
 #include "methods/methods.hpp"
@@ -49,9 +50,11 @@ mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_ty
     return guarded([&] {
         require_not_null(out, "out");
         *out = nullptr;
-        mdn::Mesh mesh = mdn::import_mesh({positions, position_type, position_stride, vertex_count},
-                                          {triangles, index_type, triangle_stride, triangle_count});
-        *out = new mdn_mesh{std::move(mesh)};
+        mdn::Mesh mesh = mdn::copy_mesh({positions, position_type, position_stride, vertex_count},
+                                        {triangles, index_type, triangle_stride, triangle_count});
+        std::vector<int> original = mdn::reorder_for_locality(mesh);
+        mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
+        *out = new mdn_mesh{std::move(mesh), std::move(original)};
     });
 }
 
@@ -76,8 +79,8 @@ mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
                                          size_t vertex_capacity) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
-        mdn::export_positions(mesh->mesh.positions, positions, position_type, position_stride,
-                              vertex_capacity);
+        mdn::export_positions(mesh->mesh.positions, mesh->original_vertex, positions,
+                              position_type, position_stride, vertex_capacity);
     });
 }
 

@@ -64,7 +64,7 @@ const char *axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"
 
 } // namespace
 
-Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
+Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
     const std::size_t pstride =
         checked_stride("position", positions.stride, scalar_size(positions.type), positions.count);
     const std::size_t tstride =
@@ -125,12 +125,17 @@ Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangle
             throw Error(MDN_ERROR_INVALID_MESH, msg.str());
         }
     }
-    mesh.topology = build_topology(n, mesh.triangles);
     return mesh;
 }
 
-void export_positions(const Points &positions, void *data, mdn_scalar type, std::size_t stride,
-                      std::size_t capacity) {
+Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
+    Mesh mesh = copy_mesh(positions, triangles);
+    mesh.topology = build_topology(mesh.vertex_count(), mesh.triangles);
+    return mesh;
+}
+
+void export_positions(const Points &positions, const std::vector<int> &original, void *data,
+                      mdn_scalar type, std::size_t stride, std::size_t capacity) {
     require_not_null(data, "positions");
     const std::size_t n = static_cast<std::size_t>(positions.rows());
     stride = checked_stride("position", stride, scalar_size(type), capacity);
@@ -141,7 +146,7 @@ void export_positions(const Points &positions, void *data, mdn_scalar type, std:
     }
     auto *bytes = static_cast<unsigned char *>(data);
     for (std::size_t v = 0; v < n; ++v) {
-        unsigned char *element = bytes + v * stride;
+        unsigned char *element = bytes + (original.empty() ? v : std::size_t(original[v])) * stride;
         for (int axis = 0; axis < 3; ++axis) {
             const double value = positions(static_cast<Eigen::Index>(v), axis);
             if (type == MDN_FLOAT64) {

@@ -21,13 +21,17 @@ struct TriangleBuffer {
     std::size_t count;  // triangles
 };
 
-// Validates and copies both buffers into a new mesh with its topology. Throws Error with
+// Validates and copies both buffers into a new mesh, without its topology. Throws Error with
 // MDN_ERROR_INVALID_ARGUMENT (bad type, stride, NULL, byte-size overflow) or
 // MDN_ERROR_INVALID_MESH (empty, NaN/Inf, index out of range, repeated vertex, too large).
+Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles);
+
+// copy_mesh plus build_topology, in the caller's order.
 Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles);
 
-// Writes the mesh's positions into a caller buffer after checking it is large enough.
-void export_positions(const Points &positions, void *data, mdn_scalar type, std::size_t stride,
-                      std::size_t capacity);
+// Writes positions into a caller buffer after checking it is large enough: row i goes to
+// element original[i] (original empty: to element i).
+void export_positions(const Points &positions, const std::vector<int> &original, void *data,
+                      mdn_scalar type, std::size_t stride, std::size_t capacity);
 
 } // namespace mdn

@@ -63,7 +63,9 @@ std::vector<std::uint8_t> fixed_vertices(const Topology &topology, bool fix_boun
 
 } // namespace mdn
 
-// The opaque handle of the C API.
+// The opaque handle of the C API: the mesh in locality order (core/locality.hpp) and, per
+// internal vertex, the caller's index of it.
 struct mdn_mesh {
     mdn::Mesh mesh;
+    std::vector<int> original_vertex;
 };

@@ -1,97 +1,121 @@
 #include "geometry/patch_descriptor.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <cmath>
 
 namespace mdn {
 namespace {
 
-// Uniform cubic B-spline basis on one span, t in [0, 1].
-Eigen::Vector4d basis(double t) {
-    const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
-    return {s * s * s / 6.0, (3 * t3 - 6 * t2 + 4) / 6.0, (-3 * t3 + 3 * t2 + 3 * t + 1) / 6.0,
-            t3 / 6.0};
+using Normal16 = Eigen::Matrix<double, 16, 16>;
+
+// Coefficients of the uniform cubic B-spline basis on one span as polynomials in x in [-1, 1]
+// (the span parameter is t = (x + 1) / 2): row i holds N_i = sum_a Q(i, a) x^a.
+Eigen::Matrix4d bspline_in_monomials() {
+    // N0 = (1-t)^3/6, N1 = (3t^3 - 6t^2 + 4)/6, N2 = (-3t^3 + 3t^2 + 3t + 1)/6, N3 = t^3/6,
+    // expanded with t = (1 + x) / 2.
+    Eigen::Matrix4d Q;
+    Q << 1.0 / 48, -3.0 / 48, 3.0 / 48, -1.0 / 48, //
+        23.0 / 48, -15.0 / 48, -3.0 / 48, 3.0 / 48,  //
+        23.0 / 48, 15.0 / 48, -3.0 / 48, -3.0 / 48,  //
+        1.0 / 48, 3.0 / 48, 3.0 / 48, 1.0 / 48;
+    return Q;
 }
 
-// Control-net index of (i along u, j along v).
+// Control-net index of (i along u, j along v); monomial index of x^a y^b.
 constexpr int net(int i, int j) { return 4 * i + j; }
 
 } // namespace
 
 PatchDescriptor::PatchDescriptor(int samples, double radius) : samples_(samples), radius_(radius) {
-    regulariser_.setZero();
-    // Second differences along both net directions: rows of D, accumulated as D^T D.
+    // The penalty on the control net: second differences along both directions (D^T D) and a
+    // tiny ridge. A net B relates to monomial coefficients c by c = T B with T = (Q kron Q)^T,
+    // so the penalty B^T R B becomes c^T T^-T R T^-1 c.
+    Normal16 R = Normal16::Zero();
     for (int line = 0; line < 4; ++line)
         for (int k = 0; k < 2; ++k)
             for (int direction = 0; direction < 2; ++direction) {
-                Net row = Net::Zero();
-                for (int d = 0; d < 3; ++d) {
-                    const double c = d == 1 ? -2.0 : 1.0;
-                    row[direction == 0 ? net(k + d, line) : net(line, k + d)] = c;
-                }
-                regulariser_ += row * row.transpose();
+                Coefficients row = Coefficients::Zero();
+                for (int d = 0; d < 3; ++d)
+                    row[direction == 0 ? net(k + d, line) : net(line, k + d)] = d == 1 ? -2.0 : 1.0;
+                R += row * row.transpose();
             }
-    regulariser_ += 1e-9 * Normal16::Identity();
+    R += 1e-9 * Normal16::Identity();
+    const Eigen::Matrix4d Q = bspline_in_monomials();
+    Normal16 T; // T(4a + b, 4i + j) = Q(i, a) Q(j, b)
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) T(net(a, b), net(i, j)) = Q(i, a) * Q(j, b);
+    const Normal16 Tinv = T.inverse();
+    regulariser_ = Tinv.transpose() * R * Tinv;
 }
 
 void PatchDescriptor::describe(const Vec3 &centre, const Vec3 &normal, const Points &positions,
                                const std::vector<int> &vertices, double *out) const {
     const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1);
-    const double to_param = 0.5 / radius_;
+    const double scale = 1.0 / radius_;
 
-    // Least squares for the control net, the centre (height 0) included as a data point.
-    Normal16 normal_matrix = Normal16::Zero();
-    Net rhs = Net::Zero();
+    // Moments sum x^p y^q (p, q <= 6) and sum h x^a y^b (a, b <= 3) over the data points in
+    // [-1, 1]^2, the centre (height 0) included.
+    double moments[7][7] = {}, weighted[4][4] = {};
     int used = 0;
-    auto add_point = [&](double u, double v, double h) {
-        const Eigen::Vector4d bu = basis(0.5 + u * to_param), bv = basis(0.5 + v * to_param);
-        Net b;
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) b[net(i, j)] = bu[i] * bv[j];
-        normal_matrix.noalias() += b * b.transpose();
-        rhs += h * b;
+    auto add_point = [&](double x, double y, double h) {
+        double xp[7], yp[7];
+        xp[0] = yp[0] = 1.0;
+        for (int k = 1; k < 7; ++k) xp[k] = xp[k - 1] * x, yp[k] = yp[k - 1] * y;
+        for (int p = 0; p < 7; ++p)
+            for (int q = 0; q < 7; ++q) moments[p][q] += xp[p] * yp[q];
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) weighted[a][b] += h * xp[a] * yp[b];
         ++used;
     };
     add_point(0.0, 0.0, 0.0);
     for (int v : vertices) {
         const Vec3 d = point(positions, v) - centre;
-        const double u = d.dot(e1), w = d.dot(e2);
-        if (std::abs(u) <= radius_ && std::abs(w) <= radius_) add_point(u, w, d.dot(normal));
+        const double x = d.dot(e1) * scale, y = d.dot(e2) * scale;
+        if (std::abs(x) <= 1.0 && std::abs(y) <= 1.0) add_point(x, y, d.dot(normal));
     }
     // The penalty grows with the data so its relative strength does not depend on the count.
-    normal_matrix += (0.01 * used / 16.0) * regulariser_;
-    const Net control = normal_matrix.ldlt().solve(rhs);
-
-    // Canonical rotation from the Hessian at the centre (parameters 0.5, 0.5).
-    const Eigen::Vector4d b = basis(0.5), d2 = {0.5, -0.5, -0.5, 0.5};
-    double huu = 0, hvv = 0, huv = 0;
-    const Eigen::Vector4d d1 = {-0.125, -0.625, 0.625, 0.125};
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-            huu += d2[i] * b[j] * control[net(i, j)];
-            hvv += b[i] * d2[j] * control[net(i, j)];
-            huv += d1[i] * d1[j] * control[net(i, j)];
+    Normal16 A = (0.01 * used / 16.0) * regulariser_;
+    Coefficients rhs;
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+            rhs[net(a, b)] = weighted[a][b];
+            for (int c = 0; c < 4; ++c)
+                for (int d = 0; d < 4; ++d) A(net(a, b), net(c, d)) += moments[a + c][b + d];
         }
-    double angle = 0.5 * std::atan2(2 * huv, huu - hvv); // eigenvector of the larger eigenvalue
-    const double mean = 0.5 * (huu + hvv);
-    const double spread = std::sqrt(0.25 * (huu - hvv) * (huu - hvv) + huv * huv);
+    // A is positive definite (the ridge); LDLT only as a guard against rounding trouble.
+    const Eigen::LLT<Normal16> llt(A);
+    const Coefficients coefficient =
+        llt.info() == Eigen::Success ? Coefficients(llt.solve(rhs)) : Coefficients(A.ldlt().solve(rhs));
+
+    // Canonical rotation from the Hessian at the centre: second derivatives of the polynomial
+    // at (0, 0) are 2 c_20, c_11, 2 c_02 (the scale is the same along both axes).
+    const double hxx = 2 * coefficient[net(2, 0)], hyy = 2 * coefficient[net(0, 2)];
+    const double hxy = coefficient[net(1, 1)];
+    double angle = 0.5 * std::atan2(2 * hxy, hxx - hyy); // eigenvector of the larger eigenvalue
+    const double mean = 0.5 * (hxx + hyy);
+    const double spread = std::sqrt(0.25 * (hxx - hyy) * (hxx - hyy) + hxy * hxy);
     if (std::abs(mean - spread) > std::abs(mean + spread)) angle += 0.5 * std::acos(-1.0);
     const double cu = std::cos(angle), su = std::sin(angle);
 
     // Sample the rotated grid; half-width R / sqrt(2) keeps it inside the fitted square.
-    const double half = radius_ / std::sqrt(2.0);
+    const double half = 1.0 / std::sqrt(2.0);
     const int s = samples_;
     double moment = 0.0;
     for (int i = 0; i < s; ++i)
         for (int j = 0; j < s; ++j) {
             const double a = s > 1 ? -half + 2 * half * i / (s - 1) : 0.0;
             const double c = s > 1 ? -half + 2 * half * j / (s - 1) : 0.0;
-            const double u = cu * a - su * c, v = su * a + cu * c;
-            const Eigen::Vector4d bu = basis(0.5 + u * to_param), bv = basis(0.5 + v * to_param);
-            double h = 0.0;
-            for (int p = 0; p < 4; ++p)
-                for (int q = 0; q < 4; ++q) h += bu[p] * bv[q] * control[net(p, q)];
+            const double x = cu * a - su * c, y = su * a + cu * c;
+            double h = 0.0; // Horner in x of Horner in y
+            for (int p = 3; p >= 0; --p) {
+                const double row = ((coefficient[net(p, 3)] * y + coefficient[net(p, 2)]) * y +
+                                    coefficient[net(p, 1)]) * y + coefficient[net(p, 0)];
+                h = h * x + row;
+            }
             out[i * s + j] = h;
             moment += h * a;
         }

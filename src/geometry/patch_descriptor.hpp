@@ -12,7 +12,10 @@
 //  - Fit: the 4 x 4 control net of one uniform bicubic B-spline span (Eq. 12) over [0, 1]^2,
 //    least squares plus a small penalty on the net's second differences (thin-plate-like) and a
 //    tiny ridge, so the 16 x 16 system is positive definite with any number of points: the fit
-//    never fails and degrades towards a plane when data is scarce.
+//    never fails and degrades towards a plane when data is scarce. One span spans exactly the
+//    bicubic polynomials, so the same minimiser is computed in the monomial basis of
+//    (u / R, v / R), with the penalty carried over by the change of basis: the normal matrix is
+//    then built from 49 moments per point instead of a 16 x 16 rank-one update.
 //  - Orientation: image patches share an orientation, surface patches do not. The in-plane
 //    rotation is fixed canonically: the first axis follows the principal direction of the
 //    fitted surface's Hessian at the centre with the largest |curvature|, its sign chosen so
@@ -49,12 +52,12 @@ public:
     static std::vector<double> sample_weights(int samples, double sigma);
 
 private:
-    using Net = Eigen::Matrix<double, 16, 1>;
+    using Coefficients = Eigen::Matrix<double, 16, 1>; // c[4 a + b] multiplies x^a y^b
     using Normal16 = Eigen::Matrix<double, 16, 16>;
 
     int samples_;
     double radius_;
-    Normal16 regulariser_; // second-difference penalty D^T D plus a tiny ridge
+    Normal16 regulariser_; // the control-net penalty in the monomial basis
 };
 
 } // namespace mdn

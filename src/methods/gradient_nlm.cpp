@@ -44,6 +44,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <future>
 
 namespace mdn {
 namespace {
@@ -161,6 +162,19 @@ private:
 #pragma omp parallel for schedule(static) num_threads(s_.threads)
         for (int t = 0; t < m; ++t) gradient_[t] = position_gradient(mesh_, g, current, t);
 
+        // The domain operators depend only on the mesh entering the iteration, not on the
+        // filtered field: with two or more threads they are assembled and factorised on a
+        // second thread while this one filters (joined below, or by the future's destructor if
+        // the filter throws, e.g. on cancellation).
+        std::future<void> operators;
+        if (it == 0 || !s_.reuse_domain) {
+            auto build = [this, it, &current, &g, threads = s_.threads > 1 ? 1 : s_.threads] {
+                build_domain(it, current, g, threads);
+            };
+            if (s_.threads > 1) operators = std::async(std::launch::async, build);
+            else build();
+        }
+
         filtered_ = gradient_;
         if (s_.search_radius > 0.0) {
             stage(begin, span, 0.0, 0.35);
@@ -169,31 +183,32 @@ private:
             filter(g, mean_edge);
         }
 
-        // The domain mesh: the current one, in the first iteration optionally a smoothed copy,
-        // and with reuse_domain the first iteration's for all (factorised once).
         stage(begin, span, 0.8, 1.0);
         progress_.report(0.0, "solve");
-        const bool new_domain = it == 0 || !s_.reuse_domain;
-        if (new_domain) {
-            if (it == 0 && s_.domain_smoothing > 0) {
-                Points smoothed = current, next;
-                std::vector<double> uniform;
-                edge_weights(mesh_, current, EdgeWeights::Uniform, s_.threads, uniform);
-                for (int k = 0; k < s_.domain_smoothing; ++k) {
-                    umbrella_step(mesh_, smoothed, uniform, 0.5, fixed_, s_.threads, next);
-                    smoothed.swap(next);
-                }
-                compute_face_gradients(mesh_, smoothed, s_.threads, domain_);
-            } else {
-                domain_ = g;
-            }
-            poisson_.set_domain(domain_);
-        }
+        if (operators.valid()) operators.get(); // rethrows a failure of the factorisation
         Points div, next;
         divergence(mesh_, domain_, filtered_, s_.threads, div);
         poisson_.solve(div, g.barycenters, next);
         current.swap(next);
         progress_.report(1.0, "solve");
+    }
+
+    // The domain mesh: the current one, in the first iteration optionally a smoothed copy (and
+    // with reuse_domain the first iteration's for all, factorised once).
+    void build_domain(int it, const Points &current, const FaceGradients &g, int threads) {
+        if (it == 0 && s_.domain_smoothing > 0) {
+            Points smoothed = current, next;
+            std::vector<double> uniform;
+            edge_weights(mesh_, current, EdgeWeights::Uniform, threads, uniform);
+            for (int k = 0; k < s_.domain_smoothing; ++k) {
+                umbrella_step(mesh_, smoothed, uniform, 0.5, fixed_, threads, next);
+                smoothed.swap(next);
+            }
+            compute_face_gradients(mesh_, smoothed, threads, domain_);
+        } else {
+            domain_ = g;
+        }
+        poisson_.set_domain(domain_);
     }
 
     // Descriptors are stored as float, pre-multiplied by the square roots of the sample

@@ -5,7 +5,7 @@
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const ParamSet &params, const std::vector<double> &steps,
+void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer_list<double> steps,
                       Progress &progress, Points &out) {
     const int iterations = params.integer("iterations");
     const auto kind = static_cast<EdgeWeights>(params.integer("weights"));

@@ -4,11 +4,11 @@
 
 #include "methods/methods.hpp"
 
-#include <vector>
+#include <initializer_list>
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const ParamSet &params, const std::vector<double> &steps,
+void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer_list<double> steps,
                       Progress &progress, Points &out);
 
 } // namespace mdn

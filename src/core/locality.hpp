@@ -1,0 +1,17 @@
+// Spatial reordering of a mesh's vertices and triangles for memory locality: neighbourhood
+// walks, descriptor gathers and sparse rows then touch nearby memory. Callers never see it:
+// the C API keeps the permutation and writes vertices back in their original order.
+#pragma once
+
+#include "core/mesh.hpp"
+
+#include <vector>
+
+namespace mdn {
+
+// Reorders mesh.positions and mesh.triangles (remapping indices) along a Z-order (Morton)
+// curve of the positions; triangles by the curve position of their barycenter. Must run before
+// the topology is built. Returns, for each new vertex index, its original index.
+std::vector<int> reorder_for_locality(Mesh &mesh);
+
+} // namespace mdn
