@@ -18,6 +18,7 @@ endfunction()
 mdn_add_cmocka_test(test_api)
 mdn_add_cmocka_test(test_smoothing)
 mdn_add_cmocka_test(test_gradient_nlm)
+mdn_add_cmocka_test(test_comparison_methods)
 
 # The header in strict C11, linked against the shared library as a C program would be.
 add_executable(test_header_c11 test_header_c11.c)

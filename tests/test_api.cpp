@@ -359,25 +359,24 @@ void test_params_set_get(void **) {
     mdn_params_destroy(p);
 }
 
-void test_unbuilt_methods_refuse(void **) {
+void test_every_method_denoises(void **) {
     const MeshData m = test::noisy(mdn::tools::icosphere(2, 1.0), 0.2, 1);
-    mdn_mesh *mesh = test::create(m);
     for (std::size_t method = 0; method < mdn_method_count(); ++method) {
         mdn_params *p = test::params(static_cast<mdn_method>(method));
-        const mdn_status status = mdn_denoise(mesh, p, nullptr, nullptr);
-        if (status != MDN_OK) {
-            assert_int_equal(status, MDN_ERROR_INVALID_ARGUMENT);
-            assert_true(test::contains(mdn_last_error(), "not built yet"));
-            assert_true(test::bit_identical(test::fetch(mesh, m), m));
-        } else {
-            assert_false(test::bit_identical(test::fetch(mesh, m), m)); // it really did something
-        }
+        mdn_mesh *mesh = test::create(m);
+        assert_int_equal(mdn_denoise(mesh, p, nullptr, nullptr), MDN_OK);
+        assert_false(test::bit_identical(test::fetch(mesh, m), m)); // it really did something
         mdn_mesh_destroy(mesh);
-        mesh = test::create(m);
         mdn_params_destroy(p);
     }
+    // NULL params: the default method with its defaults.
+    mdn_mesh *mesh = test::create(m);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_denoise(mesh, nullptr, nullptr, nullptr), MDN_OK);
+    assert_true(test::bit_identical(test::fetch(mesh, m), test::denoise(m, p)));
     assert_int_equal(mdn_denoise(nullptr, nullptr, nullptr, nullptr), MDN_ERROR_INVALID_ARGUMENT);
     mdn_mesh_destroy(mesh);
+    mdn_params_destroy(p);
 }
 
 struct ProgressLog {
@@ -395,8 +394,8 @@ int log_progress(void *user, double fraction, const char *stage) {
 
 void test_progress_and_cancellation(void **) {
     const MeshData m = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 2);
-    for (mdn_method method : {MDN_METHOD_TAUBIN, MDN_METHOD_LAPLACIAN}) {
-        mdn_params *p = test::params(method);
+    for (std::size_t index = 0; index < mdn_method_count(); ++index) {
+        mdn_params *p = test::params(static_cast<mdn_method>(index));
         mdn_mesh *mesh = test::create(m);
         ProgressLog full;
         assert_int_equal(mdn_denoise(mesh, p, log_progress, &full), MDN_OK);
@@ -435,7 +434,7 @@ int main() {
         cmocka_unit_test(test_methods_by_name),
         cmocka_unit_test(test_params_introspection),
         cmocka_unit_test(test_params_set_get),
-        cmocka_unit_test(test_unbuilt_methods_refuse),
+        cmocka_unit_test(test_every_method_denoises),
         cmocka_unit_test(test_progress_and_cancellation),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

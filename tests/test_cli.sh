@@ -18,10 +18,15 @@ must_fail() { # description, expected message fragment, command
 }
 
 "$cli" --help >"$work/help"
-for flag in iterations lambda mu weights fix_boundary threads; do
+for flag in iterations lambda mu weights fix_boundary threads sigma_c sigma_s sigma_d patch_samples \
+            search_radius h_scale normal_sigma reproject domain_smoothing reuse_domain barycenter_weight; do
   check "help lists --$flag" grep -q -- "--$flag" "$work/help"
 done
-check "help lists every method" bash -c "grep -q '^  taubin' '$work/help' && grep -q '^  laplacian' '$work/help' && grep -q '^  gradient-nlm' '$work/help'"
+for method in gradient-nlm bilateral vertex-nlm taubin laplacian; do
+  check "help lists $method" grep -q "^  $method\$" "$work/help"
+  check "$method runs" "$cli" --generate sphere --add-noise 0.2 --method "$method" -q
+done
+check "paper preset" "$cli" --generate box --add-noise 0.2 --method gradient-nlm --preset paper -q
 check "help shows bounds" grep -q 'default 0.5, in \[1e-06, 1\]' "$work/help"
 
 check "generate and write OFF" "$cli" --generate sphere --add-noise 0.2 --seed 3 --method taubin -o "$work/a.off" -q

@@ -9,6 +9,8 @@
 #include <fstream>
 
 using test::MeshData;
+using test::box_quality;
+using test::BoxQuality;
 
 namespace {
 
@@ -66,58 +68,14 @@ void test_plane_and_sphere_are_fixed_points(void **) {
     mdn_params_destroy(p);
 }
 
-// Faces of the clean box: does each touch a cube edge (two coordinates at +-h)?
-bool on_cube_edge(const MeshData &clean, std::uint32_t v, double h) {
-    int extreme = 0;
-    for (int k = 0; k < 3; ++k) extreme += std::abs(std::abs(clean.xyz[3 * v + k]) - h) < 1e-12;
-    return extreme >= 2;
-}
-
-Eigen::Vector3d face_normal(const MeshData &m, std::size_t t) {
-    const auto p = [&](int k) {
-        const std::uint32_t v = m.triangles[3 * t + k];
-        return Eigen::Vector3d(m.xyz[3 * v], m.xyz[3 * v + 1], m.xyz[3 * v + 2]);
-    };
-    return (p(1) - p(0)).cross(p(2) - p(0)).normalized();
-}
-
-struct BoxQuality {
-    double flat_error_deg; // mean normal error of faces away from the cube's edges
-    double edge_dihedral_deg; // mean angle between the normals across the cube's edges
-};
-
-BoxQuality box_quality(const MeshData &clean, const MeshData &result) {
-    const double h = 0.5 * 2.0, rad = 180.0 / std::acos(-1.0);
-    const mdn::Mesh mesh = mdn::tools::to_mesh(clean);
-    double flat = 0, dihedral = 0;
-    int flat_count = 0, edge_count = 0;
-    for (std::size_t t = 0; t < clean.triangle_count(); ++t) {
-        bool touches = false;
-        for (int k = 0; k < 3; ++k) touches = touches || on_cube_edge(clean, clean.triangles[3 * t + k], h);
-        if (touches) continue;
-        flat += std::acos(std::min(1.0, face_normal(clean, t).dot(face_normal(result, t)))) * rad;
-        ++flat_count;
-    }
-    // Mesh edges on cube edges: both ends on a cube edge and the two faces on different sides.
-    const mdn::Adjacency &ff = mesh.topology.face_neighbours;
-    for (int t = 0; t < mesh.triangle_count(); ++t)
-        for (int s = ff.begin(t); s < ff.end(t); ++s) {
-            const int f = ff.items[s];
-            if (f < t || face_normal(clean, t).dot(face_normal(clean, f)) > 0.5) continue;
-            dihedral += std::acos(std::max(-1.0, std::min(1.0, face_normal(result, t).dot(face_normal(result, f))))) * rad;
-            ++edge_count;
-        }
-    return {flat / flat_count, dihedral / edge_count};
-}
-
 // (c) On a noisy box the edges stay sharp while the faces get flat, better than Taubin.
 void test_box_keeps_sharp_edges(void **) {
     const MeshData clean = mdn::tools::box(16, 2.0);
     const MeshData noisy = test::noisy(clean, 0.2, 4);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     mdn_params *taubin = test::params(MDN_METHOD_TAUBIN);
-    const BoxQuality before = box_quality(clean, noisy), ours = box_quality(clean, test::denoise(noisy, p)),
-                     smooth = box_quality(clean, test::denoise(noisy, taubin));
+    const BoxQuality before = box_quality(clean, noisy, 2.0), ours = box_quality(clean, test::denoise(noisy, p), 2.0),
+                     smooth = box_quality(clean, test::denoise(noisy, taubin), 2.0);
     print_message("box flat-face error: noisy %.2f, gradient-nlm %.2f, taubin %.2f deg\n",
                   before.flat_error_deg, ours.flat_error_deg, smooth.flat_error_deg);
     print_message("box edge dihedral:   noisy %.1f, gradient-nlm %.1f, taubin %.1f deg (clean 90)\n",

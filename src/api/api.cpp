@@ -271,13 +271,12 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
             params = defaults.get();
         }
         const mdn::ParamSet &set = params->set;
-        if (!set.spec().available)
-            throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + set.spec().name +
-                                                        " is not built yet in this version");
         mdn::Progress tracker(progress, user);
         mdn::Points result;
         switch (set.spec().id) {
         case MDN_METHOD_GRADIENT_NLM: mdn::run_gradient_nlm(mesh->mesh, set, tracker, result); break;
+        case MDN_METHOD_BILATERAL: mdn::run_bilateral(mesh->mesh, set, tracker, result); break;
+        case MDN_METHOD_VERTEX_NLM: mdn::run_vertex_nlm(mesh->mesh, set, tracker, result); break;
         case MDN_METHOD_TAUBIN: mdn::run_taubin(mesh->mesh, set, tracker, result); break;
         case MDN_METHOD_LAPLACIAN: mdn::run_laplacian(mesh->mesh, set, tracker, result); break;
         default: throw Error(MDN_ERROR_INTERNAL, "method without an implementation");

@@ -11,8 +11,8 @@ ParamSpec iterations_param(double default_value, const char *what) {
 }
 const ParamSpec kFixBoundary = {
     "fix_boundary", MDN_PARAM_INT, 1, 0, 1,
-    "1 = vertices on open boundaries (and non-manifold edges) keep their positions; 0 = they "
-    "move like the others (non-manifold vertices are always fixed)",
+    "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
+    "(vertices on non-manifold edges and bow-tie vertices are always fixed)",
     {}};
 const ParamSpec kThreads = {"threads", MDN_PARAM_INT, 0, 0, 1024,
                             "maximum number of threads inside a call; 0 = all the runtime offers",
@@ -27,7 +27,6 @@ std::vector<MethodSpec> build_table() {
     table.push_back(
         {MDN_METHOD_GRADIENT_NLM,
          "gradient-nlm",
-         true,
          {iterations_param(3, "number of filter + reconstruction rounds (paper: 2-3)"),
           {"patch_samples", MDN_PARAM_INT, 7, 3, 15,
            "s: the similarity patch is sampled on an s x s grid (paper: 7)", {}},
@@ -55,12 +54,36 @@ std::vector<MethodSpec> build_table() {
           kFixBoundary, kThreads},
          {{"paper", {{"search_radius", 6.0}, {"h_scale", 10.0}, {"normal_sigma", 0.0},
                      {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0}}}}});
-    table.push_back({MDN_METHOD_BILATERAL, "bilateral", false, {kThreads}, {}});
-    table.push_back({MDN_METHOD_VERTEX_NLM, "vertex-nlm", false, {kThreads}, {}});
+    table.push_back(
+        {MDN_METHOD_BILATERAL,
+         "bilateral",
+         {iterations_param(3, "number of filtering steps"),
+          {"sigma_c", MDN_PARAM_DOUBLE, 1.0, 0.1, 20,
+           "closeness (spatial) standard deviation, in mean edge lengths; neighbours within "
+           "2 sigma_c", {}},
+          {"sigma_s", MDN_PARAM_DOUBLE, 0.2, 0.01, 20,
+           "similarity (normal offset) standard deviation, in mean edge lengths", {}},
+          kFixBoundary, kThreads},
+         {{"paper", {{"sigma_c", 1.5}, {"sigma_s", 2.0}, {"iterations", 3}}}}});
+    table.push_back(
+        {MDN_METHOD_VERTEX_NLM,
+         "vertex-nlm",
+         {iterations_param(3, "number of filtering steps"),
+          {"sigma_d", MDN_PARAM_DOUBLE, 0.6, 0.1, 20,
+           "spatial standard deviation, in mean edge lengths; neighbours within 2 sigma_d", {}},
+          {"patch_samples", MDN_PARAM_INT, 7, 3, 15,
+           "s: the similarity patch is sampled on an s x s grid", {}},
+          {"patch_radius", MDN_PARAM_DOUBLE, 2.0, 0.5, 20,
+           "half-width of the similarity patch, in mean edge lengths", {}},
+          {"patch_sigma", MDN_PARAM_DOUBLE, 2.0, 0.1, 100,
+           "standard deviation of the Gaussian weighting of patch samples, in samples", {}},
+          {"h_scale", MDN_PARAM_DOUBLE, 2.0, 1e-3, 1000,
+           "h = h_scale x spread of the edge lengths at the vertex", {}},
+          kFixBoundary, kThreads},
+         {}});
     table.push_back(
         {MDN_METHOD_TAUBIN,
          "taubin",
-         true,
          {iterations_param(10, "number of lambda|mu step pairs"),
           {"lambda", MDN_PARAM_DOUBLE, 0.5, 1e-6, 1,
            "shrinking step size (positive), a fraction of the umbrella vector",
@@ -72,7 +95,6 @@ std::vector<MethodSpec> build_table() {
          {}});
     table.push_back({MDN_METHOD_LAPLACIAN,
                      "laplacian",
-                     true,
                      {iterations_param(5, "number of smoothing steps"),
                       {"lambda", MDN_PARAM_DOUBLE, 0.5, 1e-6, 1,
                        "step size, a fraction of the umbrella vector (1 = move to the weighted "

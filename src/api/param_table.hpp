@@ -33,7 +33,6 @@ struct Preset {
 struct MethodSpec {
     mdn_method id;
     const char *name;
-    bool available; // false until the method is implemented: mdn_denoise refuses it
     std::vector<ParamSpec> params;
     std::vector<Preset> presets;
 

@@ -46,4 +46,25 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
+void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
+                         std::vector<Eigen::Vector3d> &out) {
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    out.resize(mesh.vertex_count());
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        for (int s = nb.begin(v); s < nb.end(v); ++s) {
+            const double l = (positions.row(v) - positions.row(nb.items[s])).norm();
+            m += Eigen::Vector3d(1.0, l, l * l);
+        }
+        out[v] = m;
+    }
+}
+
+double edge_length_spread(const Eigen::Vector3d &moments, double floor) {
+    if (!(moments[0] > 0.0)) return floor;
+    const double mean = moments[1] / moments[0];
+    return std::max(std::sqrt(std::max(moments[2] / moments[0] - mean * mean, 0.0)), floor);
+}
+
 } // namespace mdn

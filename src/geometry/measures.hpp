@@ -18,4 +18,12 @@ double signed_volume(const Mesh &mesh, const Points &positions);
 // Mean distance |a_i - b_i| over the vertices that triangles use.
 double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);
 
+// Per vertex: (count, sum, sum of squares) of the lengths of its edges, from which the spread
+// of edge lengths around a vertex, or a face (the sum over its corners), follows.
+void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
+                         std::vector<Eigen::Vector3d> &out);
+
+// The standard deviation of the lengths summarised by moments, at least floor.
+double edge_length_spread(const Eigen::Vector3d &moments, double floor);
+
 } // namespace mdn

@@ -137,4 +137,15 @@ std::vector<double> PatchDescriptor::sample_weights(int samples, double sigma) {
     return weights;
 }
 
+PatchTable::PatchTable(int samples, double sigma, std::size_t count)
+    : size_(samples * samples), root_weights_(PatchDescriptor::sample_weights(samples, sigma)),
+      values_(count * static_cast<std::size_t>(size_)) {
+    for (double &w : root_weights_) w = std::sqrt(w);
+}
+
+void PatchTable::store(std::size_t index, const double *heights) {
+    float *out = &values_[index * size_];
+    for (int k = 0; k < size_; ++k) out[k] = static_cast<float>(root_weights_[k] * heights[k]);
+}
+
 } // namespace mdn

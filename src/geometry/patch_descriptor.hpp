@@ -60,4 +60,26 @@ private:
     Normal16 regulariser_; // the control-net penalty in the monomial basis
 };
 
+// Descriptors of many surface points, stored as floats pre-multiplied by the square roots of
+// the sample weights, so that the Gaussian-weighted patch distance sum_k g_k (P_a - P_b)_k^2 is
+// a plain vectorised squared norm.
+class PatchTable {
+public:
+    PatchTable(int samples, double sigma, std::size_t count);
+
+    int size() const { return size_; }
+    // Stores the heights (size() values) of point index.
+    void store(std::size_t index, const double *heights);
+    // The weighted squared distance between two stored patches (a length^2).
+    double distance2(std::size_t a, std::size_t b) const {
+        const Eigen::Map<const Eigen::VectorXf> pa(&values_[a * size_], size_), pb(&values_[b * size_], size_);
+        return static_cast<double>((pa - pb).squaredNorm());
+    }
+
+private:
+    int size_;
+    std::vector<double> root_weights_;
+    std::vector<float> values_;
+};
+
 } // namespace mdn

@@ -91,38 +91,13 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
     }
 }
 
-// The standard deviation of the lengths of the edges at each face's corners, floored.
-void edge_spread(const Mesh &mesh, const Points &p, double mean_edge, int threads,
-                 std::vector<double> &out) {
-    const Adjacency &nb = mesh.topology.vertex_neighbours;
-    std::vector<Eigen::Vector3d> moments(mesh.vertex_count()); // count, sum, sum of squares
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
-        Eigen::Vector3d m = Eigen::Vector3d::Zero();
-        for (int s = nb.begin(v); s < nb.end(v); ++s) {
-            const double l = (p.row(v) - p.row(nb.items[s])).norm();
-            m += Eigen::Vector3d(1.0, l, l * l);
-        }
-        moments[v] = m;
-    }
-    out.resize(mesh.triangle_count());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int t = 0; t < mesh.triangle_count(); ++t) {
-        const Triangle &tri = mesh.triangles[t];
-        const Eigen::Vector3d m = moments[tri[0]] + moments[tri[1]] + moments[tri[2]];
-        const double mean = m[1] / m[0], variance = std::max(m[2] / m[0] - mean * mean, 0.0);
-        out[t] = std::max(std::sqrt(variance), kSpreadFloor * mean_edge);
-    }
-}
-
 class GradientNlm {
 public:
     GradientNlm(const Mesh &mesh, const ParamSet &params, Progress &progress)
         : mesh_(mesh), s_(params), progress_(progress),
           fixed_(fixed_vertices(mesh.topology, s_.fix_boundary)),
           poisson_(mesh, fixed_, mesh.positions, s_.barycenter_weight),
-          root_weights_(PatchDescriptor::sample_weights(s_.samples, s_.patch_sigma)) {
-        for (double &w : root_weights_) w = std::sqrt(w);
+          patches_(s_.samples, s_.patch_sigma, mesh.triangle_count()) {
         for (int i = 0; i < s_.threads; ++i) scratch_.emplace_back(mesh);
     }
 
@@ -211,33 +186,32 @@ private:
         poisson_.set_domain(domain_);
     }
 
-    // Descriptors are stored as float, pre-multiplied by the square roots of the sample
-    // weights, so a patch distance is a plain (vectorised) squared norm.
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
-        const int size = s_.samples * s_.samples;
         const PatchDescriptor descriptor(s_.samples, s_.patch_radius * mean_edge);
         frame_normals(mesh_, g, s_.threads, frames_);
-        descriptors_.resize(static_cast<std::size_t>(mesh_.triangle_count()) * size);
         for_faces("descriptors", [&](int t, Scratch &scratch) {
             scratch.walker.face_vertex_rings(t, 2, scratch.items);
-            scratch.heights.resize(size);
+            scratch.heights.resize(descriptor.size());
             descriptor.describe(g.barycenters[t], frames_[t], current, scratch.items,
                                 scratch.heights.data());
-            float *out = &descriptors_[static_cast<std::size_t>(t) * size];
-            for (int k = 0; k < size; ++k)
-                out[k] = static_cast<float>(root_weights_[k] * scratch.heights[k]);
+            patches_.store(t, scratch.heights.data());
         });
-        edge_spread(mesh_, current, mean_edge, s_.threads, spread_);
+        std::vector<Eigen::Vector3d> moments;
+        edge_length_moments(mesh_, current, s_.threads, moments);
+        spread_.resize(mesh_.triangle_count());
+        for (int t = 0; t < mesh_.triangle_count(); ++t) {
+            const Triangle &tri = mesh_.triangles[t];
+            spread_[t] = edge_length_spread(moments[tri[0]] + moments[tri[1]] + moments[tri[2]],
+                                            kSpreadFloor * mean_edge);
+        }
     }
 
     void filter(const FaceGradients &g, double mean_edge) {
-        const int size = s_.samples * s_.samples;
         const double radius = s_.search_radius * mean_edge;
         const double inverse_normal2 =
             s_.normal_sigma > 0 ? 1.0 / (s_.normal_sigma * s_.normal_sigma) : 0.0;
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
-            const Eigen::Map<const Eigen::VectorXf> pt(&descriptors_[std::size_t(t) * size], size);
             const double inverse_h2 = 1.0 / (s_.h_scale * s_.h_scale * spread_[t] * spread_[t]);
             Mat3 sum = Mat3::Zero();
             double total = 0.0;
@@ -245,8 +219,7 @@ private:
                 // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
                 double exponent = (g.normals[t] - g.normals[f]).squaredNorm() * inverse_normal2;
                 if (exponent > kNegligibleExponent) continue;
-                const Eigen::Map<const Eigen::VectorXf> pf(&descriptors_[std::size_t(f) * size], size);
-                exponent += static_cast<double>((pt - pf).squaredNorm()) * inverse_h2;
+                exponent += patches_.distance2(t, f) * inverse_h2;
                 if (exponent > kNegligibleExponent) continue;
                 const double c = std::exp(-exponent);
                 sum += c * gradient_[f];
@@ -269,11 +242,10 @@ private:
     std::vector<std::uint8_t> fixed_;
     PoissonReconstruction poisson_;
     FaceGradients domain_;
-    std::vector<double> root_weights_; // square roots of the patch sample weights
     std::vector<Scratch> scratch_;
     std::vector<Mat3> gradient_, filtered_;
     std::vector<Vec3> frames_;
-    std::vector<float> descriptors_;
+    PatchTable patches_;
     std::vector<double> spread_;
 };
 

@@ -9,6 +9,8 @@
 namespace mdn {
 
 void run_gradient_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
+void run_bilateral(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
+void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
 void run_laplacian(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
 void run_taubin(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out);
 

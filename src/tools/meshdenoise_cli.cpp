@@ -85,6 +85,36 @@ void print_help() {
     }
 }
 
+// The parameter table as Markdown, for README (tests/check_readme.sh keeps the two equal).
+void print_markdown() {
+    for (size_t m = 0; m < mdn_method_count(); ++m) {
+        ParamsHandle params;
+        if (mdn_params_create(static_cast<mdn_method>(m), &params.params) != MDN_OK) continue;
+        std::printf("\n**%s**\n\n| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n",
+                    mdn_method_name(static_cast<mdn_method>(m)));
+        for (size_t p = 0; p < mdn_params_count(params.params); ++p) {
+            const char *name = mdn_params_name(params.params, p);
+            mdn_param_type type;
+            double lo, hi, def;
+            mdn_params_type(params.params, name, &type);
+            mdn_params_bounds(params.params, name, &lo, &hi);
+            mdn_params_default(params.params, name, &def);
+            std::printf("| `%s` | %s | ", name, type_name(type));
+            if (type == MDN_PARAM_CHOICE) {
+                std::printf("%s |", mdn_params_choice_name(params.params, name, (size_t)def));
+                for (size_t c = 0; mdn_params_choice_name(params.params, name, c); ++c)
+                    std::printf("%s%s", c ? ", " : " ", mdn_params_choice_name(params.params, name, c));
+            } else {
+                std::printf("%g | %g .. %g", def, lo, hi);
+            }
+            std::string description = mdn_params_description(params.params, name);
+            for (std::size_t at = 0; (at = description.find('|', at)) != std::string::npos; at += 2)
+                description.insert(at, "\\"); // a literal | inside a Markdown table cell
+            std::printf(" | %s |\n", description.c_str());
+        }
+    }
+}
+
 void set_parameter(mdn_params *params, const char *name, const char *value) {
     mdn_param_type type;
     if (mdn_params_type(params, name, &type) != MDN_OK)
@@ -155,6 +185,9 @@ int main(int argc, char **argv) {
         };
         if (arg == "-h" || arg == "--help") {
             print_help();
+            return 0;
+        } else if (arg == "--parameters-markdown") {
+            print_markdown();
             return 0;
         } else if (arg == "-o" || arg == "--output") output = value();
         else if (arg == "--method") method_name = value();

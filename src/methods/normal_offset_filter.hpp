@@ -1,0 +1,54 @@
+// The step bilateral mesh denoising (Fleishman et al. 2003) and similarity-weighted vertex
+// averaging (Yoshizawa et al. 2006) share: each vertex v moves along its normal n by the
+// weighted mean of its neighbours' offsets h = <n, q - v>, over the vertices q reached through
+// the mesh within a radius of v. The methods differ only in the weight.
+#pragma once
+
+#include "core/mesh.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "geometry/neighbourhood.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mdn {
+
+// Area-weighted vertex normals (zero-area stars keep a zero normal, so they do not move).
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
+
+// One step. weight(v, q, distance2, offset) returns the weight of neighbour q; q = v (offset 0)
+// comes first, so a method decides whether the vertex's own position damps the move. Fixed vertices and vertices with a zero normal or no weighted neighbour stay.
+// Parallel over vertices in chunks with progress reports between them; deterministic.
+template <class Weight>
+void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec3> &normals,
+                        const std::vector<std::uint8_t> &fixed, double radius, int threads,
+                        Progress &progress, const char *stage, Weight &&weight, Points &out) {
+    const int n = mesh.vertex_count();
+    out = p;
+    std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
+    std::vector<std::vector<int>> found(threads);
+    for_chunks(
+        n, 8192,
+        [&](int first, int last) {
+#pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
+            for (int v = first; v < last; ++v) {
+                if (fixed[v] || normals[v].squaredNorm() == 0.0) continue;
+                std::vector<int> &near = found[thread_index()];
+                walkers[thread_index()].vertices_within(v, p, radius, near);
+                const Vec3 pv = point(p, v), nv = normals[v];
+                double sum = 0.0, total = 0.0;
+                for (std::size_t i = 0; i < near.size(); ++i) {
+                    const Vec3 d = point(p, near[i]) - pv;
+                    const double offset = nv.dot(d);
+                    const double w = weight(v, near[i], d.squaredNorm(), offset);
+                    sum += w * offset;
+                    total += w;
+                }
+                if (total > 0.0) out.row(v) = (pv + nv * (sum / total)).transpose();
+            }
+        },
+        [&](double done) { progress.report(done, stage); });
+}
+
+} // namespace mdn
