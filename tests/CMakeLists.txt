@@ -45,3 +45,9 @@ add_test(NAME test_install_consumers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_consumers.sh
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-prefix
                  ${CMAKE_CURRENT_SOURCE_DIR}/packaging)
+
+# README's parameter table and C example stay true.
+add_test(NAME test_readme
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
+                 $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
+                 $<TARGET_FILE_DIR:meshdenoise>)

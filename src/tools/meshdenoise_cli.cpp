@@ -57,6 +57,7 @@ void print_help() {
         "  --noisy-output FILE   also write the noisy mesh\n"
         "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
         "  -q, --quiet           no progress bar\n"
+        "  --tsv                 print the summary as one line of tab-separated key=value\n"
         "  -h, --help            this help\n\n"
         "methods and their parameters (--name value; defaults and bounds from the library):\n");
     for (size_t m = 0; m < mdn_method_count(); ++m) {
@@ -174,7 +175,7 @@ int main(int argc, char **argv) {
     std::string input, output, noisy_output, method_name = "gradient-nlm", preset, shape;
     double noise_level = 0.0;
     unsigned long long seed = 1;
-    bool quiet = false;
+    bool quiet = false, tsv = false;
     std::vector<std::pair<std::string, std::string>> settings;
 
     for (int i = 1; i < argc; ++i) {
@@ -197,6 +198,7 @@ int main(int argc, char **argv) {
         else if (arg == "--noisy-output") noisy_output = value();
         else if (arg == "--generate") shape = value();
         else if (arg == "-q" || arg == "--quiet") quiet = true;
+        else if (arg == "--tsv") tsv = true;
         else if (arg.rfind("--", 0) == 0) settings.emplace_back(arg.substr(2), value());
         else if (input.empty()) input = arg;
         else fail("unexpected argument '" + arg + "' (see --help)");
@@ -247,6 +249,27 @@ int main(int argc, char **argv) {
     }
 
     const mdn::tools::Comparison vs_input = mdn::tools::compare(noisy, result);
+    if (tsv) {
+        std::printf("method=%s\tvertices=%zu\ttriangles=%zu\tseconds=%.4f\tvolume_ratio_input=%.6f"
+                    "\tmethod_noise=%.6g\tmethod_noise_diag=%.6g",
+                    method_name.c_str(), result.vertex_count(), result.triangle_count(), seconds,
+                    vs_input.volume_ratio, vs_input.mean_vertex_distance,
+                    vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+        for (const auto &[stage, stage_seconds] : progress.stage_seconds)
+            std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
+        if (noise_level > 0) {
+            const mdn::tools::Comparison n = mdn::tools::compare(clean, noisy);
+            const mdn::tools::Comparison r = mdn::tools::compare(clean, result);
+            std::printf("\tvolume_ratio_clean=%.6f\tvertex_distance_diag=%.6g\tnormal_error_deg=%.4f"
+                        "\tnoisy_volume_ratio_clean=%.6f\tnoisy_vertex_distance_diag=%.6g"
+                        "\tnoisy_normal_error_deg=%.4f",
+                        r.volume_ratio, r.mean_vertex_distance / r.bbox_diagonal,
+                        r.mean_normal_error_deg, n.volume_ratio,
+                        n.mean_vertex_distance / n.bbox_diagonal, n.mean_normal_error_deg);
+        }
+        std::printf("\n");
+        return 0;
+    }
     std::printf("input             %s\n", shape.empty() ? input.c_str() : ("generated " + shape).c_str());
     std::printf("method            %s\n", method_name.c_str());
     std::printf("vertices          %zu\n", result.vertex_count());
