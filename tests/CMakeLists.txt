@@ -19,6 +19,7 @@ mdn_add_cmocka_test(test_api)
 mdn_add_cmocka_test(test_smoothing)
 mdn_add_cmocka_test(test_gradient_nlm)
 mdn_add_cmocka_test(test_comparison_methods)
+mdn_add_cmocka_test(test_robustness)
 
 # The header in strict C11, linked against the shared library as a C program would be.
 add_executable(test_header_c11 test_header_c11.c)

@@ -6,6 +6,7 @@
 #include "core/locality.hpp"
 #include "core/mesh.hpp"
 #include "core/progress.hpp"
+#include "geometry/measures.hpp"
 #include "methods/methods.hpp"
 
 #include <cstring>
@@ -273,6 +274,12 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
         const mdn::ParamSet &set = params->set;
         mdn::Progress tracker(progress, user);
         mdn::Points result;
+        // All used vertices at one point: no scale to measure, nothing to denoise; every
+        // method's answer is the input.
+        if (mdn::bounding_box_diagonal(mesh->mesh, mesh->mesh.positions) == 0.0) {
+            tracker.report(1.0, "done");
+            return;
+        }
         switch (set.spec().id) {
         case MDN_METHOD_GRADIENT_NLM: mdn::run_gradient_nlm(mesh->mesh, set, tracker, result); break;
         case MDN_METHOD_BILATERAL: mdn::run_bilateral(mesh->mesh, set, tracker, result); break;

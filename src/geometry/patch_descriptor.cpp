@@ -145,7 +145,8 @@ PatchTable::PatchTable(int samples, double sigma, std::size_t count)
 
 void PatchTable::store(std::size_t index, const double *heights) {
     float *out = &values_[index * size_];
-    for (int k = 0; k < size_; ++k) out[k] = static_cast<float>(root_weights_[k] * heights[k]);
+    for (int k = 0; k < size_; ++k)
+        out[k] = static_cast<float>(root_weights_[k] * heights[k] * inverse_unit_);
 }
 
 } // namespace mdn

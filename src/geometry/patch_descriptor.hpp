@@ -62,15 +62,18 @@ private:
 
 // Descriptors of many surface points, stored as floats pre-multiplied by the square roots of
 // the sample weights, so that the Gaussian-weighted patch distance sum_k g_k (P_a - P_b)_k^2 is
-// a plain vectorised squared norm.
+// a plain vectorised squared norm. Heights are stored in units of a length (the patch radius),
+// so the floats neither underflow nor overflow whatever the mesh's scale.
 class PatchTable {
 public:
     PatchTable(int samples, double sigma, std::size_t count);
 
     int size() const { return size_; }
-    // Stores the heights (size() values) of point index.
+    // Sets the unit of the stored heights; distances come back in unit^2.
+    void set_unit(double unit) { inverse_unit_ = 1.0 / unit; }
+    // Stores the heights (size() values, metric) of point index.
     void store(std::size_t index, const double *heights);
-    // The weighted squared distance between two stored patches (a length^2).
+    // The weighted squared distance between two stored patches, in unit^2.
     double distance2(std::size_t a, std::size_t b) const {
         const Eigen::Map<const Eigen::VectorXf> pa(&values_[a * size_], size_), pb(&values_[b * size_], size_);
         return static_cast<double>((pa - pb).squaredNorm());
@@ -78,6 +81,7 @@ public:
 
 private:
     int size_;
+    double inverse_unit_ = 1.0;
     std::vector<double> root_weights_;
     std::vector<float> values_;
 };

@@ -163,7 +163,7 @@ private:
         if (operators.valid()) operators.get(); // rethrows a failure of the factorisation
         Points div, next;
         divergence(mesh_, domain_, filtered_, s_.threads, div);
-        poisson_.solve(div, g.barycenters, next);
+        poisson_.solve(div, g.barycenters, current, next);
         current.swap(next);
         progress_.report(1.0, "solve");
     }
@@ -188,6 +188,7 @@ private:
 
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
         const PatchDescriptor descriptor(s_.samples, s_.patch_radius * mean_edge);
+        patches_.set_unit(mean_edge);
         frame_normals(mesh_, g, s_.threads, frames_);
         for_faces("descriptors", [&](int t, Scratch &scratch) {
             scratch.walker.face_vertex_rings(t, 2, scratch.items);
@@ -212,7 +213,9 @@ private:
             s_.normal_sigma > 0 ? 1.0 / (s_.normal_sigma * s_.normal_sigma) : 0.0;
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
-            const double inverse_h2 = 1.0 / (s_.h_scale * s_.h_scale * spread_[t] * spread_[t]);
+            // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
+            const double h = s_.h_scale * spread_[t] / mean_edge;
+            const double inverse_h2 = 1.0 / (h * h);
             Mat3 sum = Mat3::Zero();
             double total = 0.0;
             for (int f : scratch.items) {

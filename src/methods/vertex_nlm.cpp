@@ -47,6 +47,7 @@ void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress
     const std::vector<std::uint8_t> fixed = fixed_vertices(mesh.topology, params.flag("fix_boundary"));
     const PatchDescriptor descriptor(samples, params.real("patch_radius") * edge);
     PatchTable patches(samples, params.real("patch_sigma"), mesh.vertex_count());
+    patches.set_unit(edge); // distances in edge^2, and h below too
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<double>> heights(threads, std::vector<double>(descriptor.size()));
@@ -71,7 +72,7 @@ void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress
                     walkers[k].vertex_rings(v, 2, rings[k]);
                     descriptor.describe(point(current, v), frames[v], current, rings[k], heights[k].data());
                     patches.store(v, heights[k].data());
-                    const double h = h_scale * edge_length_spread(moments[v], kSpreadFloor * edge);
+                    const double h = h_scale * edge_length_spread(moments[v], kSpreadFloor * edge) / edge;
                     inverse_h2[v] = 1.0 / (h * h);
                 }
             },

@@ -42,11 +42,16 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     CB_.setFromTriplets(cb.begin(), cb.end());
     KFt_ = KF.transpose();
     CFt_ = CF.transpose();
-    if (free_count > 0) cholesky_.factorize(SparseMatrix(KFt_ * KF + CFt_ * CF));
+    if (free_count == 0) return;
+    SparseMatrix normal = KFt_ * KF + CFt_ * CF;
+    anchor_weight_ = 1e-10 * normal.diagonal().mean();
+    if (!(anchor_weight_ > 0.0)) anchor_weight_ = 1e-10; // K and C both vanish: all corners coincide
+    normal.diagonal().array() += anchor_weight_;
+    cholesky_.factorize(normal);
 }
 
 void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
-                                  Points &out) const {
+                                  const Points &anchor, Points &out) const {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     out.resize(n, 3);
     for (int v = 0; v < n; ++v)
@@ -56,6 +61,8 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     for (int t = 0; t < m; ++t) c.row(t) = weight_ * targets[t].transpose();
     Eigen::MatrixXd rhs = KFt_ * (Eigen::MatrixXd(divergence) - KB_ * fixed_positions_);
     rhs += CFt_ * (c - CB_ * fixed_positions_);
+    for (int v = 0; v < n; ++v)
+        if (free_index_[v] >= 0) rhs.row(free_index_[v]) += anchor_weight_ * anchor.row(v);
     const Eigen::MatrixXd x = cholesky_.solve(rhs);
     for (int v = 0; v < n; ++v)
         if (free_index_[v] >= 0) out.row(v) = x.row(free_index_[v]);

@@ -7,6 +7,9 @@
 // Eq. 5): they are eliminated, and only the free ones are unknowns. Solved through the normal
 // equations (K_F^T K_F + beta^2 C_F^T C_F) x_F = K_F^T (d - K_B x_B) + beta^2 C_F^T (c - C_B x_B)
 // with a sparse Cholesky factorisation whose symbolic analysis is reused across domains.
+// A tiny anchor eps ||x_F - x_F^0||^2 (eps = 1e-10 x the mean diagonal, x^0 the positions the
+// solve starts from) keeps the system positive definite on degenerate input (coincident or
+// collinear corners, where K vanishes) and moves a regular result by about 1e-10 relative.
 #pragma once
 
 #include "core/mesh.hpp"
@@ -28,9 +31,11 @@ public:
     // solve until the next call uses them.
     void set_domain(const FaceGradients &domain);
 
-    // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face.
+    // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face;
+    // anchor: the positions the anchor term pulls towards (the mesh entering the iteration).
     // Writes all positions to out, the fixed ones unchanged.
-    void solve(const Points &divergence, const std::vector<Vec3> &targets, Points &out) const;
+    void solve(const Points &divergence, const std::vector<Vec3> &targets, const Points &anchor,
+               Points &out) const;
 
 private:
     const Mesh &mesh_;
@@ -38,6 +43,7 @@ private:
     Eigen::MatrixXd fixed_positions_;            // x_B, one row per fixed vertex
     double weight_;
     SparseMatrix KFt_, CFt_, KB_, CB_; // K_F^T, beta C_F^T, K_B, beta C_B
+    double anchor_weight_ = 0.0;
     SparseCholesky cholesky_;
 };
 

@@ -1,0 +1,220 @@
+// Hostile input: every method on every hostile mesh returns OK with finite output (or a clear
+// error), fixed vertices stay, scale does not matter, and concurrent calls on distinct handles
+// give the sequential results.
+#include "support.hpp"
+
+#include <atomic>
+#include <thread>
+
+using test::MeshData;
+
+namespace {
+
+MeshData sphere() { return test::noisy(mdn::tools::icosphere(2, 1.0), 0.2, 31); }
+
+// Appends b to a, its indices shifted.
+MeshData join(MeshData a, const MeshData &b) {
+    const auto offset = static_cast<std::uint32_t>(a.vertex_count());
+    a.xyz.insert(a.xyz.end(), b.xyz.begin(), b.xyz.end());
+    for (std::uint32_t i : b.triangles) a.triangles.push_back(i + offset);
+    return a;
+}
+
+MeshData translated(MeshData m, double dx) {
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) m.xyz[3 * v] += dx;
+    return m;
+}
+
+// Runs every method; each must succeed with finite output and keep the vertices the topology
+// says are fixed (isolated and non-manifold ones always, boundary ones by default).
+void expect_all_methods_cope(const char *what, const MeshData &m) {
+    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    for (std::size_t method = 0; method < mdn_method_count(); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        mdn_mesh *handle = test::create(m);
+        const mdn_status status = mdn_denoise(handle, p, nullptr, nullptr);
+        if (status != MDN_OK)
+            fail_msg("%s, %s: %s (%s)", what, mdn_method_name(static_cast<mdn_method>(method)),
+                     mdn_status_string(status), mdn_last_error());
+        const MeshData out = test::fetch(handle, m);
+        for (double x : out.xyz) assert_true(std::isfinite(x));
+        for (int v = 0; v < mesh.vertex_count(); ++v)
+            if (mesh.topology.vertex_flags[v] != 0)
+                for (int k = 0; k < 3; ++k) assert_true(out.xyz[3 * v + k] == m.xyz[3 * v + k]);
+        mdn_mesh_destroy(handle);
+        mdn_params_destroy(p);
+    }
+}
+
+void test_non_manifold_edge(void **) {
+    MeshData m = sphere();
+    // A fin: a third triangle on the edge of triangle 0.
+    m.xyz.insert(m.xyz.end(), {0.0, 0.0, 3.0});
+    m.triangles.insert(m.triangles.end(), {m.triangles[0], m.triangles[1],
+                                           static_cast<std::uint32_t>(m.vertex_count() - 1)});
+    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    assert_int_equal(mesh.topology.non_manifold_edge_count, 1);
+    assert_true(mesh.topology.is(static_cast<int>(m.triangles[0]), mdn::kVertexNonManifold));
+    expect_all_methods_cope("non-manifold edge", m);
+}
+
+void test_bow_tie_vertex(void **) {
+    // Two spheres sharing one vertex: merge vertex 0 of the second into vertex 0 of the first.
+    MeshData a = sphere(), b = translated(sphere(), 2.0);
+    const MeshData both = join(a, b);
+    MeshData m = both;
+    const auto shared = static_cast<std::uint32_t>(a.vertex_count());
+    for (std::size_t i = a.triangles.size(); i < m.triangles.size(); ++i)
+        if (m.triangles[i] == shared) m.triangles[i] = 0;
+    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    assert_true(mesh.topology.is(0, mdn::kVertexNonManifold));
+    assert_true(mesh.topology.is(static_cast<int>(shared), mdn::kVertexIsolated));
+    expect_all_methods_cope("bow-tie vertex", m);
+}
+
+void test_inconsistent_orientation(void **) {
+    MeshData m = sphere();
+    for (std::size_t t = 0; t < m.triangle_count(); t += 7) std::swap(m.triangles[3 * t], m.triangles[3 * t + 1]);
+    expect_all_methods_cope("flipped triangles", m);
+}
+
+void test_duplicate_triangles(void **) {
+    MeshData m = sphere();
+    m.triangles.insert(m.triangles.end(), m.triangles.begin(), m.triangles.begin() + 30);
+    expect_all_methods_cope("duplicate triangles", m);
+}
+
+void test_degenerate_triangles(void **) {
+    MeshData m = mdn::tools::grid_patch(8, 1.0);
+    for (int k = 0; k < 3; ++k) m.xyz[3 * 20 + k] = m.xyz[3 * 21 + k]; // zero-area pair
+    m.xyz[3 * 40 + 1] += 0.5 * (1.0 / 8);                              // needles around 40
+    m.xyz[3 * 30 + 2] = 1e-9;
+    expect_all_methods_cope("zero-area and needle triangles", test::noisy(m, 0.05, 3));
+}
+
+void test_collinear_and_coincident(void **) {
+    MeshData line;
+    for (int i = 0; i < 6; ++i) line.xyz.insert(line.xyz.end(), {double(i), 0.0, 0.0});
+    line.triangles = {0, 1, 2, 1, 2, 3, 2, 3, 4, 3, 4, 5};
+    expect_all_methods_cope("collinear vertices", line);
+    MeshData point = line;
+    for (double &x : point.xyz) x = 0.25;
+    expect_all_methods_cope("coincident vertices", point);
+    // Coincident vertices with the boundary free to move: nothing to solve, still finite.
+    for (std::size_t method = 0; method < mdn_method_count(); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        assert_int_equal(mdn_params_set_int(p, "fix_boundary", 0), MDN_OK);
+        for (const MeshData *m : {&line, &point}) {
+            const MeshData out = test::denoise(*m, p);
+            for (double x : out.xyz) assert_true(std::isfinite(x));
+        }
+        mdn_params_destroy(p);
+    }
+}
+
+void test_tiny_meshes(void **) {
+    MeshData one;
+    one.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    one.triangles = {0, 1, 2};
+    expect_all_methods_cope("single triangle", one);
+    MeshData two = one;
+    two.xyz.insert(two.xyz.end(), {1, 1, 0.3});
+    two.triangles.insert(two.triangles.end(), {1, 3, 2});
+    expect_all_methods_cope("two triangles", two);
+    MeshData isolated = sphere();
+    isolated.xyz.insert(isolated.xyz.end(), {9, 9, 9, -9, -9, -9});
+    expect_all_methods_cope("isolated vertices", isolated);
+}
+
+void test_holes_and_many_components(void **) {
+    MeshData holed = sphere();
+    holed.triangles.erase(holed.triangles.begin(), holed.triangles.begin() + 3 * 12);
+    expect_all_methods_cope("sphere with holes", holed);
+    MeshData many;
+    const MeshData tetra = [] {
+        MeshData t;
+        t.xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+        t.triangles = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+        return t;
+    }();
+    for (int c = 0; c < 300; ++c) many = join(many, translated(test::noisy(tetra, 0.1, c), 3.0 * c));
+    expect_all_methods_cope("300 tetrahedra", many);
+}
+
+// Denoising a mesh scaled by s gives the scaled result, down to 1e-30 and up to 1e30.
+void test_scale_invariance(void **) {
+    const MeshData base = test::noisy(mdn::tools::box(8, 1.0), 0.2, 32);
+    for (std::size_t method = 0; method < mdn_method_count(); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        const MeshData reference = test::denoise(base, p);
+        for (double scale : {1e6, 1e-30, 1e30}) {
+            MeshData scaled = base;
+            for (double &x : scaled.xyz) x *= scale;
+            const MeshData out = test::denoise(scaled, p);
+            double worst = 0;
+            for (std::size_t i = 0; i < out.xyz.size(); ++i)
+                worst = std::max(worst, std::abs(out.xyz[i] / scale - reference.xyz[i]));
+            if (worst > 1e-7)
+                fail_msg("%s at scale %g: deviation %g (of a unit box)",
+                         mdn_method_name(static_cast<mdn_method>(method)), scale, worst);
+        }
+        mdn_params_destroy(p);
+    }
+}
+
+// Four threads, each denoising its own mesh with OpenMP inside, give the sequential results;
+// a cancellation in one thread does not touch the others.
+void test_concurrent_handles(void **) {
+    std::vector<MeshData> inputs;
+    for (int i = 0; i < 4; ++i) inputs.push_back(test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 40 + i));
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(p, "threads", 2), MDN_OK);
+    std::vector<MeshData> sequential;
+    for (const MeshData &m : inputs) sequential.push_back(test::denoise(m, p));
+
+    std::vector<MeshData> parallel(4);
+    std::vector<mdn_status> statuses(4, MDN_ERROR_INTERNAL);
+    std::vector<std::string> messages(4);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < 4; ++i)
+        threads.emplace_back([&, i] {
+            mdn_mesh *mesh = nullptr;
+            mdn_mesh_create(inputs[i].xyz.data(), inputs[i].vertex_count(), inputs[i].triangles.data(),
+                            inputs[i].triangle_count(), &mesh);
+            // Thread 3 cancels half-way; the others run to the end.
+            auto cancel = [](void *, double fraction, const char *) { return fraction > 0.5 ? 1 : 0; };
+            statuses[i] = mdn_denoise(mesh, p, i == 3 ? +cancel : nullptr, nullptr);
+            messages[i] = mdn_last_error();
+            parallel[i] = inputs[i];
+            mdn_mesh_get_vertices(mesh, parallel[i].xyz.data(), parallel[i].vertex_count());
+            mdn_mesh_destroy(mesh);
+        });
+    for (std::thread &t : threads) t.join();
+    for (int i = 0; i < 3; ++i) {
+        assert_int_equal(statuses[i], MDN_OK);
+        assert_true(test::bit_identical(parallel[i], sequential[i]));
+        assert_string_equal(messages[i].c_str(), ""); // no other thread's error leaked in
+    }
+    assert_int_equal(statuses[3], MDN_ERROR_CANCELLED);
+    assert_true(test::bit_identical(parallel[3], inputs[3]));
+    assert_true(test::contains(messages[3].c_str(), "cancelled"));
+    mdn_params_destroy(p);
+}
+
+} // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(test_non_manifold_edge),
+        cmocka_unit_test(test_bow_tie_vertex),
+        cmocka_unit_test(test_inconsistent_orientation),
+        cmocka_unit_test(test_duplicate_triangles),
+        cmocka_unit_test(test_degenerate_triangles),
+        cmocka_unit_test(test_collinear_and_coincident),
+        cmocka_unit_test(test_tiny_meshes),
+        cmocka_unit_test(test_holes_and_many_components),
+        cmocka_unit_test(test_scale_invariance),
+        cmocka_unit_test(test_concurrent_handles),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
