@@ -82,10 +82,12 @@ foreach(target meshdenoise meshdenoise_static)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endforeach()
 
-# In-tree tools and tests may use the internal C++ headers on top of the static archive.
+# In-tree tools and tests may use the internal C++ headers; they link one of the archives
+# (meshdenoise_static, or meshdenoise_faults for the fault-injection tests) themselves.
 add_library(mdn_internal INTERFACE)
-target_include_directories(mdn_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mdn_internal INTERFACE meshdenoise_static Eigen3::Eigen)
+target_include_directories(mdn_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                                                  ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mdn_internal INTERFACE Eigen3::Eigen)
 
 # ---- tools --------------------------------------------------------------------------------------
 if(MDN_BUILD_TOOLS)
@@ -116,6 +118,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
 
 # ---- tests --------------------------------------------------------------------------------------
 if(MDN_BUILD_TESTS)
+  # The library again with its fault points armed-able (core/fault_injection.hpp), for tests only.
+  add_library(meshdenoise_faults STATIC ${MDN_CORE_SOURCES})
+  target_include_directories(meshdenoise_faults PUBLIC include src)
+  target_compile_definitions(meshdenoise_faults PUBLIC MDN_FAULT_INJECTION PRIVATE MDN_BUILDING_LIBRARY)
+  target_compile_options(meshdenoise_faults PRIVATE ${MDN_WARNINGS})
+  target_link_libraries(meshdenoise_faults PUBLIC Eigen3::Eigen ${MDN_PRIVATE_DEPS})
   enable_testing()
   add_subdirectory(tests)
 endif()

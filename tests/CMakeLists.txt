@@ -7,9 +7,13 @@ endif()
 
 # cmocka tests: one executable per concern.
 function(mdn_add_cmocka_test name)
+  cmake_parse_arguments(ARG "" "LIBRARY" "" ${ARGN})
+  if(NOT ARG_LIBRARY)
+    set(ARG_LIBRARY meshdenoise_static)
+  endif()
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${MDN_WARNINGS})
-  target_link_libraries(${name} PRIVATE mdn_tools cmocka::cmocka)
+  target_link_libraries(${name} PRIVATE mdn_tools ${ARG_LIBRARY} cmocka::cmocka)
   # Real meshes (scripts/fetch_data.sh) make some tests stronger; absent, those tests skip.
   target_compile_definitions(${name} PRIVATE MDN_DATA_DIR="${PROJECT_SOURCE_DIR}/.cache/data/meshes")
   add_test(NAME ${name} COMMAND ${name})
@@ -20,6 +24,7 @@ mdn_add_cmocka_test(test_smoothing)
 mdn_add_cmocka_test(test_gradient_nlm)
 mdn_add_cmocka_test(test_comparison_methods)
 mdn_add_cmocka_test(test_robustness)
+mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
 
 # The header in strict C11, linked against the shared library as a C program would be.
 add_executable(test_header_c11 test_header_c11.c)

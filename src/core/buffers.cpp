@@ -1,6 +1,7 @@
 #include "core/buffers.hpp"
 
 #include "api/error.hpp"
+#include "core/fault_injection.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -65,6 +66,7 @@ const char *axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"
 } // namespace
 
 Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
+    MDN_FAULT_POINT();
     const std::size_t pstride =
         checked_stride("position", positions.stride, scalar_size(positions.type), positions.count);
     const std::size_t tstride =

@@ -5,6 +5,9 @@
 #include <omp.h>
 #endif
 
+#include <exception>
+#include <mutex>
+
 namespace mdn {
 
 // The number of threads a parallel region of a call may use: the "threads" parameter, where
@@ -26,6 +29,28 @@ inline int thread_index() {
     return 0;
 #endif
 }
+
+// An exception must not leave an OpenMP region (that terminates the process). Loop bodies that
+// can throw (they allocate, or reach a fault point) run through run(); the first exception is
+// kept and rethrown on the calling thread by rethrow(), after the region.
+class ExceptionCollector {
+public:
+    template <class Body> void run(Body &&body) noexcept {
+        try {
+            body();
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!first_) first_ = std::current_exception();
+        }
+    }
+    void rethrow() {
+        if (first_) std::rethrow_exception(first_);
+    }
+
+private:
+    std::mutex mutex_;
+    std::exception_ptr first_;
+};
 
 // Runs body(begin, end) over [0, count) in chunks of about chunk_size items, with each chunk's
 // items split over threads by body's own "omp parallel for"; between chunks calls

@@ -32,6 +32,7 @@
 //    the mesh smoothed by this many uniform-Laplacian steps (step 0.5), because the projector
 //    field is blind to the orientation of folded noisy triangles, which would otherwise survive
 //    the solve.
+#include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/laplacian.hpp"
@@ -118,11 +119,17 @@ private:
     // Runs body(t, scratch) for every face in parallel, reporting progress between chunks.
     template <class Body> void for_faces(const char *name, Body &&body) {
         const int m = mesh_.triangle_count();
+        ExceptionCollector errors;
         for_chunks(
             m, kChunk,
             [&](int first, int last) {
 #pragma omp parallel for schedule(dynamic, 64) num_threads(s_.threads)
-                for (int t = first; t < last; ++t) body(t, scratch_[thread_index()]);
+                for (int t = first; t < last; ++t)
+                    errors.run([&] {
+                        MDN_FAULT_POINT();
+                        body(t, scratch_[thread_index()]);
+                    });
+                errors.rethrow();
             },
             [&](double done) { progress_.report(done, name); });
     }

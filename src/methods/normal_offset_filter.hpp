@@ -4,6 +4,7 @@
 // the mesh within a radius of v. The methods differ only in the weight.
 #pragma once
 
+#include "core/fault_injection.hpp"
 #include "core/mesh.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
@@ -28,12 +29,14 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
     out = p;
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> found(threads);
+    ExceptionCollector errors;
     for_chunks(
         n, 8192,
         [&](int first, int last) {
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-            for (int v = first; v < last; ++v) {
-                if (fixed[v] || normals[v].squaredNorm() == 0.0) continue;
+            for (int v = first; v < last; ++v) errors.run([&] {
+                if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
+                MDN_FAULT_POINT();
                 std::vector<int> &near = found[thread_index()];
                 walkers[thread_index()].vertices_within(v, p, radius, near);
                 const Vec3 pv = point(p, v), nv = normals[v];
@@ -46,7 +49,8 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
                     total += w;
                 }
                 if (total > 0.0) out.row(v) = (pv + nv * (sum / total)).transpose();
-            }
+            });
+            errors.rethrow();
         },
         [&](double done) { progress.report(done, stage); });
 }

@@ -1,5 +1,6 @@
 #include "methods/umbrella_iteration.hpp"
 
+#include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 #include "geometry/laplacian.hpp"
 
@@ -17,6 +18,7 @@ void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer
     std::vector<double> weights;
     for (int it = 0; it < iterations; ++it) {
         for (double step : steps) {
+            MDN_FAULT_POINT();
             edge_weights(mesh, current, kind, threads, weights);
             umbrella_step(mesh, current, weights, step, fixed, threads, next);
             current.swap(next);

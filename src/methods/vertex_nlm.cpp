@@ -52,6 +52,7 @@ void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<double>> heights(threads, std::vector<double>(descriptor.size()));
     constexpr double kSpreadFloor = 0.02; // as in the gradient method
+    ExceptionCollector errors;
 
     Points current = mesh.positions, next;
     std::vector<Vec3> normals, frames;
@@ -67,14 +68,16 @@ void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress
             mesh.vertex_count(), 8192,
             [&](int first, int last) {
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-                for (int v = first; v < last; ++v) {
+                for (int v = first; v < last; ++v) errors.run([&] {
+                    MDN_FAULT_POINT();
                     const int k = thread_index();
                     walkers[k].vertex_rings(v, 2, rings[k]);
                     descriptor.describe(point(current, v), frames[v], current, rings[k], heights[k].data());
                     patches.store(v, heights[k].data());
                     const double h = h_scale * edge_length_spread(moments[v], kSpreadFloor * edge) / edge;
                     inverse_h2[v] = 1.0 / (h * h);
-                }
+                });
+                errors.rethrow();
             },
             [&](double done) { progress.report(done, "descriptors"); });
         progress.enter(begin + 0.4 * span, begin + span);

@@ -1,10 +1,12 @@
 #include "solve/sparse_cholesky.hpp"
 
 #include "api/error.hpp"
+#include "core/fault_injection.hpp"
 
 namespace mdn {
 
 void SparseCholesky::factorize(const SparseMatrix &M) {
+    MDN_FAULT_POINT();
     if (M.rows() != analysed_rows_ || M.nonZeros() != analysed_nonzeros_) {
         solver_.analyzePattern(M);
         analysed_rows_ = M.rows();
