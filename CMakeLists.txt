@@ -113,6 +113,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
 # Relocatable: the prefix is found relative to the .pc file, so installing with --prefix works.
 file(RELATIVE_PATH MDN_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(pkgconfig/meshdenoise.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc @ONLY)
+# pkg-config's convention for using a build tree: PKG_CONFIG_PATH=build finds this first.
+configure_file(pkgconfig/meshdenoise-uninstalled.pc.in
+               ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-uninstalled.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
@@ -126,4 +129,5 @@ if(MDN_BUILD_TESTS)
   target_link_libraries(meshdenoise_faults PUBLIC Eigen3::Eigen ${MDN_PRIVATE_DEPS})
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(bindings)
 endif()

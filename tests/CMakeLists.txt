@@ -51,6 +51,9 @@ add_test(NAME test_install_consumers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/packaging/test_consumers.sh
                  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-prefix
                  ${CMAKE_CURRENT_SOURCE_DIR}/packaging)
+# Every test that runs cmake --install on the build tree (it rewrites install_manifest.txt)
+# holds this lock; bindings/CMakeLists.txt takes it too.
+set_tests_properties(test_install_consumers PROPERTIES RESOURCE_LOCK build_tree_install)
 
 # README's parameter table and C example stay true.
 add_test(NAME test_readme

@@ -18,7 +18,9 @@
  *    calling thread.
  *  - The library never prints, reads no environment variables or files, and keeps no global state
  *    beyond the thread-local error message.
- *  - Enum values are frozen: new ones are only appended.
+ *  - Enum values are frozen: new ones are only appended. Each enum ends with a *_MAX_ENUM
+ *    sentinel (not a value) that makes it int-sized, so any int a caller passes is a defined
+ *    value to the library, which rejects the unknown ones.
  *
  * SPDX-License-Identifier: BSD-3-Clause
  */
@@ -72,7 +74,8 @@ typedef enum mdn_status {
     MDN_ERROR_OUT_OF_MEMORY = 3,
     MDN_ERROR_NUMERICAL = 4, /* the solve failed or produced non-finite values */
     MDN_ERROR_CANCELLED = 5, /* the progress callback asked to stop */
-    MDN_ERROR_INTERNAL = 6
+    MDN_ERROR_INTERNAL = 6,
+    MDN_STATUS_MAX_ENUM = 0x7fffffff
 } mdn_status;
 
 /* A static, human-readable name of a status ("ok", "invalid argument", ...). An unknown value
@@ -91,8 +94,8 @@ MDN_API const char *mdn_last_error(void);
 /* A triangle mesh owned by the library: vertex positions plus fixed connectivity. */
 typedef struct mdn_mesh mdn_mesh;
 
-typedef enum mdn_scalar { MDN_FLOAT32 = 0, MDN_FLOAT64 = 1 } mdn_scalar;
-typedef enum mdn_index { MDN_UINT32 = 0, MDN_UINT64 = 1 } mdn_index;
+typedef enum mdn_scalar { MDN_FLOAT32 = 0, MDN_FLOAT64 = 1, MDN_SCALAR_MAX_ENUM = 0x7fffffff } mdn_scalar;
+typedef enum mdn_index { MDN_UINT32 = 0, MDN_UINT64 = 1, MDN_INDEX_MAX_ENUM = 0x7fffffff } mdn_index;
 
 /* Creates a mesh from tightly packed xyz doubles (3 * vertex_count values) and tightly packed
  * uint32 triangles (3 * triangle_count indices, zero-based). Both buffers are copied; the caller
@@ -150,7 +153,8 @@ typedef enum mdn_method {
     MDN_METHOD_BILATERAL = 1,    /* Fleishman et al. 2003 */
     MDN_METHOD_VERTEX_NLM = 2,   /* Yoshizawa et al. 2006 */
     MDN_METHOD_TAUBIN = 3,       /* Taubin 1995, lambda|mu smoothing */
-    MDN_METHOD_LAPLACIAN = 4     /* explicit Laplacian smoothing */
+    MDN_METHOD_LAPLACIAN = 4,    /* explicit Laplacian smoothing */
+    MDN_METHOD_MAX_ENUM = 0x7fffffff
 } mdn_method;
 
 /* Number of methods (valid mdn_method values are 0 .. mdn_method_count() - 1). */
@@ -170,8 +174,9 @@ typedef struct mdn_params mdn_params;
 typedef enum mdn_param_type {
     MDN_PARAM_INT = 0,    /* an integer; set with mdn_params_set_int() */
     MDN_PARAM_DOUBLE = 1, /* a real number; set with mdn_params_set_double() or _set_int() */
-    MDN_PARAM_CHOICE = 2  /* one of named options; set with mdn_params_set_choice() or by index
+    MDN_PARAM_CHOICE = 2, /* one of named options; set with mdn_params_set_choice() or by index
                              with mdn_params_set_int() */
+    MDN_PARAM_TYPE_MAX_ENUM = 0x7fffffff
 } mdn_param_type;
 
 /* Creates the parameter set of a method, filled with its defaults. Release it with

@@ -5,6 +5,7 @@
 #include "core/buffers.hpp"
 #include "core/locality.hpp"
 #include "core/mesh.hpp"
+#include "core/normalization.hpp"
 #include "core/progress.hpp"
 #include "geometry/measures.hpp"
 #include "methods/methods.hpp"
@@ -14,6 +15,7 @@
 #include <new>
 
 using mdn::Error;
+
 using mdn::guarded;
 using mdn::require_not_null;
 
@@ -38,6 +40,7 @@ const char *mdn_status_string(mdn_status status) {
     case MDN_ERROR_NUMERICAL: return "numerical failure";
     case MDN_ERROR_CANCELLED: return "cancelled";
     case MDN_ERROR_INTERNAL: return "internal error";
+    case MDN_STATUS_MAX_ENUM: break;
     }
     return "unknown status";
 }
@@ -273,27 +276,32 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
         }
         const mdn::ParamSet &set = params->set;
         mdn::Progress tracker(progress, user);
-        mdn::Points result;
+        mdn::Mesh &m = mesh->mesh;
         // All used vertices at one point: no scale to measure, nothing to denoise; every
         // method's answer is the input.
-        if (mdn::bounding_box_diagonal(mesh->mesh, mesh->mesh.positions) == 0.0) {
+        const double diagonal = mdn::bounding_box_diagonal(m, m.positions);
+        if (diagonal == 0.0) {
             tracker.report(1.0, "done");
             return;
         }
+        const mdn::Normalization frame(m, diagonal);
+        const mdn::Points normalized = frame.apply(m.positions);
+        mdn::Points result;
         switch (set.spec().id) {
-        case MDN_METHOD_GRADIENT_NLM: mdn::run_gradient_nlm(mesh->mesh, set, tracker, result); break;
-        case MDN_METHOD_BILATERAL: mdn::run_bilateral(mesh->mesh, set, tracker, result); break;
-        case MDN_METHOD_VERTEX_NLM: mdn::run_vertex_nlm(mesh->mesh, set, tracker, result); break;
-        case MDN_METHOD_TAUBIN: mdn::run_taubin(mesh->mesh, set, tracker, result); break;
-        case MDN_METHOD_LAPLACIAN: mdn::run_laplacian(mesh->mesh, set, tracker, result); break;
+        case MDN_METHOD_GRADIENT_NLM: mdn::run_gradient_nlm(m, normalized, set, tracker, result); break;
+        case MDN_METHOD_BILATERAL: mdn::run_bilateral(m, normalized, set, tracker, result); break;
+        case MDN_METHOD_VERTEX_NLM: mdn::run_vertex_nlm(m, normalized, set, tracker, result); break;
+        case MDN_METHOD_TAUBIN: mdn::run_taubin(m, normalized, set, tracker, result); break;
+        case MDN_METHOD_LAPLACIAN: mdn::run_laplacian(m, normalized, set, tracker, result); break;
         default: throw Error(MDN_ERROR_INTERNAL, "method without an implementation");
         }
-        if (!result.allFinite())
+        mdn::Points denoised = frame.undo(result, normalized, m.positions);
+        if (!denoised.allFinite())
             throw Error(MDN_ERROR_NUMERICAL, std::string("method ") + set.spec().name +
                                                  " produced non-finite coordinates");
         tracker.enter(1.0, 1.0);
         tracker.report(1.0, "done");
-        mesh->mesh.positions.swap(result); // the only write to the mesh: all or nothing
+        m.positions.swap(denoised); // the only lasting write to the mesh: all or nothing
     });
 }
 

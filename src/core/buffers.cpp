@@ -18,6 +18,7 @@ std::size_t scalar_size(mdn_scalar type) {
     switch (type) {
     case MDN_FLOAT32: return sizeof(float);
     case MDN_FLOAT64: return sizeof(double);
+    case MDN_SCALAR_MAX_ENUM: break;
     }
     throw Error(MDN_ERROR_INVALID_ARGUMENT,
                 "unknown scalar type " + std::to_string(static_cast<int>(type)) +
@@ -28,6 +29,7 @@ std::size_t index_size(mdn_index type) {
     switch (type) {
     case MDN_UINT32: return sizeof(std::uint32_t);
     case MDN_UINT64: return sizeof(std::uint64_t);
+    case MDN_INDEX_MAX_ENUM: break;
     }
     throw Error(MDN_ERROR_INVALID_ARGUMENT,
                 "unknown index type " + std::to_string(static_cast<int>(type)) +
@@ -140,7 +142,7 @@ void export_positions(const Points &positions, const std::vector<int> &original,
                       mdn_scalar type, std::size_t stride, std::size_t capacity) {
     require_not_null(data, "positions");
     const std::size_t n = static_cast<std::size_t>(positions.rows());
-    stride = checked_stride("position", stride, scalar_size(type), capacity);
+    stride = checked_stride("position", stride, scalar_size(type), n); // only n are written
     if (capacity < n) {
         std::ostringstream msg;
         msg << "the buffer holds " << capacity << " vertices but the mesh has " << n;

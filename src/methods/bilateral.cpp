@@ -12,15 +12,16 @@
 
 namespace mdn {
 
-void run_bilateral(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
+void run_bilateral(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
+              Points &out) {
     const int iterations = params.integer("iterations");
     const int threads = resolve_threads(params.integer("threads"));
-    const double edge = mean_edge_length(mesh, mesh.positions);
+    const double edge = mean_edge_length(mesh, input);
     const double sigma_c = params.real("sigma_c") * edge, sigma_s = params.real("sigma_s") * edge;
     const double closeness = -0.5 / (sigma_c * sigma_c), similarity = -0.5 / (sigma_s * sigma_s);
     const std::vector<std::uint8_t> fixed = fixed_vertices(mesh.topology, params.flag("fix_boundary"));
 
-    Points current = mesh.positions, next;
+    Points current = input, next;
     std::vector<Vec3> normals;
     for (int it = 0; it < iterations; ++it) {
         progress.enter(static_cast<double>(it) / iterations, static_cast<double>(it + 1) / iterations);

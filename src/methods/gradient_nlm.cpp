@@ -94,16 +94,16 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
 
 class GradientNlm {
 public:
-    GradientNlm(const Mesh &mesh, const ParamSet &params, Progress &progress)
-        : mesh_(mesh), s_(params), progress_(progress),
+    GradientNlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress)
+        : mesh_(mesh), input_(input), s_(params), progress_(progress),
           fixed_(fixed_vertices(mesh.topology, s_.fix_boundary)),
-          poisson_(mesh, fixed_, mesh.positions, s_.barycenter_weight),
+          poisson_(mesh, fixed_, input, s_.barycenter_weight),
           patches_(s_.samples, s_.patch_sigma, mesh.triangle_count()) {
         for (int i = 0; i < s_.threads; ++i) scratch_.emplace_back(mesh);
     }
 
     void run(Points &out) {
-        Points current = mesh_.positions;
+        Points current = input_;
         for (int it = 0; it < s_.iterations; ++it) {
             const double begin = static_cast<double>(it) / s_.iterations, span = 1.0 / s_.iterations;
             iterate(it, current, begin, span);
@@ -247,6 +247,7 @@ private:
     }
 
     const Mesh &mesh_;
+    const Points &input_;
     const Settings s_;
     Progress &progress_;
     std::vector<std::uint8_t> fixed_;
@@ -261,8 +262,9 @@ private:
 
 } // namespace
 
-void run_gradient_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
-    GradientNlm(mesh, params, progress).run(out);
+void run_gradient_nlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
+              Points &out) {
+    GradientNlm(mesh, input, params, progress).run(out);
 }
 
 } // namespace mdn

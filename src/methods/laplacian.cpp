@@ -4,8 +4,9 @@
 
 namespace mdn {
 
-void run_laplacian(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
-    iterate_umbrella(mesh, params, {params.real("lambda")}, progress, out);
+void run_laplacian(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
+              Points &out) {
+    iterate_umbrella(mesh, input, params, {params.real("lambda")}, progress, out);
 }
 
 } // namespace mdn

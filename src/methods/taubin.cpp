@@ -5,8 +5,9 @@
 
 namespace mdn {
 
-void run_taubin(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
-    iterate_umbrella(mesh, params, {params.real("lambda"), params.real("mu")}, progress, out);
+void run_taubin(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
+              Points &out) {
+    iterate_umbrella(mesh, input, params, {params.real("lambda"), params.real("mu")}, progress, out);
 }
 
 } // namespace mdn

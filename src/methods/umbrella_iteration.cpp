@@ -6,7 +6,8 @@
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer_list<double> steps,
+void iterate_umbrella(const Mesh &mesh, const Points &input, const ParamSet &params,
+                      std::initializer_list<double> steps,
                       Progress &progress, Points &out) {
     const int iterations = params.integer("iterations");
     const auto kind = static_cast<EdgeWeights>(params.integer("weights"));
@@ -14,7 +15,7 @@ void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer
     const std::vector<std::uint8_t> fixed =
         fixed_vertices(mesh.topology, params.flag("fix_boundary"));
 
-    Points current = mesh.positions, next;
+    Points current = input, next;
     std::vector<double> weights;
     for (int it = 0; it < iterations; ++it) {
         for (double step : steps) {

@@ -8,7 +8,8 @@
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const ParamSet &params, std::initializer_list<double> steps,
+void iterate_umbrella(const Mesh &mesh, const Points &input, const ParamSet &params,
+                      std::initializer_list<double> steps,
                       Progress &progress, Points &out);
 
 } // namespace mdn

@@ -38,10 +38,11 @@ void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threa
 
 } // namespace
 
-void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress, Points &out) {
+void run_vertex_nlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
+              Points &out) {
     const int iterations = params.integer("iterations"), samples = params.integer("patch_samples");
     const int threads = resolve_threads(params.integer("threads"));
-    const double edge = mean_edge_length(mesh, mesh.positions);
+    const double edge = mean_edge_length(mesh, input);
     const double sigma_d = params.real("sigma_d") * edge, h_scale = params.real("h_scale");
     const double spatial = -0.5 / (sigma_d * sigma_d);
     const std::vector<std::uint8_t> fixed = fixed_vertices(mesh.topology, params.flag("fix_boundary"));
@@ -54,7 +55,7 @@ void run_vertex_nlm(const Mesh &mesh, const ParamSet &params, Progress &progress
     constexpr double kSpreadFloor = 0.02; // as in the gradient method
     ExceptionCollector errors;
 
-    Points current = mesh.positions, next;
+    Points current = input, next;
     std::vector<Vec3> normals, frames;
     std::vector<Eigen::Vector3d> moments;
     std::vector<double> inverse_h2(mesh.vertex_count());

@@ -1,0 +1,189 @@
+"""ctypes declarations of the C API (include/meshdenoise/meshdenoise.h) and the library loader.
+
+The shared library is looked up, in this order:
+
+1. the environment variable ``MESHDENOISE_LIBRARY``: the full path of the ``.so`` to load;
+2. the installation prefix that contains this package: when the package lives in
+   ``<prefix>/lib/python3.X/site-packages/meshdenoise`` (or ``dist-packages``; ``<prefix>`` may
+   also be ``<P>/local``, where Debian's pip puts ``--prefix P`` installs, and then ``<P>`` is
+   tried too), ``<prefix>/lib/``, ``<prefix>/lib64/`` and ``<prefix>/lib/<multiarch>/`` are
+   searched for ``libmeshdenoise.so.0``;
+3. the system loader: ``libmeshdenoise.so.0`` (LD_LIBRARY_PATH, ld.so.cache), then
+   ``ctypes.util.find_library("meshdenoise")``.
+"""
+
+import ctypes
+import ctypes.util
+import glob
+import os
+import threading
+
+from . import _errors
+
+#: The major version of the C API this binding is written for, and the oldest minor it needs.
+EXPECTED_MAJOR = 0
+MINIMUM_MINOR = 1
+
+SONAME = "libmeshdenoise.so.0"
+
+# mdn_scalar, mdn_index, mdn_param_type (frozen C enum values).
+FLOAT32 = 0
+FLOAT64 = 1
+UINT32 = 0
+UINT64 = 1
+PARAM_INT = 0
+PARAM_DOUBLE = 1
+PARAM_CHOICE = 2
+
+c_status = ctypes.c_int
+c_enum = ctypes.c_int
+mesh_p = ctypes.c_void_p  # mdn_mesh *
+params_p = ctypes.c_void_p  # mdn_params *
+
+#: typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
+PROGRESS_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, ctypes.c_char_p)
+
+_c_size_p = ctypes.POINTER(ctypes.c_size_t)
+_c_double_p = ctypes.POINTER(ctypes.c_double)
+_c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
+
+# name: (restype, argtypes), in the header's order.
+PROTOTYPES = {
+    "mdn_version": (ctypes.c_uint, []),
+    "mdn_version_string": (ctypes.c_char_p, []),
+    "mdn_status_string": (ctypes.c_char_p, [c_status]),
+    "mdn_last_error": (ctypes.c_char_p, []),
+    "mdn_mesh_create": (c_status, [_c_double_p, ctypes.c_size_t, _c_uint32_p, ctypes.c_size_t,
+                                   ctypes.POINTER(mesh_p)]),
+    "mdn_mesh_create_strided": (c_status, [ctypes.c_void_p, c_enum, ctypes.c_size_t,
+                                           ctypes.c_size_t, ctypes.c_void_p, c_enum,
+                                           ctypes.c_size_t, ctypes.c_size_t,
+                                           ctypes.POINTER(mesh_p)]),
+    "mdn_mesh_destroy": (None, [mesh_p]),
+    "mdn_mesh_vertex_count": (ctypes.c_size_t, [mesh_p]),
+    "mdn_mesh_triangle_count": (ctypes.c_size_t, [mesh_p]),
+    "mdn_mesh_get_vertices": (c_status, [mesh_p, _c_double_p, ctypes.c_size_t]),
+    "mdn_mesh_get_vertices_strided": (c_status, [mesh_p, ctypes.c_void_p, c_enum,
+                                                 ctypes.c_size_t, ctypes.c_size_t]),
+    "mdn_method_count": (ctypes.c_size_t, []),
+    "mdn_method_name": (ctypes.c_char_p, [c_enum]),
+    "mdn_method_from_name": (c_status, [ctypes.c_char_p, ctypes.POINTER(c_enum)]),
+    "mdn_params_create": (c_status, [c_enum, ctypes.POINTER(params_p)]),
+    "mdn_params_destroy": (None, [params_p]),
+    "mdn_params_method": (c_enum, [params_p]),
+    "mdn_params_set_int": (c_status, [params_p, ctypes.c_char_p, ctypes.c_longlong]),
+    "mdn_params_set_double": (c_status, [params_p, ctypes.c_char_p, ctypes.c_double]),
+    "mdn_params_set_choice": (c_status, [params_p, ctypes.c_char_p, ctypes.c_char_p]),
+    "mdn_params_get_double": (c_status, [params_p, ctypes.c_char_p, _c_double_p]),
+    "mdn_params_get_int": (c_status, [params_p, ctypes.c_char_p,
+                                      ctypes.POINTER(ctypes.c_longlong)]),
+    "mdn_params_get_choice": (c_status, [params_p, ctypes.c_char_p,
+                                         ctypes.POINTER(ctypes.c_char_p)]),
+    "mdn_params_count": (ctypes.c_size_t, [params_p]),
+    "mdn_params_name": (ctypes.c_char_p, [params_p, ctypes.c_size_t]),
+    "mdn_params_bounds": (c_status, [params_p, ctypes.c_char_p, _c_double_p, _c_double_p]),
+    "mdn_params_type": (c_status, [params_p, ctypes.c_char_p, ctypes.POINTER(c_enum)]),
+    "mdn_params_default": (c_status, [params_p, ctypes.c_char_p, _c_double_p]),
+    "mdn_params_description": (ctypes.c_char_p, [params_p, ctypes.c_char_p]),
+    "mdn_params_choice_name": (ctypes.c_char_p, [params_p, ctypes.c_char_p, ctypes.c_size_t]),
+    "mdn_params_preset_name": (ctypes.c_char_p, [params_p, ctypes.c_size_t]),
+    "mdn_params_apply_preset": (c_status, [params_p, ctypes.c_char_p]),
+    "mdn_denoise": (c_status, [mesh_p, params_p, PROGRESS_FN, ctypes.c_void_p]),
+}
+
+_lock = threading.Lock()
+_lib = None
+_lib_path = None
+
+
+def _prefix_candidates():
+    """Libraries of the prefix this package is installed in, if it is installed in one."""
+    package = os.path.dirname(os.path.abspath(__file__))
+    site = os.path.dirname(package)  # <prefix>/lib/python3.X/site-packages
+    version = os.path.dirname(site)
+    if (os.path.basename(site) not in ("site-packages", "dist-packages")
+            or not os.path.basename(version).startswith("python")):
+        return []  # in place, or pip --target: no prefix
+    prefix = os.path.dirname(os.path.dirname(version))
+    prefixes = [prefix]
+    if os.path.basename(prefix) == "local":  # Debian: pip --prefix P puts packages in P/local
+        prefixes.append(os.path.dirname(prefix))
+    found = []
+    for directory in prefixes:
+        for pattern in ("lib", "lib64", os.path.join("lib", "*-linux-gnu")):
+            found.extend(sorted(glob.glob(os.path.join(directory, pattern, SONAME))))
+    return found
+
+
+def _candidates():
+    """(description, path-or-name) in lookup order."""
+    env = os.environ.get("MESHDENOISE_LIBRARY")
+    if env:
+        # An explicit choice: no fallback, so a wrong path is an error and not a silent swap.
+        return [("MESHDENOISE_LIBRARY", env)]
+    result = [("installation prefix", path) for path in _prefix_candidates()]
+    result.append(("system loader", SONAME))
+    found = ctypes.util.find_library("meshdenoise")
+    if found:
+        result.append(("ctypes.util.find_library", found))
+    return result
+
+
+def _declare(lib):
+    for name, (restype, argtypes) in PROTOTYPES.items():
+        function = getattr(lib, name)
+        function.restype = restype
+        function.argtypes = argtypes
+
+
+def _load():
+    errors = []
+    for origin, path in _candidates():
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError as error:
+            errors.append("%s (%s): %s" % (path, origin, error))
+            continue
+        try:
+            _declare(lib)
+        except AttributeError as error:
+            errors.append("%s (%s): not libmeshdenoise or too old: %s" % (path, origin, error))
+            continue
+        version = lib.mdn_version()
+        major, minor = version >> 16, (version >> 8) & 0xFF
+        if major != EXPECTED_MAJOR or minor < MINIMUM_MINOR:
+            raise ImportError(
+                "%s has version %s but this meshdenoise binding needs %d.x with x >= %d"
+                % (path, lib.mdn_version_string().decode(), EXPECTED_MAJOR, MINIMUM_MINOR))
+        return lib, path
+    raise ImportError("cannot load libmeshdenoise; set MESHDENOISE_LIBRARY to the full path of "
+                      "libmeshdenoise.so.0. Tried:\n  " + "\n  ".join(errors))
+
+
+def lib():
+    """The loaded CDLL (loaded and checked on first use)."""
+    global _lib, _lib_path
+    if _lib is None:
+        with _lock:
+            if _lib is None:
+                _lib, _lib_path = _load()
+    return _lib
+
+
+def library_path():
+    """The path (or soname) the library was loaded from."""
+    lib()
+    return _lib_path
+
+
+def last_error():
+    return lib().mdn_last_error().decode("utf-8", "replace")
+
+
+def check(status):
+    """Raises the exception of a failed status with the calling thread's last error."""
+    if status != _errors.OK:
+        message = last_error()
+        if not message:
+            message = lib().mdn_status_string(status).decode()
+        raise _errors.error_class(status)(message, status)

@@ -1,0 +1,575 @@
+"""The Python API over the C functions of _capi: Params, Mesh, denoise() and introspection."""
+
+import array
+import collections
+import ctypes
+import keyword
+import math
+import numbers
+import threading
+
+from . import _capi
+from . import _errors
+
+try:  # numpy is optional: without it, vertices and triangles are sequences of 3-sequences.
+    import numpy as _np
+except ImportError:  # pragma: no cover - depends on the interpreter
+    _np = None
+
+DEFAULT_METHOD = "gradient-nlm"
+
+_LLONG_MIN, _LLONG_MAX = -(2 ** 63), 2 ** 63 - 1
+_TYPE_NAMES = {_capi.PARAM_INT: "int", _capi.PARAM_DOUBLE: "double", _capi.PARAM_CHOICE: "choice"}
+
+ParameterInfo = collections.namedtuple("ParameterInfo",
+                                       "name type default bounds doc choices")
+ParameterInfo.__doc__ = """A parameter's description, from the C introspection functions.
+
+name: the C name; type: "int", "double" or "choice"; default: an int, a float or the name of the
+default option; bounds: inclusive (lo, hi) (a choice: option indices); doc: the one-line
+description including the unit; choices: the option names of a choice, else ()."""
+
+
+def _text(value):
+    return value.decode("utf-8", "replace") if value is not None else None
+
+
+def _encode(name, what):
+    if not isinstance(name, str):
+        raise TypeError("%s must be a str, got %s" % (what, type(name).__name__))
+    if "\0" in name:
+        raise ValueError("%s contains a NUL character: %r" % (what, name))
+    return name.encode("utf-8")
+
+
+def methods():
+    """The names of all methods, in the order of the C enum mdn_method. Some may not be built in
+    this version of the library (mdn_denoise then raises InvalidArgumentError)."""
+    lib = _capi.lib()
+    return [_text(lib.mdn_method_name(i)) for i in range(lib.mdn_method_count())]
+
+
+def _method_id(method):
+    value = _capi.c_enum()
+    _capi.check(_capi.lib().mdn_method_from_name(_encode(method, "method"), ctypes.byref(value)))
+    return value.value
+
+
+def parameters(method=DEFAULT_METHOD):
+    """The parameters of a method as a list of ParameterInfo."""
+    with Params(method) as params:
+        return params.describe()
+
+
+def presets(method=DEFAULT_METHOD):
+    """The names of a method's presets (e.g. ["paper"])."""
+    with Params(method) as params:
+        return params.presets()
+
+
+def version():
+    """The run-time library's version string, "major.minor.patch"."""
+    return _text(_capi.lib().mdn_version_string())
+
+
+class Params:
+    """A method's parameter set (owns an mdn_params handle), filled with the defaults.
+
+    Parameter names are the C names; ``params["iterations"] = 5`` or ``Params("taubin",
+    iterations=5, weights="cotangent")``. A name that is a Python keyword (``lambda``) may also be
+    written with a trailing underscore (``lambda_=0.3``). Values: int parameters take ints,
+    double parameters ints or floats, choice parameters an option name (or its index).
+    The C library forbids using one handle from two threads at once, so runs in several threads
+    that share one Params object take turns; give each thread its own (or pass method names).
+    """
+
+    def __init__(self, method=DEFAULT_METHOD, preset=None, **values):
+        self._handle = None
+        self._lock = threading.RLock()
+        self._in_use = 0
+        method_id = _method_id(method)
+        handle = _capi.params_p()
+        _capi.check(_capi.lib().mdn_params_create(method_id, ctypes.byref(handle)))
+        self._handle = handle
+        self._method = _text(_capi.lib().mdn_method_name(method_id))
+        try:
+            if preset is not None:
+                self.apply_preset(preset)
+            self.update(values)
+        except BaseException:
+            self.close()
+            raise
+
+    # ---- lifetime ----
+    def close(self):
+        """Releases the handle (idempotent)."""
+        with self._lock:
+            if self._in_use:
+                raise RuntimeError("Params.close() while a denoise() uses them")
+            handle, self._handle = self._handle, None
+            if handle is not None:
+                _capi.lib().mdn_params_destroy(handle)
+
+    def __del__(self):
+        try:
+            if getattr(self, "_handle", None) is not None:
+                self.close()
+        except Exception:  # interpreter shutdown
+            pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    @property
+    def closed(self):
+        return self._handle is None
+
+    def _live(self):
+        if self._handle is None:
+            raise ValueError("the Params are closed")
+        return self._handle
+
+    def _mutable(self):
+        if self._in_use:
+            raise RuntimeError("Params cannot change while a denoise() uses them")
+        return self._live()
+
+    # ---- introspection ----
+    @property
+    def method(self):
+        """The method's name."""
+        return self._method
+
+    def names(self):
+        """The parameter names, in the library's order."""
+        with self._lock:
+            handle, lib = self._live(), _capi.lib()
+            return [_text(lib.mdn_params_name(handle, i))
+                    for i in range(lib.mdn_params_count(handle))]
+
+    def presets(self):
+        """The method's preset names."""
+        with self._lock:
+            handle, lib, result = self._live(), _capi.lib(), []
+            while True:
+                name = lib.mdn_params_preset_name(handle, len(result))
+                if name is None:
+                    return result
+                result.append(_text(name))
+
+    def _c_name(self, name):
+        """The encoded C name; 'lambda_' stands for 'lambda' (a Python keyword)."""
+        if isinstance(name, str) and name.endswith("_") and keyword.iskeyword(name[:-1]):
+            name = name[:-1]
+        return _encode(name, "parameter name")
+
+    def _type(self, cname):
+        value = _capi.c_enum()
+        _capi.check(_capi.lib().mdn_params_type(self._live(), cname, ctypes.byref(value)))
+        return value.value
+
+    def info(self, name):
+        """The ParameterInfo of one parameter."""
+        with self._lock:
+            handle, lib, cname = self._live(), _capi.lib(), self._c_name(name)
+            kind = self._type(cname)
+            lo, hi, default = ctypes.c_double(), ctypes.c_double(), ctypes.c_double()
+            _capi.check(lib.mdn_params_bounds(handle, cname, ctypes.byref(lo), ctypes.byref(hi)))
+            _capi.check(lib.mdn_params_default(handle, cname, ctypes.byref(default)))
+            choices = []
+            if kind == _capi.PARAM_CHOICE:
+                while True:
+                    option = lib.mdn_params_choice_name(handle, cname, len(choices))
+                    if option is None:
+                        break
+                    choices.append(_text(option))
+            if kind == _capi.PARAM_DOUBLE:
+                bounds, default_value = (lo.value, hi.value), default.value
+            else:
+                bounds, default_value = (int(lo.value), int(hi.value)), int(default.value)
+                if kind == _capi.PARAM_CHOICE:
+                    default_value = choices[default_value]
+            return ParameterInfo(cname.decode(), _TYPE_NAMES.get(kind, str(kind)), default_value,
+                                 bounds, _text(lib.mdn_params_description(handle, cname)),
+                                 tuple(choices))
+
+    def describe(self):
+        """ParameterInfo of every parameter."""
+        return [self.info(name) for name in self.names()]
+
+    # ---- values ----
+    def __getitem__(self, name):
+        with self._lock:
+            handle, lib, cname = self._live(), _capi.lib(), self._c_name(name)
+            kind = self._type(cname)
+            if kind == _capi.PARAM_DOUBLE:
+                value = ctypes.c_double()
+                _capi.check(lib.mdn_params_get_double(handle, cname, ctypes.byref(value)))
+                return value.value
+            if kind == _capi.PARAM_CHOICE:
+                option = ctypes.c_char_p()
+                _capi.check(lib.mdn_params_get_choice(handle, cname, ctypes.byref(option)))
+                return _text(option.value)
+            value = ctypes.c_longlong()
+            _capi.check(lib.mdn_params_get_int(handle, cname, ctypes.byref(value)))
+            return value.value
+
+    get = __getitem__
+
+    def __setitem__(self, name, value):
+        with self._lock:
+            handle, lib, cname = self._mutable(), _capi.lib(), self._c_name(name)
+            kind = self._type(cname)
+            what = "parameter '%s' of method %s" % (cname.decode(), self._method)
+            if kind == _capi.PARAM_CHOICE and isinstance(value, str):
+                _capi.check(lib.mdn_params_set_choice(handle, cname, _encode(value, "option")))
+            elif kind in (_capi.PARAM_INT, _capi.PARAM_CHOICE):
+                if not isinstance(value, numbers.Integral):
+                    raise TypeError("%s is %s; got %r" % (
+                        what, "an integer" if kind == _capi.PARAM_INT
+                        else "a choice (an option name or index)", value))
+                value = min(max(int(value), _LLONG_MIN), _LLONG_MAX)  # the C bounds check rejects
+                _capi.check(lib.mdn_params_set_int(handle, cname, value))
+            else:
+                if isinstance(value, (str, bytes)) or not isinstance(value, numbers.Real):
+                    raise TypeError("%s is a real number; got %r" % (what, value))
+                try:
+                    value = float(value)
+                except OverflowError:  # a huge int: out of bounds anyway, let C say so
+                    value = math.copysign(math.inf, value)
+                _capi.check(lib.mdn_params_set_double(handle, cname, value))
+
+    set = __setitem__
+
+    def update(self, values=(), **more):
+        """Sets several parameters from a mapping or pairs, then keywords."""
+        if hasattr(values, "keys"):
+            values = [(key, values[key]) for key in values.keys()]
+        for name, value in list(values) + list(more.items()):
+            self[name] = value
+
+    def apply_preset(self, preset):
+        """Resets every parameter to its default, then applies the named preset."""
+        with self._lock:
+            _capi.check(_capi.lib().mdn_params_apply_preset(self._mutable(),
+                                                            _encode(preset, "preset")))
+
+    def as_dict(self):
+        """{name: current value}."""
+        return {name: self[name] for name in self.names()}
+
+    def copy(self):
+        """An independent Params of the same method with the same values."""
+        return Params(self._method, **self.as_dict())
+
+    def __iter__(self):
+        return iter(self.names())
+
+    def __len__(self):
+        return len(self.names())
+
+    def __contains__(self, name):
+        return name in self.names()
+
+    def __repr__(self):
+        if self._handle is None:
+            return "<closed meshdenoise.Params %s>" % self._method
+        values = ", ".join("%s=%r" % item for item in self.as_dict().items())
+        return "Params(%r, %s)" % (self._method, values)
+
+
+# ---- buffers ------------------------------------------------------------------------------
+
+class _Buffer:
+    """A pointer, its C type and byte stride, the count, and the object that owns the memory."""
+
+    __slots__ = ("pointer", "ctype", "stride", "count", "owner")
+
+    def __init__(self, pointer, ctype, stride, count, owner):
+        self.pointer, self.ctype, self.stride, self.count, self.owner = \
+            pointer, ctype, stride, count, owner
+
+
+def _is_ndarray(value):
+    return _np is not None and isinstance(value, _np.ndarray)
+
+
+def _strided_view(a):
+    """a itself if the C API can read it in place (the 3 values of a row contiguous, a
+    non-negative row stride of at least one row), else a contiguous copy; and its row stride."""
+    item = a.itemsize
+    rows, (row_stride, col_stride) = a.shape[0], a.strides
+    if rows <= 1 and col_stride == item:
+        return a, 0  # a single row: its row stride is meaningless, say "packed"
+    if col_stride == item and row_stride >= 3 * item:
+        return a, row_stride
+    a = _np.ascontiguousarray(a)
+    return a, 3 * item
+
+
+def _require_rows_of_3(a, what):
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError("%s must have shape (n, 3), got %s" % (what, a.shape))
+
+
+def _vertex_buffer(vertices):
+    if _is_ndarray(vertices):
+        a = vertices
+        _require_rows_of_3(a, "vertices")
+        if a.dtype.kind not in "fiub":
+            raise TypeError("vertices must be real numbers, got dtype %s" % a.dtype)
+        if a.dtype.kind != "f" or a.dtype.itemsize not in (4, 8):
+            a = a.astype(_np.float64)
+        elif not a.dtype.isnative:
+            a = a.astype(a.dtype.newbyteorder("="))
+        a, stride = _strided_view(a)
+        ctype = _capi.FLOAT32 if a.dtype.itemsize == 4 else _capi.FLOAT64
+        return _Buffer(a.ctypes.data, ctype, stride, a.shape[0], a)
+    flat = []
+    for index, vertex in enumerate(vertices):
+        if len(vertex) != 3:
+            raise ValueError("vertex %d has %d coordinates, expected 3" % (index, len(vertex)))
+        flat.extend(vertex)
+    values = array.array("d", flat)
+    return _Buffer(values.buffer_info()[0], _capi.FLOAT64, 0, len(values) // 3, values)
+
+
+def _bad_index(row, value):
+    reason = "a negative index" if value < 0 else "beyond any valid index"
+    return _errors.InvalidMeshError("triangle %d uses vertex %d, %s" % (row, value, reason),
+                                    _errors.ERROR_INVALID_MESH)
+
+
+def _triangle_buffer(triangles):
+    if _is_ndarray(triangles):
+        t = triangles
+        _require_rows_of_3(t, "triangles")
+        if t.dtype.kind not in "iu":
+            raise TypeError("triangles must be integers, got dtype %s" % t.dtype)
+        if t.dtype.kind == "i" and t.size and t.min() < 0:
+            row = int(_np.argmax((t < 0).any(axis=1)))
+            raise _bad_index(row, int(t[row][t[row] < 0][0]))
+        if t.dtype.itemsize not in (4, 8):
+            t = t.astype(_np.uint32)
+        elif not t.dtype.isnative:
+            t = t.astype(t.dtype.newbyteorder("="))
+        if t.dtype.kind == "i":
+            t = t.view(_np.uint32 if t.dtype.itemsize == 4 else _np.uint64)  # same bytes
+        t, stride = _strided_view(t)
+        ctype = _capi.UINT32 if t.dtype.itemsize == 4 else _capi.UINT64
+        return _Buffer(t.ctypes.data, ctype, stride, t.shape[0], t)
+    flat = []
+    for index, triangle in enumerate(triangles):
+        if len(triangle) != 3:
+            raise ValueError("triangle %d has %d indices, expected 3" % (index, len(triangle)))
+        flat.extend(triangle)
+    for position, value in enumerate(flat):
+        if not isinstance(value, numbers.Integral):
+            raise TypeError("triangle %d has a non-integer index %r" % (position // 3, value))
+        if not 0 <= value < 2 ** 64:
+            raise _bad_index(position // 3, value)
+    indices = array.array("Q", flat)
+    return _Buffer(indices.buffer_info()[0], _capi.UINT64, 0, len(indices) // 3, indices)
+
+
+# ---- progress ------------------------------------------------------------------------------
+
+class _Progress:
+    """The C callback around a Python progress(fraction, stage): a true result cancels; an
+    exception cancels and is kept to be re-raised once the C call has returned."""
+
+    def __init__(self, callback):
+        self.callback = callback
+        self.exception = None
+        self.function = _capi.PROGRESS_FN(self) if callback is not None else _capi.PROGRESS_FN()
+
+    def __call__(self, user, fraction, stage):
+        if self.exception is not None:
+            return 1
+        try:
+            return 1 if self.callback(fraction, _text(stage) or "") else 0
+        except BaseException as error:  # noqa: B036 - KeyboardInterrupt must not unwind into C
+            self.exception = error
+            return 1
+
+    def reraise(self):
+        error, self.exception = self.exception, None
+        if error is not None:
+            try:
+                raise error
+            finally:
+                error = None
+
+
+# ---- meshes --------------------------------------------------------------------------------
+
+class Mesh:
+    """A triangle mesh owned by the library (an mdn_mesh handle).
+
+    ``vertices``: an (n, 3) numpy array (float32 or float64, any layout) or a sequence of
+    3-sequences; ``triangles``: an (m, 3) integer numpy array (uint32, uint64, or signed and
+    non-negative) or a sequence of 3-sequences of ints. Both are copied. ``vertices`` (the
+    property) returns a new array of the kind given: numpy with the input's float dtype
+    (float64 for other dtypes), or a list of [x, y, z] lists.
+    """
+
+    def __init__(self, vertices, triangles):
+        self._handle = None
+        self._lock = threading.RLock()
+        self._busy = False
+        positions = _vertex_buffer(vertices)
+        indices = _triangle_buffer(triangles)
+        self._numpy_dtype = positions.owner.dtype if _is_ndarray(positions.owner) else None
+        handle = _capi.mesh_p()
+        _capi.check(_capi.lib().mdn_mesh_create_strided(
+            positions.pointer, positions.ctype, positions.stride, positions.count,
+            indices.pointer, indices.ctype, indices.stride, indices.count, ctypes.byref(handle)))
+        self._handle = handle
+
+    # ---- lifetime ----
+    def close(self):
+        """Releases the handle (idempotent)."""
+        with self._lock:
+            if self._busy:
+                raise RuntimeError("Mesh.close() from the progress callback of its denoise()")
+            handle, self._handle = self._handle, None
+            if handle is not None:
+                _capi.lib().mdn_mesh_destroy(handle)
+
+    def __del__(self):
+        try:
+            if getattr(self, "_handle", None) is not None:
+                self.close()
+        except Exception:  # interpreter shutdown
+            pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    @property
+    def closed(self):
+        return self._handle is None
+
+    def _live(self):
+        if self._handle is None:
+            raise ValueError("the Mesh is closed")
+        return self._handle
+
+    # ---- contents ----
+    @property
+    def vertex_count(self):
+        with self._lock:
+            return _capi.lib().mdn_mesh_vertex_count(self._live())
+
+    @property
+    def triangle_count(self):
+        with self._lock:
+            return _capi.lib().mdn_mesh_triangle_count(self._live())
+
+    @property
+    def vertices(self):
+        """The current positions, a new array of the kind the mesh was created from."""
+        return self.get_vertices()
+
+    def get_vertices(self, dtype=None):
+        """The current positions. dtype: None (the kind the mesh was created from), "list"
+        (a list of [x, y, z] lists), or a numpy float dtype (float32 or float64)."""
+        if dtype is None:
+            dtype = self._numpy_dtype if self._numpy_dtype is not None else "list"
+        with self._lock:
+            handle, lib = self._live(), _capi.lib()
+            count = lib.mdn_mesh_vertex_count(handle)
+            if isinstance(dtype, str) and dtype == "list":
+                values = array.array("d", bytes(24 * count))
+                _capi.check(lib.mdn_mesh_get_vertices_strided(
+                    handle, values.buffer_info()[0], _capi.FLOAT64, 0, count))
+                it = iter(values)
+                return [[x, y, z] for x, y, z in zip(it, it, it)]
+            if _np is None:
+                raise TypeError("dtype %r needs numpy, which is not installed" % (dtype,))
+            dtype = _np.dtype(dtype)
+            if dtype not in (_np.dtype(_np.float32), _np.dtype(_np.float64)):
+                raise TypeError("vertices can be fetched as float32 or float64, not %s" % dtype)
+            out = _np.empty((count, 3), dtype=dtype)
+            ctype = _capi.FLOAT32 if dtype.itemsize == 4 else _capi.FLOAT64
+            _capi.check(lib.mdn_mesh_get_vertices_strided(handle, out.ctypes.data, ctype, 0,
+                                                          count))
+            return out
+
+    # ---- denoising ----
+    def denoise(self, method=DEFAULT_METHOD, progress=None, preset=None, **params):
+        """Denoises the mesh in place.
+
+        method: a method name (see methods()) or a Params object. preset: a preset name applied
+        first; params: parameter values by C name. progress: a callable progress(fraction,
+        stage) called on this thread; a true result cancels (CancelledError), an exception
+        cancels and propagates. On any error the vertices stay exactly as they were.
+        """
+        if isinstance(method, Params):
+            owned = preset is not None or bool(params)
+            settings = method.copy() if owned else method
+            if owned:
+                if preset is not None:
+                    settings.apply_preset(preset)
+                settings.update(params)
+        else:
+            owned, settings = True, Params(method, preset=preset, **params)
+        try:
+            self._run(settings, progress)
+        finally:
+            if owned:
+                settings.close()
+
+    def _run(self, settings, progress):
+        callback = _Progress(progress)
+        with self._lock, settings._lock:
+            handle = self._live()
+            if self._busy:
+                raise RuntimeError("Mesh.denoise() called from its own progress callback")
+            self._busy = True
+            settings._in_use += 1
+            try:
+                status = _capi.lib().mdn_denoise(handle, settings._live(), callback.function,
+                                                 None)
+                if status != _errors.OK:
+                    message = _capi.last_error()  # read on this thread before anything else
+            finally:
+                settings._in_use -= 1
+                self._busy = False
+                callback.function = None  # the C call is over: break the callback's cycle
+        callback.reraise()
+        if status != _errors.OK:
+            raise _errors.error_class(status)(message, status)
+
+    def __repr__(self):
+        if self._handle is None:
+            return "<closed meshdenoise.Mesh>"
+        return "<meshdenoise.Mesh %d vertices, %d triangles>" % (self.vertex_count,
+                                                                 self.triangle_count)
+
+
+def denoise(vertices, triangles, method=DEFAULT_METHOD, progress=None, preset=None, **params):
+    """Returns denoised copies of vertices: a numpy array of the input's float dtype for a numpy
+    input, else a list of [x, y, z] lists. See Mesh.denoise() for the other arguments."""
+    if isinstance(method, Params):
+        settings, owned = method, False
+        if preset is not None or params:
+            settings, owned = method.copy(), True
+            if preset is not None:
+                settings.apply_preset(preset)
+            settings.update(params)
+    else:
+        settings, owned = Params(method, preset=preset, **params), True
+    try:
+        with Mesh(vertices, triangles) as mesh:
+            mesh._run(settings, progress)
+            return mesh.vertices
+    finally:
+        if owned:
+            settings.close()

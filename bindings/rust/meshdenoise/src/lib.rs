@@ -1,0 +1,733 @@
+//! Safe Rust binding of libmeshdenoise, triangle-mesh denoising (the C API in
+//! `include/meshdenoise/meshdenoise.h`; raw declarations in [`meshdenoise_sys`]).
+//!
+//! ```no_run
+//! use meshdenoise::{Mesh, Method, Params};
+//! use std::ops::ControlFlow;
+//!
+//! # fn main() -> Result<(), meshdenoise::Error> {
+//! let vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+//! let triangles = [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+//! // One call, default parameters:
+//! let smooth = meshdenoise::denoise(&vertices, &triangles, Method::GradientNlm)?;
+//! // Or a mesh handle, parameters and a progress callback (Break cancels):
+//! let mut mesh = Mesh::new(&vertices, &triangles)?;
+//! let mut params = Params::new(Method::Taubin)?;
+//! params.set_int("iterations", 20)?;
+//! params.set_choice("weights", "cotangent")?;
+//! mesh.denoise(&params, Some(|fraction: f64, stage: &str| {
+//!     eprintln!("{stage}: {:.0}%", 100.0 * fraction);
+//!     ControlFlow::Continue(())
+//! }))?;
+//! let result: Vec<[f64; 3]> = mesh.vertices();
+//! # let _ = (smooth, result);
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! Errors carry the library's [`Status`] and its message (`mdn_last_error()`). A failed or
+//! cancelled [`Mesh::denoise`] leaves the vertices exactly as they were. A panic inside the
+//! progress callback cancels the C call and is resumed once it has returned. [`Mesh`] and
+//! [`Params`] are `Send` (a handle may move between threads) but not `Sync` (the library forbids
+//! two threads on one handle at once).
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub use meshdenoise_sys as sys;
+
+use std::any::Any;
+use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::fmt;
+use std::ops::ControlFlow;
+use std::panic::{self, AssertUnwindSafe};
+use std::ptr::{self, NonNull};
+use std::str::FromStr;
+
+// ---- errors -----------------------------------------------------------------------------------
+
+/// An `mdn_status` other than `MDN_OK`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Status {
+    /// Null pointer, unknown name, value out of bounds, method not built.
+    InvalidArgument,
+    /// NaN/Inf, bad index, too few elements, unsupported topology.
+    InvalidMesh,
+    OutOfMemory,
+    /// The solve failed or produced non-finite values.
+    Numerical,
+    /// The progress callback asked to stop.
+    Cancelled,
+    Internal,
+    /// A status this binding does not know (from a newer library).
+    Unknown(i32),
+}
+
+impl Status {
+    fn from_raw(status: sys::mdn_status) -> Status {
+        match status {
+            sys::MDN_ERROR_INVALID_ARGUMENT => Status::InvalidArgument,
+            sys::MDN_ERROR_INVALID_MESH => Status::InvalidMesh,
+            sys::MDN_ERROR_OUT_OF_MEMORY => Status::OutOfMemory,
+            sys::MDN_ERROR_NUMERICAL => Status::Numerical,
+            sys::MDN_ERROR_CANCELLED => Status::Cancelled,
+            sys::MDN_ERROR_INTERNAL => Status::Internal,
+            other => Status::Unknown(other),
+        }
+    }
+
+    /// The C value (`MDN_ERROR_*`).
+    pub fn code(self) -> i32 {
+        match self {
+            Status::InvalidArgument => sys::MDN_ERROR_INVALID_ARGUMENT,
+            Status::InvalidMesh => sys::MDN_ERROR_INVALID_MESH,
+            Status::OutOfMemory => sys::MDN_ERROR_OUT_OF_MEMORY,
+            Status::Numerical => sys::MDN_ERROR_NUMERICAL,
+            Status::Cancelled => sys::MDN_ERROR_CANCELLED,
+            Status::Internal => sys::MDN_ERROR_INTERNAL,
+            Status::Unknown(code) => code,
+        }
+    }
+
+    /// The library's name of the status ("invalid argument", ...).
+    pub fn name(self) -> &'static str {
+        // SAFETY: mdn_status_string never fails and returns a static string.
+        unsafe { static_str(sys::mdn_status_string(self.code())) }.unwrap_or("unknown status")
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A failed call: the status and the library's message naming the offending value.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Error {
+    pub status: Status,
+    pub message: String,
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.status, self.message)
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// The error of a failed status, with the calling thread's `mdn_last_error()`.
+fn last_error(status: sys::mdn_status) -> Error {
+    // SAFETY: mdn_last_error never returns NULL; the text is copied before any other call.
+    let message = unsafe { CStr::from_ptr(sys::mdn_last_error()) }.to_string_lossy().into_owned();
+    Error { status: Status::from_raw(status), message }
+}
+
+fn check(status: sys::mdn_status) -> Result<(), Error> {
+    if status == sys::MDN_OK {
+        Ok(())
+    } else {
+        Err(last_error(status))
+    }
+}
+
+fn c_string(what: &str, text: &str) -> Result<CString, Error> {
+    CString::new(text).map_err(|_| Error {
+        status: Status::InvalidArgument,
+        message: format!("{what} {text:?} contains a NUL byte"),
+    })
+}
+
+/// # Safety
+/// `text` is NULL or a NUL-terminated string that lives for the rest of the program.
+unsafe fn static_str(text: *const c_char) -> Option<&'static str> {
+    if text.is_null() {
+        None
+    } else {
+        // SAFETY: per the caller; the library's static strings are ASCII.
+        unsafe { CStr::from_ptr(text) }.to_str().ok()
+    }
+}
+
+// ---- versions ---------------------------------------------------------------------------------
+
+/// The run-time library's version (major, minor, patch).
+pub fn version() -> (u32, u32, u32) {
+    // SAFETY: never fails.
+    let v = unsafe { sys::mdn_version() };
+    (v >> 16, (v >> 8) & 0xff, v & 0xff)
+}
+
+/// The run-time library's version as "major.minor.patch".
+pub fn version_string() -> &'static str {
+    // SAFETY: never fails, a static string.
+    unsafe { static_str(sys::mdn_version_string()) }.unwrap_or("")
+}
+
+// ---- methods ----------------------------------------------------------------------------------
+
+/// A denoising method (`mdn_method`). Some may not be built in a given library version: their
+/// [`Mesh::denoise`] fails with [`Status::InvalidArgument`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum Method {
+    /// Wu, Xu and Xia 2011: non-local means on the gradient field + Poisson reconstruction.
+    #[default]
+    GradientNlm,
+    /// Fleishman et al. 2003.
+    Bilateral,
+    /// Yoshizawa et al. 2006.
+    VertexNlm,
+    /// Taubin 1995, lambda|mu smoothing.
+    Taubin,
+    /// Explicit Laplacian smoothing.
+    Laplacian,
+}
+
+impl Method {
+    /// Every method this binding knows, in the order of the C enum.
+    pub const ALL: [Method; 5] = [
+        Method::GradientNlm,
+        Method::Bilateral,
+        Method::VertexNlm,
+        Method::Taubin,
+        Method::Laplacian,
+    ];
+
+    /// The C value.
+    pub fn raw(self) -> sys::mdn_method {
+        match self {
+            Method::GradientNlm => sys::MDN_METHOD_GRADIENT_NLM,
+            Method::Bilateral => sys::MDN_METHOD_BILATERAL,
+            Method::VertexNlm => sys::MDN_METHOD_VERTEX_NLM,
+            Method::Taubin => sys::MDN_METHOD_TAUBIN,
+            Method::Laplacian => sys::MDN_METHOD_LAPLACIAN,
+        }
+    }
+
+    /// The method of a C value, if this binding knows it.
+    pub fn from_raw(raw: sys::mdn_method) -> Option<Method> {
+        Method::ALL.iter().copied().find(|m| m.raw() == raw)
+    }
+
+    /// The library's name ("gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian").
+    pub fn name(self) -> &'static str {
+        // SAFETY: a static string or NULL.
+        unsafe { static_str(sys::mdn_method_name(self.raw())) }.unwrap_or(match self {
+            Method::GradientNlm => "gradient-nlm",
+            Method::Bilateral => "bilateral",
+            Method::VertexNlm => "vertex-nlm",
+            Method::Taubin => "taubin",
+            Method::Laplacian => "laplacian",
+        })
+    }
+
+    /// Looks a method up by its name; the error lists the valid ones.
+    pub fn from_name(name: &str) -> Result<Method, Error> {
+        let name = c_string("method name", name)?;
+        let mut raw: sys::mdn_method = 0;
+        // SAFETY: valid string and out pointer.
+        check(unsafe { sys::mdn_method_from_name(name.as_ptr(), &mut raw) })?;
+        Method::from_raw(raw).ok_or_else(|| Error {
+            status: Status::InvalidArgument,
+            message: format!("method {raw} is newer than this binding"),
+        })
+    }
+
+    /// The methods of the run-time library that this binding knows.
+    pub fn all() -> Vec<Method> {
+        // SAFETY: never fails.
+        let count = unsafe { sys::mdn_method_count() };
+        (0..count).filter_map(|i| c_int::try_from(i).ok().and_then(Method::from_raw)).collect()
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+    fn from_str(name: &str) -> Result<Method, Error> {
+        Method::from_name(name)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+// ---- parameters -------------------------------------------------------------------------------
+
+/// The type of a parameter (`mdn_param_type`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ParamType {
+    /// Set with [`Params::set_int`].
+    Int,
+    /// Set with [`Params::set_double`] (or `set_int`).
+    Double,
+    /// One of named options: [`Params::set_choice`] (or `set_int` with the option's index).
+    Choice,
+    /// A type this binding does not know.
+    Unknown(i32),
+}
+
+/// A parameter's value, typed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Int(i64),
+    Double(f64),
+    Choice(&'static str),
+}
+
+/// The description of one parameter, from the C introspection functions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamInfo {
+    pub name: &'static str,
+    pub kind: ParamType,
+    /// The default (a choice: the index of its default option).
+    pub default: f64,
+    /// Inclusive bounds (a choice: 0 ..= options - 1).
+    pub bounds: (f64, f64),
+    /// A one-line description including the unit.
+    pub description: &'static str,
+    /// The option names of a choice, else empty.
+    pub choices: Vec<&'static str>,
+}
+
+/// A method's parameter set (`mdn_params`), filled with the method's defaults.
+pub struct Params {
+    raw: NonNull<sys::mdn_params>,
+    method: Method,
+}
+
+// SAFETY: the library allows moving a handle between threads; &Params is not shared (not Sync).
+unsafe impl Send for Params {}
+
+impl Params {
+    /// The parameter set of a method, with its defaults.
+    pub fn new(method: Method) -> Result<Params, Error> {
+        let mut raw = ptr::null_mut();
+        // SAFETY: valid out pointer.
+        check(unsafe { sys::mdn_params_create(method.raw(), &mut raw) })?;
+        let raw = NonNull::new(raw).expect("mdn_params_create succeeded with a NULL handle");
+        Ok(Params { raw, method })
+    }
+
+    /// The raw handle, still owned by self.
+    pub fn as_ptr(&self) -> *const sys::mdn_params {
+        self.raw.as_ptr()
+    }
+
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    /// Sets an integer or choice parameter (a choice by its index), or a double one to an
+    /// integer value. An unknown name (the message lists the valid ones) or a value outside
+    /// the bounds is an error and leaves the parameter as it was.
+    pub fn set_int(&mut self, name: &str, value: i64) -> Result<(), Error> {
+        let name = c_string("parameter name", name)?;
+        // SAFETY: live handle, valid string.
+        check(unsafe { sys::mdn_params_set_int(self.raw.as_ptr(), name.as_ptr(), value) })
+    }
+
+    /// Sets a double parameter (an integer or choice one is the wrong type).
+    pub fn set_double(&mut self, name: &str, value: f64) -> Result<(), Error> {
+        let name = c_string("parameter name", name)?;
+        // SAFETY: live handle, valid string.
+        check(unsafe { sys::mdn_params_set_double(self.raw.as_ptr(), name.as_ptr(), value) })
+    }
+
+    /// Sets a choice parameter by the name of the option, e.g. `("weights", "cotangent")`.
+    pub fn set_choice(&mut self, name: &str, option: &str) -> Result<(), Error> {
+        let name = c_string("parameter name", name)?;
+        let option = c_string("option", option)?;
+        // SAFETY: live handle, valid strings.
+        check(unsafe {
+            sys::mdn_params_set_choice(self.raw.as_ptr(), name.as_ptr(), option.as_ptr())
+        })
+    }
+
+    /// Resets every parameter to its default, then applies the named preset (e.g. "paper").
+    pub fn preset(&mut self, preset: &str) -> Result<(), Error> {
+        let preset = c_string("preset", preset)?;
+        // SAFETY: live handle, valid string.
+        check(unsafe { sys::mdn_params_apply_preset(self.raw.as_ptr(), preset.as_ptr()) })
+    }
+
+    /// Reads an integer or choice parameter (a choice: its index).
+    pub fn get_int(&self, name: &str) -> Result<i64, Error> {
+        let name = c_string("parameter name", name)?;
+        let mut value = 0;
+        // SAFETY: live handle, valid string and out pointer.
+        check(unsafe { sys::mdn_params_get_int(self.raw.as_ptr(), name.as_ptr(), &mut value) })?;
+        Ok(value)
+    }
+
+    /// Reads any parameter as a double (a choice: its index).
+    pub fn get_double(&self, name: &str) -> Result<f64, Error> {
+        let name = c_string("parameter name", name)?;
+        let mut value = 0.0;
+        // SAFETY: live handle, valid string and out pointer.
+        check(unsafe { sys::mdn_params_get_double(self.raw.as_ptr(), name.as_ptr(), &mut value) })?;
+        Ok(value)
+    }
+
+    /// Reads a choice parameter's current option name.
+    pub fn get_choice(&self, name: &str) -> Result<&'static str, Error> {
+        let name = c_string("parameter name", name)?;
+        let mut option = ptr::null();
+        // SAFETY: live handle, valid string and out pointer; the option is a static string.
+        unsafe {
+            check(sys::mdn_params_get_choice(self.raw.as_ptr(), name.as_ptr(), &mut option))?;
+            Ok(static_str(option).unwrap_or(""))
+        }
+    }
+
+    /// The type of a parameter.
+    pub fn kind(&self, name: &str) -> Result<ParamType, Error> {
+        let name = c_string("parameter name", name)?;
+        let mut kind: sys::mdn_param_type = 0;
+        // SAFETY: live handle, valid string and out pointer.
+        check(unsafe { sys::mdn_params_type(self.raw.as_ptr(), name.as_ptr(), &mut kind) })?;
+        Ok(match kind {
+            sys::MDN_PARAM_INT => ParamType::Int,
+            sys::MDN_PARAM_DOUBLE => ParamType::Double,
+            sys::MDN_PARAM_CHOICE => ParamType::Choice,
+            other => ParamType::Unknown(other),
+        })
+    }
+
+    /// Reads a parameter with the getter of its type.
+    pub fn get(&self, name: &str) -> Result<Value, Error> {
+        Ok(match self.kind(name)? {
+            ParamType::Int => Value::Int(self.get_int(name)?),
+            ParamType::Choice => Value::Choice(self.get_choice(name)?),
+            ParamType::Double | ParamType::Unknown(_) => Value::Double(self.get_double(name)?),
+        })
+    }
+
+    /// Sets a parameter with the setter of the value's type.
+    pub fn set(&mut self, name: &str, value: Value) -> Result<(), Error> {
+        match value {
+            Value::Int(v) => self.set_int(name, v),
+            Value::Double(v) => self.set_double(name, v),
+            Value::Choice(v) => self.set_choice(name, v),
+        }
+    }
+
+    /// The parameter names, in the library's order.
+    pub fn names(&self) -> Vec<&'static str> {
+        // SAFETY: live handle; names are static strings.
+        let count = unsafe { sys::mdn_params_count(self.raw.as_ptr()) };
+        (0..count)
+            .filter_map(|i| unsafe { static_str(sys::mdn_params_name(self.raw.as_ptr(), i)) })
+            .collect()
+    }
+
+    /// The method's preset names.
+    pub fn presets(&self) -> Vec<&'static str> {
+        let mut presets = Vec::new();
+        // SAFETY: live handle; NULL past the end.
+        while let Some(name) =
+            unsafe { static_str(sys::mdn_params_preset_name(self.raw.as_ptr(), presets.len())) }
+        {
+            presets.push(name);
+        }
+        presets
+    }
+
+    /// The description of one parameter.
+    pub fn info(&self, name: &str) -> Result<ParamInfo, Error> {
+        let kind = self.kind(name)?;
+        let c_name = c_string("parameter name", name)?;
+        let raw = self.raw.as_ptr();
+        let (mut lo, mut hi, mut default) = (0.0, 0.0, 0.0);
+        // SAFETY: live handle, valid string and out pointers; results are static strings.
+        unsafe {
+            check(sys::mdn_params_bounds(raw, c_name.as_ptr(), &mut lo, &mut hi))?;
+            check(sys::mdn_params_default(raw, c_name.as_ptr(), &mut default))?;
+            let mut choices = Vec::new();
+            while let Some(option) =
+                static_str(sys::mdn_params_choice_name(raw, c_name.as_ptr(), choices.len()))
+            {
+                choices.push(option);
+            }
+            let name = self.names().into_iter().find(|n| *n == name).unwrap_or("");
+            Ok(ParamInfo {
+                name,
+                kind,
+                default,
+                bounds: (lo, hi),
+                description: static_str(sys::mdn_params_description(raw, c_name.as_ptr()))
+                    .unwrap_or(""),
+                choices,
+            })
+        }
+    }
+
+    /// The description of every parameter.
+    pub fn infos(&self) -> Vec<ParamInfo> {
+        self.names().into_iter().filter_map(|name| self.info(name).ok()).collect()
+    }
+}
+
+impl Clone for Params {
+    /// A copy with the same values (the C API has no copy function: the values are replayed).
+    fn clone(&self) -> Params {
+        let mut copy = Params::new(self.method).expect("cannot create a parameter set");
+        for name in self.names() {
+            let value = self.get(name).expect("cannot read a parameter");
+            copy.set(name, value).expect("cannot copy a parameter");
+        }
+        copy
+    }
+}
+
+impl fmt::Debug for Params {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut s = f.debug_struct("Params");
+        s.field("method", &self.method);
+        for name in self.names() {
+            match self.get(name) {
+                Ok(Value::Int(v)) => s.field(name, &v),
+                Ok(Value::Double(v)) => s.field(name, &v),
+                Ok(Value::Choice(v)) => s.field(name, &v),
+                Err(e) => s.field(name, &e.message),
+            };
+        }
+        s.finish()
+    }
+}
+
+impl Drop for Params {
+    fn drop(&mut self) {
+        // SAFETY: owned handle, released once.
+        unsafe { sys::mdn_params_destroy(self.raw.as_ptr()) }
+    }
+}
+
+// ---- meshes -----------------------------------------------------------------------------------
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+    impl Sealed for u32 {}
+    impl Sealed for u64 {}
+}
+
+/// A position type the library reads: f32 (widened exactly) or f64.
+pub trait Scalar: sealed::Sealed + Copy {
+    const RAW: sys::mdn_scalar;
+}
+impl Scalar for f32 {
+    const RAW: sys::mdn_scalar = sys::MDN_FLOAT32;
+}
+impl Scalar for f64 {
+    const RAW: sys::mdn_scalar = sys::MDN_FLOAT64;
+}
+
+/// An index type the library reads: u32 or u64.
+pub trait Index: sealed::Sealed + Copy {
+    const RAW: sys::mdn_index;
+}
+impl Index for u32 {
+    const RAW: sys::mdn_index = sys::MDN_UINT32;
+}
+impl Index for u64 {
+    const RAW: sys::mdn_index = sys::MDN_UINT64;
+}
+
+/// The type of a progress callback: `(fraction in [0, 1], stage) -> Break to cancel`.
+pub type Progress = fn(f64, &str) -> ControlFlow<()>;
+
+/// "No progress callback", for [`Mesh::denoise`]: `mesh.denoise(&params, NO_PROGRESS)`.
+pub const NO_PROGRESS: Option<Progress> = None;
+
+/// A triangle mesh owned by the library (`mdn_mesh`): positions plus fixed connectivity.
+pub struct Mesh {
+    raw: NonNull<sys::mdn_mesh>,
+}
+
+// SAFETY: the library allows moving a handle between threads; &Mesh is not shared (not Sync).
+unsafe impl Send for Mesh {}
+
+struct Callback<'a, F> {
+    function: &'a mut F,
+    panic: Option<Box<dyn Any + Send + 'static>>,
+}
+
+/// The C progress callback: calls the closure, never lets a panic unwind into C.
+unsafe extern "C" fn trampoline<F>(user: *mut c_void, fraction: f64, stage: *const c_char) -> c_int
+where
+    F: FnMut(f64, &str) -> ControlFlow<()>,
+{
+    // SAFETY: user is the &mut Callback<F> that Mesh::denoise passed, alive during the call.
+    let state = unsafe { &mut *(user as *mut Callback<'_, F>) };
+    if state.panic.is_some() {
+        return 1;
+    }
+    let stage = if stage.is_null() {
+        std::borrow::Cow::Borrowed("")
+    } else {
+        // SAFETY: the library passes a NUL-terminated static string.
+        unsafe { CStr::from_ptr(stage) }.to_string_lossy()
+    };
+    match panic::catch_unwind(AssertUnwindSafe(|| (state.function)(fraction, &stage))) {
+        Ok(ControlFlow::Continue(())) => 0,
+        Ok(ControlFlow::Break(())) => 1,
+        Err(payload) => {
+            state.panic = Some(payload);
+            1
+        }
+    }
+}
+
+impl Mesh {
+    /// A mesh from xyz positions and zero-based triangles (both copied).
+    pub fn new(vertices: &[[f64; 3]], triangles: &[[u32; 3]]) -> Result<Mesh, Error> {
+        Mesh::from_buffers(vertices, triangles)
+    }
+
+    /// A mesh from f32 or f64 positions and u32 or u64 triangles (both copied).
+    pub fn from_buffers<S: Scalar, I: Index>(
+        vertices: &[[S; 3]],
+        triangles: &[[I; 3]],
+    ) -> Result<Mesh, Error> {
+        let mut raw = ptr::null_mut();
+        // SAFETY: both slices are packed arrays of 3 values (stride 0 = packed) of the declared
+        // types, read during the call only.
+        check(unsafe {
+            sys::mdn_mesh_create_strided(
+                vertices.as_ptr() as *const c_void,
+                S::RAW,
+                0,
+                vertices.len(),
+                triangles.as_ptr() as *const c_void,
+                I::RAW,
+                0,
+                triangles.len(),
+                &mut raw,
+            )
+        })?;
+        let raw = NonNull::new(raw).expect("mdn_mesh_create succeeded with a NULL handle");
+        Ok(Mesh { raw })
+    }
+
+    /// The raw handle, still owned by self.
+    pub fn as_ptr(&self) -> *const sys::mdn_mesh {
+        self.raw.as_ptr()
+    }
+
+    pub fn vertex_count(&self) -> usize {
+        // SAFETY: live handle.
+        unsafe { sys::mdn_mesh_vertex_count(self.raw.as_ptr()) }
+    }
+
+    pub fn triangle_count(&self) -> usize {
+        // SAFETY: live handle.
+        unsafe { sys::mdn_mesh_triangle_count(self.raw.as_ptr()) }
+    }
+
+    /// The current positions.
+    pub fn vertices(&self) -> Vec<[f64; 3]> {
+        let mut out = vec![[0.0; 3]; self.vertex_count()];
+        self.copy_vertices_to(&mut out).expect("mdn_mesh_get_vertices failed");
+        out
+    }
+
+    /// The current positions rounded to f32.
+    pub fn vertices_f32(&self) -> Vec<[f32; 3]> {
+        let mut out = vec![[0.0f32; 3]; self.vertex_count()];
+        // SAFETY: out holds vertex_count packed f32 triples.
+        check(unsafe {
+            sys::mdn_mesh_get_vertices_strided(
+                self.raw.as_ptr(),
+                out.as_mut_ptr() as *mut c_void,
+                sys::MDN_FLOAT32,
+                0,
+                out.len(),
+            )
+        })
+        .expect("mdn_mesh_get_vertices_strided failed");
+        out
+    }
+
+    /// Copies the current positions into out (at least vertex_count() long).
+    pub fn copy_vertices_to(&self, out: &mut [[f64; 3]]) -> Result<(), Error> {
+        // SAFETY: out holds out.len() packed f64 triples; the library checks the capacity.
+        check(unsafe {
+            sys::mdn_mesh_get_vertices(self.raw.as_ptr(), out.as_mut_ptr() as *mut f64, out.len())
+        })
+    }
+
+    /// Denoises in place with the method and values of params. `progress(fraction, stage)` runs
+    /// on this thread; `ControlFlow::Break(())` cancels ([`Status::Cancelled`]); a panic in it
+    /// cancels and is resumed after the C call. On any failure the vertices are unchanged.
+    pub fn denoise<F>(&mut self, params: &Params, progress: Option<F>) -> Result<(), Error>
+    where
+        F: FnMut(f64, &str) -> ControlFlow<()>,
+    {
+        match progress {
+            None => {
+                // SAFETY: live handles, no callback.
+                check(unsafe {
+                    sys::mdn_denoise(self.raw.as_ptr(), params.raw.as_ptr(), None, ptr::null_mut())
+                })
+            }
+            Some(mut function) => {
+                let mut state = Callback { function: &mut function, panic: None };
+                // SAFETY: live handles; state outlives the call and is only used by the
+                // trampoline on this thread.
+                let status = unsafe {
+                    sys::mdn_denoise(
+                        self.raw.as_ptr(),
+                        params.raw.as_ptr(),
+                        Some(trampoline::<F>),
+                        &mut state as *mut Callback<'_, F> as *mut c_void,
+                    )
+                };
+                let result = check(status);
+                if let Some(payload) = state.panic.take() {
+                    panic::resume_unwind(payload);
+                }
+                result
+            }
+        }
+    }
+
+    /// Denoises in place with the default method (gradient-nlm) and its defaults.
+    pub fn denoise_default(&mut self) -> Result<(), Error> {
+        // SAFETY: live handle; NULL params means the default method.
+        check(unsafe { sys::mdn_denoise(self.raw.as_ptr(), ptr::null(), None, ptr::null_mut()) })
+    }
+}
+
+impl fmt::Debug for Mesh {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Mesh")
+            .field("vertex_count", &self.vertex_count())
+            .field("triangle_count", &self.triangle_count())
+            .finish()
+    }
+}
+
+impl Drop for Mesh {
+    fn drop(&mut self) {
+        // SAFETY: owned handle, released once.
+        unsafe { sys::mdn_mesh_destroy(self.raw.as_ptr()) }
+    }
+}
+
+/// Denoised copies of vertices with a method's default parameters.
+pub fn denoise(
+    vertices: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    method: Method,
+) -> Result<Vec<[f64; 3]>, Error> {
+    let params = Params::new(method)?;
+    let mut mesh = Mesh::new(vertices, triangles)?;
+    mesh.denoise(&params, NO_PROGRESS)?;
+    Ok(mesh.vertices())
+}

@@ -1,0 +1,26 @@
+// Methods run in normalised coordinates: the used vertices' bounding-box centre at the origin
+// and the diagonal scaled into [1, 2) by a power of two (exact). Results then do not depend on
+// where or how large the mesh is: squared lengths of a 1e300 scan do not overflow, and a scan
+// georeferenced a million units from the origin keeps its sub-millimetre detail.
+#pragma once
+
+#include "core/mesh.hpp"
+
+namespace mdn {
+
+class Normalization {
+public:
+    // diagonal: the bounding-box diagonal of the used vertices, > 0.
+    Normalization(const Mesh &mesh, double diagonal);
+
+    Points apply(const Points &positions) const;
+    // Maps a method's result back. Vertices the method left exactly where they were (fixed,
+    // isolated) get their original coordinates back bit for bit.
+    Points undo(const Points &result, const Points &normalized_input, const Points &original) const;
+
+private:
+    Vec3 centre_;
+    double scale_;
+};
+
+} // namespace mdn
