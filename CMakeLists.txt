@@ -9,6 +9,7 @@ option(MDN_BUILD_TOOLS "Build the meshdenoise command-line tools" ON)
 option(MDN_BUILD_TESTS "Build the test suite" ON)
 option(MDN_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for the factorisation (GPL parts: off by default)" OFF)
 option(MDN_WITH_OPENMP "Parallelise with OpenMP" ON)
+option(MDN_BUILD_FUZZER "Build the libFuzzer target (clang; scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -118,6 +119,13 @@ configure_file(pkgconfig/meshdenoise-uninstalled.pc.in
                ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-uninstalled.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- fuzzing (scripts/fuzz.sh configures clang and the sanitizer flags) ------------------------
+if(MDN_BUILD_FUZZER)
+  add_executable(fuzz_denoise tests/fuzz/fuzz_denoise.cpp)
+  target_link_libraries(fuzz_denoise PRIVATE meshdenoise_static)
+  target_link_options(fuzz_denoise PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
 
 # ---- tests --------------------------------------------------------------------------------------
 if(MDN_BUILD_TESTS)

@@ -20,3 +20,18 @@ cc -std=c11 -Wall -Wextra -pedantic -Werror -I"$include" "$work/example.c" -o "$
 "$work/example" | tee "$work/out"
 grep -q "top vertex now at z = " "$work/out"
 echo "ok   C example compiles and runs"
+
+root=$(dirname "$readme")
+block python-example | sed '1d;$d' >"$work/example.py"
+diff -u "$root/bindings/python/example.py" "$work/example.py" ||
+  { echo "README's Python example differs from bindings/python/example.py (which the tests run)"; exit 1; }
+echo "ok   Python example is bindings/python/example.py"
+
+# The Rust example is the safe crate's documentation example (compiled by cargo test), less
+# rustdoc's hidden '# ' lines.
+sed -n '/^\/\/! ```no_run/,/^\/\/! ```$/p' "$root/bindings/rust/meshdenoise/src/lib.rs" | sed '1d;$d' |
+  sed -E 's|^//! ?||' | grep -vE '^#( |$)' >"$work/doc.rs"
+block rust-example | sed '1d;$d' >"$work/readme.rs"
+diff -u "$work/doc.rs" "$work/readme.rs" ||
+  { echo "README's Rust example differs from the crate documentation example"; exit 1; }
+echo "ok   Rust example is the crate's documentation example"
