@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 using test::MeshData;
 using test::box_quality;
@@ -54,17 +55,22 @@ void test_plane_and_sphere_are_fixed_points(void **) {
     const MeshData flat = test::denoise(plane, p);
     assert_true(max_deviation(flat, plane) < 1e-9 * bbox_diagonal(plane));
 
-    const MeshData sphere = mdn::tools::icosphere(4, 1.0);
-    const MeshData round = test::denoise(sphere, p);
     // On the sphere vertices may slide tangentially (the uneven icosphere's domain smoothing);
-    // the surface itself must stay put.
-    double worst_radial = 0;
-    for (std::size_t v = 0; v < round.vertex_count(); ++v)
-        worst_radial = std::max(worst_radial, std::abs(Eigen::Map<const Eigen::Vector3d>(&round.xyz[3 * v]).norm() - 1.0));
-    print_message("sphere: mean |r - 1| %.3g, max %.3g (edge length 0.077)\n",
-                  test::sphere_error(round, 1.0), worst_radial);
-    assert_true(test::sphere_error(round, 1.0) < 2e-4);
-    assert_true(worst_radial < 1.2e-3);
+    // the surface itself must stay put, within a few percent of an edge (0.077): the barycenter
+    // targets lie inside the sphere, which the Galerkin form weighs a little more.
+    const MeshData sphere = mdn::tools::icosphere(4, 1.0);
+    for (const auto &[formulation, mean_bound, max_bound] :
+         {std::tuple{"least-squares", 2e-4, 1.2e-3}, std::tuple{"galerkin", 4e-4, 2e-3}}) {
+        assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
+        const MeshData round = test::denoise(sphere, p);
+        double worst_radial = 0;
+        for (std::size_t v = 0; v < round.vertex_count(); ++v)
+            worst_radial = std::max(worst_radial, std::abs(Eigen::Map<const Eigen::Vector3d>(&round.xyz[3 * v]).norm() - 1.0));
+        print_message("sphere, %s: mean |r - 1| %.3g, max %.3g\n", formulation,
+                      test::sphere_error(round, 1.0), worst_radial);
+        assert_true(test::sphere_error(round, 1.0) < mean_bound);
+        assert_true(worst_radial < max_bound);
+    }
     mdn_params_destroy(p);
 }
 
@@ -199,6 +205,42 @@ void test_threads_bit_identical(void **) {
     mdn_params_destroy(p);
 }
 
+// The direct and the iterative solver agree on a mid-size mesh (cg stops at a residual
+// reduction of 1e-6): within 1e-4 mean edge lengths for the Galerkin form, 5e-4 for the worse
+// conditioned least-squares form.
+void test_solvers_agree(void **) {
+    const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 240, 100), 0.2, 12);
+    const double edge = 2 * std::acos(-1.0) * 1.0 / 240; // about the mean edge length
+    for (const auto &[formulation, bound] : {std::pair{"least-squares", 5e-4}, std::pair{"galerkin", 1e-4}}) {
+        mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+        assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
+        assert_int_equal(mdn_params_set_choice(p, "solver", "direct"), MDN_OK);
+        const MeshData direct = test::denoise(noisy, p);
+        assert_int_equal(mdn_params_set_choice(p, "solver", "cg"), MDN_OK);
+        const MeshData cg = test::denoise(noisy, p);
+        const double deviation = max_deviation(direct, cg) / edge;
+        print_message("%s: direct vs cg, max deviation %.3g mean edges\n", formulation, deviation);
+        assert_true(deviation < bound);
+        assert_false(test::bit_identical(direct, noisy));
+        mdn_params_destroy(p);
+    }
+}
+
+// Both formulations reconstruct the input from an unfiltered field (the identity).
+void test_identity_both_formulations(void **) {
+    const MeshData m = test::noisy(mdn::tools::box(10, 3.0), 0.2, 13);
+    for (const char *formulation : {"least-squares", "galerkin"})
+        for (const char *solver : {"direct", "cg"}) {
+            mdn_params *p = unfiltered();
+            assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
+            assert_int_equal(mdn_params_set_choice(p, "solver", solver), MDN_OK);
+            const double deviation = max_deviation(test::denoise(m, p), m) / bbox_diagonal(m);
+            print_message("identity, %s, %s: %.3g of the diagonal\n", formulation, solver, deviation);
+            assert_true(deviation < 1e-9);
+            mdn_params_destroy(p);
+        }
+}
+
 void test_paper_preset(void **) {
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     assert_string_equal(mdn_params_preset_name(p, 0), "paper");
@@ -208,7 +250,7 @@ void test_paper_preset(void **) {
     const std::pair<const char *, double> expected[] = {
         {"iterations", 3}, {"patch_samples", 7}, {"search_radius", 6}, {"h_scale", 10},
         {"normal_sigma", 0}, {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0},
-        {"barycenter_weight", 1}};
+        {"barycenter_weight", 1}, {"formulation", 0}};
     for (const auto &[name, v] : expected) {
         assert_int_equal(mdn_params_get_double(p, name, &value), MDN_OK);
         assert_true(value == v);
@@ -250,6 +292,8 @@ int main() {
         cmocka_unit_test(test_volume_preserved),
         cmocka_unit_test(test_threads_bit_identical),
         cmocka_unit_test(test_paper_preset),
+        cmocka_unit_test(test_solvers_agree),
+        cmocka_unit_test(test_identity_both_formulations),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

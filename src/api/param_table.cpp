@@ -49,11 +49,23 @@ std::vector<MethodSpec> build_table() {
           {"reuse_domain", MDN_PARAM_INT, 0, 0, 1,
            "1 = keep the first iteration's Laplacian and divergence operators for all iterations "
            "(one factorisation); 0 = rebuild them on each iteration's mesh (the paper)", {}},
+          {"formulation", MDN_PARAM_CHOICE, 1, 0, 1,
+           "reconstruction: least-squares (the paper's (K^T K + C^T C) x = K^T d + C^T c) or "
+           "galerkin (the energy form (K + C^T C) x = d + C^T c: sparser, far faster at scale)",
+           {"least-squares", "galerkin"}},
+          {"solver", MDN_PARAM_CHOICE, 0, 0, 2,
+           "linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse "
+           "Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)",
+           {"auto", "direct", "cg"}},
+          {"solver_tolerance", MDN_PARAM_DOUBLE, 1e-6, 1e-14, 1e-1,
+           "cg: stop when the residual has fallen by this factor from its start (a tolerance "
+           "on the update)", {}},
           {"barycenter_weight", MDN_PARAM_DOUBLE, 1.0, 1e-3, 1e3,
            "weight of the face barycenter constraints against the gradient term (paper: 1)", {}},
           kFixBoundary, kThreads},
          {{"paper", {{"search_radius", 6.0}, {"h_scale", 10.0}, {"normal_sigma", 0.0},
-                     {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0}}}}});
+                     {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0},
+                     {"formulation", 0}}}}});
     table.push_back(
         {MDN_METHOD_BILATERAL,
          "bilateral",

@@ -97,7 +97,10 @@ public:
     GradientNlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress)
         : mesh_(mesh), input_(input), s_(params), progress_(progress),
           fixed_(fixed_vertices(mesh.topology, s_.fix_boundary)),
-          poisson_(mesh, fixed_, input, s_.barycenter_weight),
+          poisson_(mesh, fixed_, input, s_.barycenter_weight,
+                   static_cast<PoissonFormulation>(params.integer("formulation")),
+                   {static_cast<SolverKind>(params.integer("solver")),
+                    params.real("solver_tolerance"), s_.threads}),
           patches_(s_.samples, s_.patch_sigma, mesh.triangle_count()) {
         for (int i = 0; i < s_.threads; ++i) scratch_.emplace_back(mesh);
     }
@@ -169,7 +172,7 @@ private:
         progress_.report(0.0, "solve");
         if (operators.valid()) operators.get(); // rethrows a failure of the factorisation
         Points div, next;
-        divergence(mesh_, domain_, filtered_, s_.threads, div);
+        divergence(mesh_, *domain_, filtered_, s_.threads, div);
         poisson_.solve(div, g.barycenters, current, next);
         current.swap(next);
         progress_.report(1.0, "solve");
@@ -186,11 +189,15 @@ private:
                 umbrella_step(mesh_, smoothed, uniform, 0.5, fixed_, threads, next);
                 smoothed.swap(next);
             }
-            compute_face_gradients(mesh_, smoothed, threads, domain_);
+            compute_face_gradients(mesh_, smoothed, threads, kept_domain_);
+            domain_ = &kept_domain_;
+        } else if (s_.reuse_domain) {
+            kept_domain_ = g; // outlives this iteration
+            domain_ = &kept_domain_;
         } else {
-            domain_ = g;
+            domain_ = &g; // used within this iteration only: no copy
         }
-        poisson_.set_domain(domain_);
+        poisson_.set_domain(*domain_);
     }
 
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
@@ -252,7 +259,8 @@ private:
     Progress &progress_;
     std::vector<std::uint8_t> fixed_;
     PoissonReconstruction poisson_;
-    FaceGradients domain_;
+    FaceGradients kept_domain_;              // a domain that is not the current mesh's
+    const FaceGradients *domain_ = nullptr; // the operators' mesh: kept_domain_ or the current
     std::vector<Scratch> scratch_;
     std::vector<Mat3> gradient_, filtered_;
     std::vector<Vec3> frames_;

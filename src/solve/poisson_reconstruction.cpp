@@ -5,9 +5,11 @@ namespace mdn {
 PoissonReconstruction::PoissonReconstruction(const Mesh &mesh,
                                              const std::vector<std::uint8_t> &fixed,
                                              const Points &fixed_positions,
-                                             double barycenter_weight)
+                                             double barycenter_weight,
+                                             PoissonFormulation formulation,
+                                             const SolverSettings &solver)
     : mesh_(mesh), free_index_(mesh.vertex_count(), -1), fixed_index_(mesh.vertex_count(), -1),
-      weight_(barycenter_weight) {
+      weight_(barycenter_weight), formulation_(formulation), solver_(solver) {
     int free_count = 0, fixed_count = 0;
     for (int v = 0; v < mesh.vertex_count(); ++v)
         (fixed[v] ? fixed_index_[v] = fixed_count++ : free_index_[v] = free_count++);
@@ -40,14 +42,22 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     KB_.setFromTriplets(kb.begin(), kb.end());
     CB_.resize(m, fixed_positions_.rows());
     CB_.setFromTriplets(cb.begin(), cb.end());
-    KFt_ = KF.transpose();
     CFt_ = CF.transpose();
+    if (formulation_ == PoissonFormulation::LeastSquares) {
+        left_ = KF.transpose();
+    } else { // the free rows of K x = d
+        std::vector<Eigen::Triplet<double, int>> rows;
+        for (int v = 0; v < n; ++v)
+            if (free_index_[v] >= 0) rows.emplace_back(free_index_[v], v, 1.0);
+        left_.resize(free_count, n);
+        left_.setFromTriplets(rows.begin(), rows.end());
+    }
     if (free_count == 0) return;
-    SparseMatrix normal = KFt_ * KF + CFt_ * CF;
+    SparseMatrix normal = left_ * KF + CFt_ * CF;
     anchor_weight_ = 1e-10 * normal.diagonal().mean();
     if (!(anchor_weight_ > 0.0)) anchor_weight_ = 1e-10; // K and C both vanish: all corners coincide
     normal.diagonal().array() += anchor_weight_;
-    cholesky_.factorize(normal);
+    solver_.set_matrix(std::move(normal));
 }
 
 void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
@@ -56,14 +66,17 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     out.resize(n, 3);
     for (int v = 0; v < n; ++v)
         if (fixed_index_[v] >= 0) out.row(v) = fixed_positions_.row(fixed_index_[v]);
-    if (KFt_.rows() == 0) return;
+    if (left_.rows() == 0) return;
     Eigen::MatrixXd c(m, 3);
     for (int t = 0; t < m; ++t) c.row(t) = weight_ * targets[t].transpose();
-    Eigen::MatrixXd rhs = KFt_ * (Eigen::MatrixXd(divergence) - KB_ * fixed_positions_);
+    Eigen::MatrixXd rhs = left_ * (Eigen::MatrixXd(divergence) - KB_ * fixed_positions_);
     rhs += CFt_ * (c - CB_ * fixed_positions_);
     for (int v = 0; v < n; ++v)
         if (free_index_[v] >= 0) rhs.row(free_index_[v]) += anchor_weight_ * anchor.row(v);
-    const Eigen::MatrixXd x = cholesky_.solve(rhs);
+    Eigen::MatrixXd guess(rhs.rows(), 3);
+    for (int v = 0; v < n; ++v)
+        if (free_index_[v] >= 0) guess.row(free_index_[v]) = anchor.row(v);
+    const Eigen::MatrixXd x = solver_.solve(rhs, guess);
     for (int v = 0; v < n; ++v)
         if (free_index_[v] >= 0) out.row(v) = x.row(free_index_[v]);
 }

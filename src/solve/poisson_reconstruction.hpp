@@ -7,6 +7,13 @@
 // Eq. 5): they are eliminated, and only the free ones are unknowns. Solved through the normal
 // equations (K_F^T K_F + beta^2 C_F^T C_F) x_F = K_F^T (d - K_B x_B) + beta^2 C_F^T (c - C_B x_B)
 // with a sparse Cholesky factorisation whose symbolic analysis is reused across domains.
+//
+// The Galerkin formulation minimises the Dirichlet energy instead,
+//     int |grad x - w|^2 + beta^2 || C x - c ||^2,
+// whose normal equations are (K_FF + beta^2 C_F^T C_F) x_F = d_F - K_FB x_B + beta^2 C_F^T (...):
+// K itself instead of K^T K, so 1-ring sparsity, a third of the fill and a condition number
+// growing like n instead of n^2 (iterative solvers converge far faster). Both return the input
+// for an unfiltered field.
 // A tiny anchor eps ||x_F - x_F^0||^2 (eps = 1e-10 x the mean diagonal, x^0 the positions the
 // solve starts from) keeps the system positive definite on degenerate input (coincident or
 // collinear corners, where K vanishes) and moves a regular result by about 1e-10 relative.
@@ -14,18 +21,21 @@
 
 #include "core/mesh.hpp"
 #include "geometry/face_gradients.hpp"
-#include "solve/sparse_cholesky.hpp"
+#include "solve/spd_solver.hpp"
 
 #include <cstdint>
 #include <vector>
 
 namespace mdn {
 
+enum class PoissonFormulation { LeastSquares = 0, Galerkin = 1 };
+
 class PoissonReconstruction {
 public:
     // fixed_positions supplies the positions of the fixed vertices (the others are ignored).
     PoissonReconstruction(const Mesh &mesh, const std::vector<std::uint8_t> &fixed,
-                          const Points &fixed_positions, double barycenter_weight);
+                          const Points &fixed_positions, double barycenter_weight,
+                          PoissonFormulation formulation, const SolverSettings &solver);
 
     // Assembles and factorises the operators of a domain mesh (its face gradients). Every
     // solve until the next call uses them.
@@ -42,9 +52,10 @@ private:
     std::vector<int> free_index_, fixed_index_; // per vertex: its unknown / fixed number, or -1
     Eigen::MatrixXd fixed_positions_;            // x_B, one row per fixed vertex
     double weight_;
-    SparseMatrix KFt_, CFt_, KB_, CB_; // K_F^T, beta C_F^T, K_B, beta C_B
+    PoissonFormulation formulation_;
+    SparseMatrix left_, CFt_, KB_, CB_; // K_F^T (or the free-row selection), beta C_F^T, K_B, beta C_B
     double anchor_weight_ = 0.0;
-    SparseCholesky cholesky_;
+    SpdSolver solver_;
 };
 
 } // namespace mdn

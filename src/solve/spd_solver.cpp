@@ -1,0 +1,111 @@
+#include "solve/spd_solver.hpp"
+
+#include "api/error.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace mdn {
+namespace {
+
+using Block = Eigen::MatrixXd; // n x k, one column per right-hand side
+constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
+constexpr int kMaxIterations = 5000;
+
+// Column-wise dot products a_j . b_j, summed block by block in a fixed order.
+Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
+    const Eigen::Index n = a.rows(), blocks = (n + kBlock - 1) / kBlock;
+    Eigen::MatrixXd partial(a.cols(), blocks);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (Eigen::Index k = 0; k < blocks; ++k) {
+        const Eigen::Index first = k * kBlock, count = std::min(kBlock, n - first);
+        partial.col(k) = (a.middleRows(first, count).cwiseProduct(b.middleRows(first, count)))
+                             .colwise()
+                             .sum()
+                             .transpose();
+    }
+    return partial.rowwise().sum(); // sequential over blocks: same order for any thread count
+}
+
+} // namespace
+
+SpdSolver::SpdSolver(const SolverSettings &settings)
+    : requested_(settings.kind), kind_(settings.kind), tolerance_(settings.tolerance),
+      threads_(settings.threads) {}
+
+void SpdSolver::set_matrix(SparseMatrix M) {
+    kind_ = requested_ != SolverKind::Auto ? requested_
+            : M.rows() <= kDirectLimit    ? SolverKind::Direct
+                                          : SolverKind::ConjugateGradient;
+    if (kind_ == SolverKind::Direct) {
+        cholesky_.factorize(M);
+        return;
+    }
+    inverse_diagonal_ = M.diagonal().cwiseInverse();
+    if (!inverse_diagonal_.allFinite())
+        throw Error(MDN_ERROR_NUMERICAL, "the system has a zero diagonal entry");
+    matrix_ = M; // symmetric, so the row-major copy is the same matrix
+}
+
+Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const {
+    return kind_ == SolverKind::Direct ? cholesky_.solve(B) : conjugate_gradient(B, guess);
+}
+
+Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const {
+    const Eigen::Index n = B.rows(), k = B.cols();
+    auto product = [&](const Block &x, Block &out) {
+        out.resize(n, k);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+        for (Eigen::Index row = 0; row < n; ++row) out.row(row) = matrix_.row(row) * x;
+    };
+    auto precondition = [&](const Block &r, Block &z) {
+        z.resize(n, k);
+#pragma omp parallel for schedule(static) num_threads(threads_)
+        for (Eigen::Index row = 0; row < n; ++row) z.row(row) = inverse_diagonal_[row] * r.row(row);
+    };
+
+    Block x = guess, r, z, p, q;
+    product(x, q);
+    r = B - q;
+    precondition(r, z);
+    p = z;
+    Eigen::VectorXd rz = column_dots(r, z, threads_);
+    const Eigen::VectorXd initial = column_dots(r, r, threads_).cwiseSqrt();
+    // A column stops when its residual has fallen by the tolerance (or is zero to rounding
+    // relative to its right-hand side).
+    const Eigen::VectorXd scale = column_dots(B, B, threads_).cwiseSqrt();
+    Eigen::VectorXd target(k);
+    for (Eigen::Index c = 0; c < k; ++c)
+        target[c] = std::max(tolerance_ * initial[c], 1e-15 * scale[c]);
+
+    std::vector<char> done(k, 0);
+    for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+        const Eigen::VectorXd residual = column_dots(r, r, threads_).cwiseSqrt();
+        bool all = true;
+        for (Eigen::Index c = 0; c < k; ++c) {
+            done[c] = done[c] || residual[c] <= target[c];
+            all = all && done[c];
+        }
+        if (all) return x;
+        product(p, q);
+        const Eigen::VectorXd pq = column_dots(p, q, threads_);
+        Eigen::VectorXd alpha(k), beta(k);
+        for (Eigen::Index c = 0; c < k; ++c) alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
+#pragma omp parallel for schedule(static) num_threads(threads_)
+        for (Eigen::Index row = 0; row < n; ++row) {
+            x.row(row) += p.row(row).cwiseProduct(alpha.transpose());
+            r.row(row) -= q.row(row).cwiseProduct(alpha.transpose());
+        }
+        precondition(r, z);
+        const Eigen::VectorXd rz_next = column_dots(r, z, threads_);
+        for (Eigen::Index c = 0; c < k; ++c) beta[c] = rz[c] > 0 ? rz_next[c] / rz[c] : 0.0;
+        rz = rz_next;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+        for (Eigen::Index row = 0; row < n; ++row)
+            p.row(row) = z.row(row) + p.row(row).cwiseProduct(beta.transpose());
+    }
+    throw Error(MDN_ERROR_NUMERICAL, "conjugate gradients did not converge in " +
+                                         std::to_string(kMaxIterations) + " iterations");
+}
+
+} // namespace mdn

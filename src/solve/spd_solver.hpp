@@ -1,0 +1,53 @@
+// One interface for the symmetric positive definite systems of the library (the normal
+// equations of the Poisson reconstruction), several strategies behind it:
+//  - Direct: sparse Cholesky (sparse_cholesky.hpp), symbolic analysis reused; exact, but its
+//    cost grows like n^1.5 and more, and its memory with the fill.
+//  - ConjugateGradient: Jacobi-preconditioned CG for all right-hand sides at once, warm-started
+//    from a guess (the mesh entering the iteration, close to the answer), stopped when each
+//    column's residual has fallen by `tolerance` relative to its initial residual: a tolerance
+//    on the update, not on the coordinates. Parallel and deterministic: the matrix-vector
+//    product runs row-wise, and every dot product sums fixed blocks in a fixed order, so the
+//    result does not depend on the number of threads.
+//  - Auto: Direct below kDirectLimit unknowns, ConjugateGradient above (measured on 2 cores,
+//    bench/scaling.py).
+#pragma once
+
+#include "solve/sparse_cholesky.hpp"
+
+#include <Eigen/Core>
+
+namespace mdn {
+
+enum class SolverKind { Auto = 0, Direct = 1, ConjugateGradient = 2 };
+
+struct SolverSettings {
+    SolverKind kind = SolverKind::Auto;
+    double tolerance = 1e-6; // ConjugateGradient: residual reduction relative to its start
+    int threads = 1;
+};
+
+class SpdSolver {
+public:
+    static constexpr int kDirectLimit = 100000;
+
+    explicit SpdSolver(const SolverSettings &settings);
+
+    // Sets the matrix (symmetric, both triangles stored) for the following solves.
+    void set_matrix(SparseMatrix M);
+    // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
+    Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
+
+    bool iterative() const { return kind_ == SolverKind::ConjugateGradient; }
+
+private:
+    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
+
+    SolverKind requested_, kind_;
+    double tolerance_;
+    int threads_;
+    SparseCholesky cholesky_;
+    Eigen::SparseMatrix<double, Eigen::RowMajor, int> matrix_; // row-major: parallel products
+    Eigen::VectorXd inverse_diagonal_;
+};
+
+} // namespace mdn
