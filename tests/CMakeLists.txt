@@ -60,3 +60,19 @@ add_test(NAME test_readme
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
                  $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
                  $<TARGET_FILE_DIR:meshdenoise>)
+
+# The evaluation tool (built only when CGAL is found) on generated meshes.
+if(TARGET meshdenoise_eval)
+  add_test(NAME test_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_eval.sh
+           $<TARGET_FILE:meshdenoise_cli> $<TARGET_FILE:meshdenoise_eval>)
+  # The benchmark runner on one generated mesh, once, so that it cannot rot (about 2 s).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME test_bench_smoke
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/compare.py
+                     --cli $<TARGET_FILE:meshdenoise_cli> --eval $<TARGET_FILE:meshdenoise_eval>
+                     --only "" --generated box --no-volume --repeat 1
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke/table
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke/work)
+  endif()
+endif()

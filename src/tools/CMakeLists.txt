@@ -13,3 +13,17 @@ set_target_properties(meshdenoise_cli PROPERTIES OUTPUT_NAME meshdenoise)
 target_compile_options(meshdenoise_cli PRIVATE ${MDN_WARNINGS})
 target_link_libraries(meshdenoise_cli PRIVATE mdn_tools meshdenoise_static)
 install(TARGETS meshdenoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The evaluation tool: the CLI's metrics plus the point-to-surface distance through CGAL's AABB
+# tree. CGAL's AABB_tree package is GPL: it is linked into this executable only, never into
+# libmeshdenoise. Without CGAL the project still builds, without meshdenoise-eval.
+find_package(CGAL QUIET CONFIG)
+if(CGAL_FOUND)
+  add_executable(meshdenoise_eval meshdenoise_eval.cpp)
+  set_target_properties(meshdenoise_eval PROPERTIES OUTPUT_NAME meshdenoise-eval)
+  target_compile_options(meshdenoise_eval PRIVATE ${MDN_WARNINGS})
+  target_link_libraries(meshdenoise_eval PRIVATE mdn_tools meshdenoise_static CGAL::CGAL)
+  install(TARGETS meshdenoise_eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  message(STATUS "CGAL not found: meshdenoise-eval is not built (apt-get install libcgal-dev)")
+endif()

@@ -3,9 +3,13 @@
 #include "core/buffers.hpp"
 #include "geometry/measures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <unordered_map>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 
 namespace mdn::tools {
@@ -32,6 +36,32 @@ std::uint32_t add_vertex(MeshData &data, double x, double y, double z) {
 
 } // namespace
 
+void subdivide_midpoints(MeshData &data) {
+    // Midpoint of each undirected edge, found through a hash of (min, max) vertex pairs.
+    std::unordered_map<std::uint64_t, std::uint32_t> midpoints;
+    midpoints.reserve(data.triangles.size());
+    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+        auto [found, inserted] = midpoints.emplace(key, 0);
+        if (inserted)
+            found->second = add_vertex(data, (data.xyz[3 * a] + data.xyz[3 * b]) / 2,
+                                       (data.xyz[3 * a + 1] + data.xyz[3 * b + 1]) / 2,
+                                       (data.xyz[3 * a + 2] + data.xyz[3 * b + 2]) / 2);
+        return found->second;
+    };
+    std::vector<std::uint32_t> coarse;
+    coarse.swap(data.triangles);
+    data.triangles.reserve(4 * coarse.size());
+    for (std::size_t f = 0; f < coarse.size(); f += 3) {
+        const std::uint32_t a = coarse[f], b = coarse[f + 1], c = coarse[f + 2];
+        const std::uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+        add_triangle(data, a, ab, ca);
+        add_triangle(data, b, bc, ab);
+        add_triangle(data, c, ca, bc);
+        add_triangle(data, ab, bc, ca);
+    }
+}
+
 MeshData icosphere(int level, double radius) {
     MeshData data;
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
@@ -42,30 +72,7 @@ MeshData icosphere(int level, double radius) {
     data.triangles = {0, 11, 5, 0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
                       4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4, 2, 3, 2, 6, 3,
                       6, 8,  3, 8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8, 6, 7, 9, 8, 1};
-    for (int l = 0; l < level; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoints;
-        auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-            const auto key = std::minmax(a, b);
-            auto found = midpoints.find(key);
-            if (found != midpoints.end()) return found->second;
-            const std::uint32_t m =
-                add_vertex(data, (data.xyz[3 * a] + data.xyz[3 * b]) / 2,
-                           (data.xyz[3 * a + 1] + data.xyz[3 * b + 1]) / 2,
-                           (data.xyz[3 * a + 2] + data.xyz[3 * b + 2]) / 2);
-            midpoints.emplace(key, m);
-            return m;
-        };
-        std::vector<std::uint32_t> coarse;
-        coarse.swap(data.triangles);
-        for (std::size_t f = 0; f < coarse.size(); f += 3) {
-            const std::uint32_t a = coarse[f], b = coarse[f + 1], c = coarse[f + 2];
-            const std::uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-            add_triangle(data, a, ab, ca);
-            add_triangle(data, b, bc, ab);
-            add_triangle(data, c, ca, bc);
-            add_triangle(data, ab, bc, ca);
-        }
-    }
+    for (int l = 0; l < level; ++l) subdivide_midpoints(data);
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         double *p = &data.xyz[3 * v];
         const double scale = radius / std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
@@ -162,11 +169,23 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed) {
 }
 
 Comparison compare(const MeshData &reference, const MeshData &result) {
+    auto counts = [](const MeshData &m) {
+        return std::to_string(m.vertex_count()) + " vertices, " + std::to_string(m.triangle_count()) + " triangles";
+    };
+    if (reference.vertex_count() != result.vertex_count() || reference.triangle_count() != result.triangle_count())
+        throw std::runtime_error("the meshes do not share their connectivity: " + counts(reference) +
+                                 " against " + counts(result));
+    if (reference.triangles != result.triangles)
+        throw std::runtime_error("the meshes do not share their connectivity: both have " + counts(reference) +
+                                 " but the triangles differ");
     const Mesh mesh = to_mesh(reference);
     const Points ref = mesh.positions, res = to_points(result);
     Comparison c{};
     c.volume_ratio = signed_volume(mesh, res) / signed_volume(mesh, ref);
     c.mean_vertex_distance = mean_vertex_distance(mesh, ref, res);
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        if (!mesh.topology.is(v, kVertexIsolated))
+            c.max_vertex_distance = std::max(c.max_vertex_distance, (ref.row(v) - res.row(v)).norm());
     c.bbox_diagonal = bounding_box_diagonal(mesh, ref);
     double angle_sum = 0.0;
     for (const Triangle &t : mesh.triangles) {

@@ -37,6 +37,10 @@ MeshData box(int n, double size);
 // Open flat square [0, size]^2 at z = 0, an n x n grid: a patch with a boundary.
 MeshData grid_patch(int n, double size);
 
+// Splits every triangle into four at its edge midpoints (shared edges get one midpoint):
+// 4x the triangles, about 4x the vertices, the same surface.
+void subdivide_midpoints(MeshData &data);
+
 // ---- noise: isotropic Gaussian, sigma = level x mean edge length, on vertices that triangles
 // use; deterministic for a seed (own Box-Muller over mt19937_64, portable across libstdc++).
 void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed);
@@ -45,9 +49,12 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed);
 struct Comparison {
     double volume_ratio;        // volume(result) / volume(reference)
     double mean_vertex_distance; // mean |r_i - p_i|
+    double max_vertex_distance; // max |r_i - p_i|
     double bbox_diagonal;       // of the reference
     double mean_normal_error_deg; // mean angle between face normals, degrees
 };
+// Throws std::runtime_error when the two meshes do not share their triangles (then vertex i of
+// one is not vertex i of the other, and none of these metrics means anything).
 Comparison compare(const MeshData &reference, const MeshData &result);
 
 } // namespace mdn::tools

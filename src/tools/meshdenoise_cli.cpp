@@ -52,9 +52,11 @@ void print_help() {
         "  -o, --output FILE     write the denoised mesh\n"
         "  --method NAME         the denoiser (default gradient-nlm)\n"
         "  --preset NAME         start from a named preset of the method (e.g. paper)\n"
+        "  --subdivide K         first split every triangle into 4, K times (scaling tests)\n"
         "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
         "  --seed S              seed of --add-noise (default 1)\n"
         "  --noisy-output FILE   also write the noisy mesh\n"
+        "  --clean-output FILE   also write the mesh before noise (the reference for meshdenoise-eval)\n"
         "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
         "  -q, --quiet           no progress bar\n"
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
@@ -172,8 +174,9 @@ MeshData generate(const std::string &shape) {
 } // namespace
 
 int main(int argc, char **argv) {
-    std::string input, output, noisy_output, method_name = "gradient-nlm", preset, shape;
+    std::string input, output, noisy_output, clean_output, method_name = "gradient-nlm", preset, shape;
     double noise_level = 0.0;
+    int subdivisions = 0;
     unsigned long long seed = 1;
     bool quiet = false, tsv = false;
     std::vector<std::pair<std::string, std::string>> settings;
@@ -194,8 +197,10 @@ int main(int argc, char **argv) {
         else if (arg == "--method") method_name = value();
         else if (arg == "--preset") preset = value();
         else if (arg == "--add-noise") noise_level = std::atof(value());
+        else if (arg == "--subdivide") subdivisions = std::atoi(value());
         else if (arg == "--seed") seed = std::strtoull(value(), nullptr, 10);
         else if (arg == "--noisy-output") noisy_output = value();
+        else if (arg == "--clean-output") clean_output = value();
         else if (arg == "--generate") shape = value();
         else if (arg == "-q" || arg == "--quiet") quiet = true;
         else if (arg == "--tsv") tsv = true;
@@ -219,8 +224,10 @@ int main(int argc, char **argv) {
     } catch (const std::exception &e) {
         fail(e.what());
     }
+    for (int k = 0; k < subdivisions; ++k) mdn::tools::subdivide_midpoints(clean);
     MeshData noisy = clean;
     try {
+        if (!clean_output.empty()) mdn::tools::write_mesh(clean_output, clean);
         if (noise_level > 0) mdn::tools::add_gaussian_noise(noisy, noise_level, seed);
         if (!noisy_output.empty()) mdn::tools::write_mesh(noisy_output, noisy);
     } catch (const std::exception &e) {
