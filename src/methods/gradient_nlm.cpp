@@ -146,6 +146,11 @@ private:
         gradient_.resize(m);
 #pragma omp parallel for schedule(static) num_threads(s_.threads)
         for (int t = 0; t < m; ++t) gradient_[t] = position_gradient(mesh_, g, current, t);
+        // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
+        // gradients (only its normals and barycenters are read below), and the first
+        // iteration's domain is not needed after it unless reused.
+        if (it == 0 && s_.domain_smoothing > 0) std::vector<std::array<Vec3, 3>>().swap(g.gradients);
+        if (it > 0 && !s_.reuse_domain) kept_domain_ = FaceGradients();
 
         // The domain operators depend only on the mesh entering the iteration, not on the
         // filtered field: with two or more threads they are assembled and factorised on a

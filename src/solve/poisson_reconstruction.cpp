@@ -1,5 +1,7 @@
 #include "solve/poisson_reconstruction.hpp"
 
+#include <algorithm>
+
 namespace mdn {
 
 PoissonReconstruction::PoissonReconstruction(const Mesh &mesh,
@@ -18,30 +20,69 @@ PoissonReconstruction::PoissonReconstruction(const Mesh &mesh,
         if (fixed_index_[v] >= 0) fixed_positions_.row(fixed_index_[v]) = fixed_positions.row(v);
 }
 
+namespace {
+
+// Column-by-column assembly of compressed sparse matrices, straight into their arrays: the
+// triplet lists setFromTriplets needs would cost 16 bytes per entry on top.
+class ColumnAssembler {
+public:
+    ColumnAssembler(int rows, std::size_t nonzeros) : rows_(rows) {
+        outer_.push_back(0);
+        inner_.reserve(nonzeros);
+        values_.reserve(nonzeros);
+    }
+    // Appends the next column; entries sorted by row, duplicates summed.
+    void add_column(std::vector<std::pair<int, double>> &entries) {
+        std::sort(entries.begin(), entries.end(),
+                  [](const auto &a, const auto &b) { return a.first < b.first; });
+        for (std::size_t e = 0; e < entries.size(); ++e) {
+            if (e > 0 && entries[e].first == entries[e - 1].first) values_.back() += entries[e].second;
+            else inner_.push_back(entries[e].first), values_.push_back(entries[e].second);
+        }
+        outer_.push_back(static_cast<int>(inner_.size()));
+    }
+    SparseMatrix finish() const {
+        const int columns = static_cast<int>(outer_.size()) - 1;
+        return Eigen::Map<const SparseMatrix>(rows_, columns, static_cast<int>(inner_.size()),
+                                              outer_.data(), inner_.data(), values_.data());
+    }
+
+private:
+    int rows_;
+    std::vector<int> outer_, inner_;
+    std::vector<double> values_;
+};
+
+} // namespace
+
 void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     const int free_count = n - static_cast<int>(fixed_positions_.rows());
-    std::vector<Eigen::Triplet<double, int>> kf, kb, cf, cb;
-    kf.reserve(9 * static_cast<std::size_t>(m));
-    cf.reserve(3 * static_cast<std::size_t>(m));
-    for (int t = 0; t < m; ++t) {
-        const Triangle &tri = mesh_.triangles[t];
-        for (int b = 0; b < 3; ++b) {
-            const int free = free_index_[tri[b]], fixed = fixed_index_[tri[b]];
-            for (int a = 0; a < 3; ++a) {
-                const double k = domain.areas[t] * domain.gradients[t][a].dot(domain.gradients[t][b]);
-                free >= 0 ? kf.emplace_back(tri[a], free, k) : kb.emplace_back(tri[a], fixed, k);
-            }
-            free >= 0 ? cf.emplace_back(t, free, weight_ / 3.0) : cb.emplace_back(t, fixed, weight_ / 3.0);
+    const Adjacency &vf = mesh_.topology.vertex_faces;
+    const std::size_t corners = 3 * static_cast<std::size_t>(m);
+    // Column v of K holds sum_t S(t) grad phi_a . grad phi_v over the triangles t around v;
+    // column v of C holds beta / 3 in the rows of those triangles. Free vertices' columns go to
+    // K_F and C_F, fixed ones' to K_B and C_B, both in increasing vertex order as numbered.
+    ColumnAssembler kf(n, 3 * corners), kb(n, 0), cf(m, corners), cb(m, 0);
+    std::vector<std::pair<int, double>> k_column, c_column;
+    for (int v = 0; v < n; ++v) {
+        k_column.clear();
+        c_column.clear();
+        for (int s = vf.begin(v); s < vf.end(v); ++s) {
+            const int t = vf.items[s];
+            const Triangle &tri = mesh_.triangles[t];
+            const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+            for (int a = 0; a < 3; ++a)
+                k_column.emplace_back(tri[a], domain.areas[t] *
+                                                  domain.gradients[t][a].dot(domain.gradients[t][corner]));
+            c_column.emplace_back(t, weight_ / 3.0);
         }
+        (free_index_[v] >= 0 ? kf : kb).add_column(k_column);
+        (free_index_[v] >= 0 ? cf : cb).add_column(c_column);
     }
-    SparseMatrix KF(n, free_count), CF(m, free_count);
-    KF.setFromTriplets(kf.begin(), kf.end());
-    CF.setFromTriplets(cf.begin(), cf.end());
-    KB_.resize(n, fixed_positions_.rows());
-    KB_.setFromTriplets(kb.begin(), kb.end());
-    CB_.resize(m, fixed_positions_.rows());
-    CB_.setFromTriplets(cb.begin(), cb.end());
+    const SparseMatrix KF = kf.finish(), CF = cf.finish();
+    KB_ = kb.finish();
+    CB_ = cb.finish();
     CFt_ = CF.transpose();
     if (formulation_ == PoissonFormulation::LeastSquares) {
         left_ = KF.transpose();
