@@ -43,6 +43,41 @@ const char *type_name(mdn_param_type type) {
     return type == MDN_PARAM_INT ? "int" : type == MDN_PARAM_DOUBLE ? "real" : "choice";
 }
 
+// What the introspection API says about a method's parameters, gathered once for the printers.
+struct ParamInfo {
+    const char *name, *description;
+    mdn_param_type type;
+    double lo, hi, default_value;
+    std::vector<const char *> options;
+};
+struct MethodInfo {
+    const char *name;
+    std::vector<ParamInfo> params;
+    std::vector<const char *> presets;
+};
+
+template <class Visit> void for_each_method(Visit &&visit) {
+    for (size_t m = 0; m < mdn_method_count(); ++m) {
+        ParamsHandle params;
+        if (mdn_params_create(static_cast<mdn_method>(m), &params.params) != MDN_OK) continue;
+        MethodInfo method{mdn_method_name(static_cast<mdn_method>(m)), {}, {}};
+        for (size_t p = 0; p < mdn_params_count(params.params); ++p) {
+            ParamInfo info{};
+            info.name = mdn_params_name(params.params, p);
+            info.description = mdn_params_description(params.params, info.name);
+            mdn_params_type(params.params, info.name, &info.type);
+            mdn_params_bounds(params.params, info.name, &info.lo, &info.hi);
+            mdn_params_default(params.params, info.name, &info.default_value);
+            for (size_t c = 0; mdn_params_choice_name(params.params, info.name, c); ++c)
+                info.options.push_back(mdn_params_choice_name(params.params, info.name, c));
+            method.params.push_back(std::move(info));
+        }
+        for (size_t s = 0; mdn_params_preset_name(params.params, s); ++s)
+            method.presets.push_back(mdn_params_preset_name(params.params, s));
+        visit(method);
+    }
+}
+
 void print_help() {
     std::printf(
         "usage: meshdenoise INPUT [-o OUTPUT] [options] [--PARAMETER VALUE ...]\n"
@@ -62,60 +97,41 @@ void print_help() {
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
         "  -h, --help            this help\n\n"
         "methods and their parameters (--name value; defaults and bounds from the library):\n");
-    for (size_t m = 0; m < mdn_method_count(); ++m) {
-        ParamsHandle params;
-        if (mdn_params_create(static_cast<mdn_method>(m), &params.params) != MDN_OK) continue;
-        std::printf("\n  %s\n", mdn_method_name(static_cast<mdn_method>(m)));
-        for (size_t p = 0; p < mdn_params_count(params.params); ++p) {
-            const char *name = mdn_params_name(params.params, p);
-            mdn_param_type type;
-            double lo, hi, def;
-            mdn_params_type(params.params, name, &type);
-            mdn_params_bounds(params.params, name, &lo, &hi);
-            mdn_params_default(params.params, name, &def);
-            std::printf("    --%-20s %-6s ", name, type_name(type));
-            if (type == MDN_PARAM_CHOICE) {
-                std::printf("default %s, one of", mdn_params_choice_name(params.params, name, (size_t)def));
-                for (size_t c = 0; mdn_params_choice_name(params.params, name, c); ++c)
-                    std::printf(" %s", mdn_params_choice_name(params.params, name, c));
+    for_each_method([](const MethodInfo &method) {
+        std::printf("\n  %s\n", method.name);
+        for (const ParamInfo &p : method.params) {
+            std::printf("    --%-20s %-6s ", p.name, type_name(p.type));
+            if (p.type == MDN_PARAM_CHOICE) {
+                std::printf("default %s, one of", p.options[static_cast<size_t>(p.default_value)]);
+                for (const char *option : p.options) std::printf(" %s", option);
             } else {
-                std::printf("default %g, in [%g, %g]", def, lo, hi);
+                std::printf("default %g, in [%g, %g]", p.default_value, p.lo, p.hi);
             }
-            std::printf("\n        %s\n", mdn_params_description(params.params, name));
+            std::printf("\n        %s\n", p.description);
         }
-        for (size_t s = 0; mdn_params_preset_name(params.params, s); ++s)
-            std::printf("    preset: %s\n", mdn_params_preset_name(params.params, s));
-    }
+        for (const char *preset : method.presets) std::printf("    preset: %s\n", preset);
+    });
 }
 
 // The parameter table as Markdown, for README (tests/check_readme.sh keeps the two equal).
 void print_markdown() {
-    for (size_t m = 0; m < mdn_method_count(); ++m) {
-        ParamsHandle params;
-        if (mdn_params_create(static_cast<mdn_method>(m), &params.params) != MDN_OK) continue;
+    for_each_method([](const MethodInfo &method) {
         std::printf("\n**%s**\n\n| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n",
-                    mdn_method_name(static_cast<mdn_method>(m)));
-        for (size_t p = 0; p < mdn_params_count(params.params); ++p) {
-            const char *name = mdn_params_name(params.params, p);
-            mdn_param_type type;
-            double lo, hi, def;
-            mdn_params_type(params.params, name, &type);
-            mdn_params_bounds(params.params, name, &lo, &hi);
-            mdn_params_default(params.params, name, &def);
-            std::printf("| `%s` | %s | ", name, type_name(type));
-            if (type == MDN_PARAM_CHOICE) {
-                std::printf("%s |", mdn_params_choice_name(params.params, name, (size_t)def));
-                for (size_t c = 0; mdn_params_choice_name(params.params, name, c); ++c)
-                    std::printf("%s%s", c ? ", " : " ", mdn_params_choice_name(params.params, name, c));
+                    method.name);
+        for (const ParamInfo &p : method.params) {
+            std::printf("| `%s` | %s | ", p.name, type_name(p.type));
+            if (p.type == MDN_PARAM_CHOICE) {
+                std::printf("%s |", p.options[static_cast<size_t>(p.default_value)]);
+                for (size_t c = 0; c < p.options.size(); ++c) std::printf("%s%s", c ? ", " : " ", p.options[c]);
             } else {
-                std::printf("%g | %g .. %g", def, lo, hi);
+                std::printf("%g | %g .. %g", p.default_value, p.lo, p.hi);
             }
-            std::string description = mdn_params_description(params.params, name);
+            std::string description = p.description;
             for (std::size_t at = 0; (at = description.find('|', at)) != std::string::npos; at += 2)
                 description.insert(at, "\\"); // a literal | inside a Markdown table cell
             std::printf(" | %s |\n", description.c_str());
         }
-    }
+    });
 }
 
 void set_parameter(mdn_params *params, const char *name, const char *value) {

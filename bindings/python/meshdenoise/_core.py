@@ -72,7 +72,44 @@ def version():
     return _text(_capi.lib().mdn_version_string())
 
 
-class Params:
+class _Owned:
+    """The lifetime of a C handle: close() (idempotent, refused while in use), the finaliser and
+    the context manager. Subclasses set _handle and _lock and name their destroy function."""
+
+    def close(self):
+        """Releases the handle (idempotent)."""
+        with self._lock:
+            busy = self._busy_message()
+            if busy:
+                raise RuntimeError(busy)
+            handle, self._handle = self._handle, None
+            if handle is not None:
+                getattr(_capi.lib(), self._destroy_name)(handle)
+
+    def __del__(self):
+        try:
+            if getattr(self, "_handle", None) is not None:
+                self.close()
+        except Exception:  # interpreter shutdown
+            pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc_info):
+        self.close()
+
+    @property
+    def closed(self):
+        return self._handle is None
+
+    def _live(self):
+        if self._handle is None:
+            raise ValueError(self._closed_message)
+        return self._handle
+
+
+class Params(_Owned):
     """A method's parameter set (owns an mdn_params handle), filled with the defaults.
 
     Parameter names are the C names; ``params["iterations"] = 5`` or ``Params("taubin",
@@ -100,37 +137,12 @@ class Params:
             self.close()
             raise
 
-    # ---- lifetime ----
-    def close(self):
-        """Releases the handle (idempotent)."""
-        with self._lock:
-            if self._in_use:
-                raise RuntimeError("Params.close() while a denoise() uses them")
-            handle, self._handle = self._handle, None
-            if handle is not None:
-                _capi.lib().mdn_params_destroy(handle)
+    # ---- lifetime (see _Owned) ----
+    _destroy_name = "mdn_params_destroy"
+    _closed_message = "the Params are closed"
 
-    def __del__(self):
-        try:
-            if getattr(self, "_handle", None) is not None:
-                self.close()
-        except Exception:  # interpreter shutdown
-            pass
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc_info):
-        self.close()
-
-    @property
-    def closed(self):
-        return self._handle is None
-
-    def _live(self):
-        if self._handle is None:
-            raise ValueError("the Params are closed")
-        return self._handle
+    def _busy_message(self):
+        return "Params.close() while a denoise() uses them" if self._in_use else None
 
     def _mutable(self):
         if self._in_use:
@@ -406,7 +418,7 @@ class _Progress:
 
 # ---- meshes --------------------------------------------------------------------------------
 
-class Mesh:
+class Mesh(_Owned):
     """A triangle mesh owned by the library (an mdn_mesh handle).
 
     ``vertices``: an (n, 3) numpy array (float32 or float64, any layout) or a sequence of
@@ -429,37 +441,12 @@ class Mesh:
             indices.pointer, indices.ctype, indices.stride, indices.count, ctypes.byref(handle)))
         self._handle = handle
 
-    # ---- lifetime ----
-    def close(self):
-        """Releases the handle (idempotent)."""
-        with self._lock:
-            if self._busy:
-                raise RuntimeError("Mesh.close() from the progress callback of its denoise()")
-            handle, self._handle = self._handle, None
-            if handle is not None:
-                _capi.lib().mdn_mesh_destroy(handle)
+    # ---- lifetime (see _Owned) ----
+    _destroy_name = "mdn_mesh_destroy"
+    _closed_message = "the Mesh is closed"
 
-    def __del__(self):
-        try:
-            if getattr(self, "_handle", None) is not None:
-                self.close()
-        except Exception:  # interpreter shutdown
-            pass
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc_info):
-        self.close()
-
-    @property
-    def closed(self):
-        return self._handle is None
-
-    def _live(self):
-        if self._handle is None:
-            raise ValueError("the Mesh is closed")
-        return self._handle
+    def _busy_message(self):
+        return "Mesh.close() from the progress callback of its denoise()" if self._busy else None
 
     # ---- contents ----
     @property
