@@ -104,7 +104,11 @@ typedef enum mdn_index { MDN_UINT32 = 0, MDN_UINT64 = 1, MDN_INDEX_MAX_ENUM = 0x
  * MDN_ERROR_INVALID_MESH for zero vertices or triangles, a NaN/Inf coordinate, an index out of
  * range, a triangle that repeats a vertex, or more than 2^31 - 1 vertices or triangles;
  * MDN_ERROR_OUT_OF_MEMORY. On failure *out is set to NULL.
- * Vertices no triangle uses are kept and never moved. */
+ * Accepted as they are (never rejected, never silently altered): vertices no triangle uses
+ * (kept, never moved), open boundaries and holes, non-manifold edges (three or more triangles),
+ * bow-tie vertices, duplicate triangles, inconsistently oriented neighbours, zero-area and needle
+ * triangles, several components. The vertices of non-manifold edges and bow-ties are held fixed
+ * by every method; boundary vertices by default (the fix_boundary parameter). */
 MDN_API mdn_status mdn_mesh_create(const double *xyz, size_t vertex_count,
                                    const uint32_t *triangles, size_t triangle_count,
                                    mdn_mesh **out);
@@ -270,7 +274,11 @@ typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
 /* Denoises the mesh in place with the method and parameters of params (NULL params: the
  * default method, gradient-nlm, with its defaults). progress may be NULL; user is passed to it
  * unchanged. Vertices that no triangle uses, and boundary vertices unless the method's
- * fix_boundary parameter is 0, keep their positions.
+ * fix_boundary parameter is 0, keep their positions, as do the vertices of non-manifold edges
+ * and bow-tie vertices. Results do not depend on the mesh's position or scale (methods run in
+ * normalised coordinates) nor on the number of threads (bit-identical). A mesh whose used
+ * vertices all coincide is returned unchanged. The progress callback may read the mesh
+ * (mdn_mesh_get_vertices): it sees the vertices as they were before the call.
  * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or a method not available in this build;
  * MDN_ERROR_CANCELLED when progress returned non-zero; MDN_ERROR_NUMERICAL when the result would
  * not be finite; MDN_ERROR_OUT_OF_MEMORY. On any failure the vertices are exactly as before. */
