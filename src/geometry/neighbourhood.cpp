@@ -42,36 +42,35 @@ void NeighbourhoodWalker::vertex_rings(int v, int rings, std::vector<int> &out) 
     grow_vertex_rings(0, rings, out);
 }
 
-void NeighbourhoodWalker::faces_within(int t, const std::vector<Vec3> &centres, double radius,
-                                       std::vector<int> &out) {
+template <class Visit, class Within>
+void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, int seed, Visit &&visit,
+                                      Within &&within, std::vector<int> &out) {
     next_walk();
     out.clear();
-    const Adjacency &ff = mesh_.topology.face_neighbours;
-    const double r2 = radius * radius;
-    visit_face(t);
-    out.push_back(t);
+    visit(seed);
+    out.push_back(seed);
     for (std::size_t i = 0; i < out.size(); ++i)
-        for (int s = ff.begin(out[i]); s < ff.end(out[i]); ++s) {
-            const int f = ff.items[s];
-            // The test does not depend on the path, so a face is tested once, on first sight.
-            if (visit_face(f) && (centres[f] - centres[t]).squaredNorm() <= r2) out.push_back(f);
+        for (int s = adjacency.begin(out[i]); s < adjacency.end(out[i]); ++s) {
+            const int next = adjacency.items[s];
+            // The test does not depend on the path, so an element is tested once, on first sight.
+            if (visit(next) && within(next)) out.push_back(next);
         }
+}
+
+void NeighbourhoodWalker::faces_within(int t, const std::vector<Vec3> &centres, double radius,
+                                       std::vector<int> &out) {
+    const double r2 = radius * radius;
+    grow_within(
+        mesh_.topology.face_neighbours, t, [this](int f) { return visit_face(f); },
+        [&](int f) { return (centres[f] - centres[t]).squaredNorm() <= r2; }, out);
 }
 
 void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius,
                                           std::vector<int> &out) {
-    next_walk();
-    out.clear();
-    const Adjacency &nb = mesh_.topology.vertex_neighbours;
     const double r2 = radius * radius;
-    visit_vertex(v);
-    out.push_back(v);
-    for (std::size_t i = 0; i < out.size(); ++i)
-        for (int s = nb.begin(out[i]); s < nb.end(out[i]); ++s) {
-            const int w = nb.items[s];
-            if (visit_vertex(w) && (positions.row(w) - positions.row(v)).squaredNorm() <= r2)
-                out.push_back(w);
-        }
+    grow_within(
+        mesh_.topology.vertex_neighbours, v, [this](int w) { return visit_vertex(w); },
+        [&](int w) { return (positions.row(w) - positions.row(v)).squaredNorm() <= r2; }, out);
 }
 
 } // namespace mdn

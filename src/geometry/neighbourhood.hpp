@@ -26,6 +26,10 @@ public:
 
 private:
     void grow_vertex_rings(std::size_t first, int rings, std::vector<int> &out);
+    // Breadth-first from seed over adjacency, keeping the elements within(element) accepts.
+    template <class Visit, class Within>
+    void grow_within(const Adjacency &adjacency, int seed, Visit &&visit, Within &&within,
+                     std::vector<int> &out);
     bool visit_vertex(int v) { return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true); }
     bool visit_face(int t) { return face_stamp_[t] == stamp_ ? false : (face_stamp_[t] = stamp_, true); }
     void next_walk();
