@@ -10,7 +10,7 @@ cli=$root/build/src/tools/meshdenoise
 if meshes=$("$root/scripts/fetch_data.sh"); then input=("$meshes/fandisk.off"); else input=(--generate box); fi
 out=$root/build/demo
 mkdir -p "$out"
-for method in ${METHODS:-gradient-nlm taubin laplacian}; do
+for method in ${METHODS:-gradient-nlm bilateral vertex-nlm taubin laplacian}; do
   echo "== $method"
   "$cli" "${input[@]}" --add-noise 0.2 --seed 1 --method "$method" -q \
          --noisy-output "$out/noisy.off" -o "$out/$method.off" || echo "($method: not available)"

@@ -302,7 +302,10 @@ int main(int argc, char **argv) {
         std::printf("%s%s %.3f", i ? ", " : "", progress.stage_seconds[i].first.c_str(),
                     progress.stage_seconds[i].second);
     std::printf(")\n");
-    std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
+    if (std::isfinite(vs_input.volume_ratio))
+        std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
+    else
+        std::printf("volume ratio      n/a  (the input encloses no volume: an open or flat mesh)\n");
     std::printf("method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
                 vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
     if (noise_level > 0) {
