@@ -38,9 +38,9 @@ std::vector<MethodSpec> build_table() {
            "radius of the search window, in mean edge lengths (0 = no filtering)", {}},
           {"h_scale", MDN_PARAM_DOUBLE, 10.0, 1e-3, 1000,
            "h = h_scale x spread of the local edge lengths (paper: 10-15)", {}},
-          {"normal_sigma", MDN_PARAM_DOUBLE, 0.65, 0, 4,
-           "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on face-normal difference "
-           "(0 = off, the paper)", {}},
+          {"normal_sigma", MDN_PARAM_DOUBLE, 0.35, 0, 4,
+           "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' "
+           "smoothed normals (0 = off, the paper)", {}},
           {"reproject", MDN_PARAM_INT, 1, 0, 1,
            "1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)", {}},
           {"domain_smoothing", MDN_PARAM_INT, 2, 0, 100,

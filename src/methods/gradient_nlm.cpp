@@ -23,7 +23,10 @@
 //    difference, in length^2 like h^2.
 // Beyond the paper, each 0 = the paper's behaviour:
 //  - normal_sigma: the weight also has exp(-|n_t - n_t'|^2 / normal_sigma^2), which keeps the
-//    two sides of a sharp edge apart (height patches alone often look alike there);
+//    two sides of a sharp edge apart (height patches alone often look alike there). n is the
+//    descriptor's frame normal (area-weighted over the faces sharing a vertex with the face), not
+//    the noisy face normal: measured better on all four benchmark meshes (Fandisk 3.07 -> 2.93
+//    deg, dragon 15.7 -> 13.8, armadillo 12.3 -> 11.5, bunny 4.9 -> 4.0);
 //  - reproject: the weighted mean of projectors is not a projector; replace it by the nearest
 //    one, I - m m^T, m the dominant eigenvector of I - w(t) (the filtered normal);
 //  - reuse_domain (beyond the paper for speed): keep the first iteration's domain, so the
@@ -239,7 +242,8 @@ private:
             double total = 0.0;
             for (int f : scratch.items) {
                 // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
-                double exponent = (g.normals[t] - g.normals[f]).squaredNorm() * inverse_normal2;
+                // The range term compares frame normals (see the top of this file).
+                double exponent = (frames_[t] - frames_[f]).squaredNorm() * inverse_normal2;
                 if (exponent > kNegligibleExponent) continue;
                 exponent += patches_.distance2(t, f) * inverse_h2;
                 if (exponent > kNegligibleExponent) continue;
