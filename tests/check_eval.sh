@@ -13,7 +13,8 @@ trap 'rm -rf "$work"' EXIT
 "$eval_tool" "$work/clean.off" "$work/clean.off" --json >"$work/self.json"
 "$eval_tool" "$work/clean.off" "$work/noisy.off" --json >"$work/noisy.json"
 "$eval_tool" "$work/clean.off" "$work/denoised.off" --noisy "$work/noisy.off" --json >"$work/denoised.json"
-"$eval_tool" "$work/clean.off" "$work/denoised.off" --noisy "$work/noisy.off" | grep -q "point to surface"
+text=$("$eval_tool" "$work/clean.off" "$work/denoised.off" --noisy "$work/noisy.off") # no pipe: SIGPIPE
+grep -q "point to surface" <<<"$text"
 
 python3 - "$work" <<'PY'
 import json, sys

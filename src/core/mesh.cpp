@@ -86,7 +86,6 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
         neighbour_pairs.emplace_back(b, a);
         const std::size_t faces = s - r;
         if (faces == 1) {
-            ++topology.boundary_edge_count;
             topology.vertex_flags[a] |= kVertexBoundary;
             topology.vertex_flags[b] |= kVertexBoundary;
         } else if (faces > 2) {

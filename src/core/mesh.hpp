@@ -39,7 +39,6 @@ struct Topology {
     Adjacency vertex_neighbours; // vertices sharing an edge with each vertex, sorted, unique
     Adjacency face_neighbours;   // triangles sharing an edge with each triangle
     std::vector<std::uint8_t> vertex_flags;
-    std::size_t boundary_edge_count = 0;
     std::size_t non_manifold_edge_count = 0;
 
     bool is(int vertex, VertexFlag flag) const { return (vertex_flags[vertex] & flag) != 0; }

@@ -37,7 +37,6 @@ public:
     // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
     Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
 
-    bool iterative() const { return kind_ == SolverKind::ConjugateGradient; }
 
 private:
     Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;

@@ -21,5 +21,8 @@ cmake -S "$here/cmake_consumer" -B "$prefix-consumer/cmake" -DCMAKE_PREFIX_PATH=
 cmake --build "$prefix-consumer/cmake" >/dev/null
 "$prefix-consumer/cmake/consumer"
 "$prefix-consumer/cmake/consumer_static"
-ldd "$prefix-consumer/cmake/consumer" | grep -q "$libdir/libmeshdenoise.so.0"
+# ldd's output through a variable: under pipefail, `ldd | grep -q` fails when grep exits first
+# and ldd gets SIGPIPE.
+loaded=$(ldd "$prefix-consumer/cmake/consumer")
+grep -q "$libdir/libmeshdenoise.so.0" <<<"$loaded"
 echo "install consumers ok"
