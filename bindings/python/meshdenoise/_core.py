@@ -327,6 +327,16 @@ def _require_rows_of_3(a, what):
         raise ValueError("%s must have shape (n, 3), got %s" % (what, a.shape))
 
 
+def _flatten_rows(rows, what, unit):
+    """Nested rows of 3 as one flat list; a row of another length is a ValueError naming it."""
+    flat = []
+    for index, row in enumerate(rows):
+        if len(row) != 3:
+            raise ValueError("%s %d has %d %s, expected 3" % (what, index, len(row), unit))
+        flat.extend(row)
+    return flat
+
+
 def _vertex_buffer(vertices):
     if _is_ndarray(vertices):
         a = vertices
@@ -340,12 +350,7 @@ def _vertex_buffer(vertices):
         a, stride = _strided_view(a)
         ctype = _capi.FLOAT32 if a.dtype.itemsize == 4 else _capi.FLOAT64
         return _Buffer(a.ctypes.data, ctype, stride, a.shape[0], a)
-    flat = []
-    for index, vertex in enumerate(vertices):
-        if len(vertex) != 3:
-            raise ValueError("vertex %d has %d coordinates, expected 3" % (index, len(vertex)))
-        flat.extend(vertex)
-    values = array.array("d", flat)
+    values = array.array("d", _flatten_rows(vertices, "vertex", "coordinates"))
     return _Buffer(values.buffer_info()[0], _capi.FLOAT64, 0, len(values) // 3, values)
 
 
@@ -373,11 +378,7 @@ def _triangle_buffer(triangles):
         t, stride = _strided_view(t)
         ctype = _capi.UINT32 if t.dtype.itemsize == 4 else _capi.UINT64
         return _Buffer(t.ctypes.data, ctype, stride, t.shape[0], t)
-    flat = []
-    for index, triangle in enumerate(triangles):
-        if len(triangle) != 3:
-            raise ValueError("triangle %d has %d indices, expected 3" % (index, len(triangle)))
-        flat.extend(triangle)
+    flat = _flatten_rows(triangles, "triangle", "indices")
     for position, value in enumerate(flat):
         if not isinstance(value, numbers.Integral):
             raise TypeError("triangle %d has a non-integer index %r" % (position // 3, value))
