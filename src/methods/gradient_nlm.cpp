@@ -161,9 +161,7 @@ private:
         // the filter throws, e.g. on cancellation).
         std::future<void> operators;
         if (it == 0 || !s_.reuse_domain) {
-            auto build = [this, it, &current, &g, threads = s_.threads > 1 ? 1 : s_.threads] {
-                build_domain(it, current, g, threads);
-            };
+            auto build = [this, it, &current, &g] { build_domain(it, current, g); };
             if (s_.threads > 1) operators = std::async(std::launch::async, build);
             else build();
         }
@@ -187,8 +185,10 @@ private:
     }
 
     // The domain mesh: the current one, in the first iteration optionally a smoothed copy (and
-    // with reuse_domain the first iteration's for all, factorised once).
-    void build_domain(int it, const Points &current, const FaceGradients &g, int threads) {
+    // with reuse_domain the first iteration's for all, factorised once). One thread: it runs
+    // beside the filter's threads, or alone when the call may use only one.
+    void build_domain(int it, const Points &current, const FaceGradients &g) {
+        constexpr int threads = 1;
         if (it == 0 && s_.domain_smoothing > 0) {
             Points smoothed = current, next;
             std::vector<double> uniform;
