@@ -13,7 +13,7 @@ function(mdn_add_cmocka_test name)
   endif()
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${MDN_WARNINGS})
-  target_link_libraries(${name} PRIVATE mdn_tools ${ARG_LIBRARY} cmocka::cmocka)
+  target_link_libraries(${name} PRIVATE mdn_tools mdn_internal ${ARG_LIBRARY} cmocka::cmocka)
   # Real meshes (scripts/fetch_data.sh) make some tests stronger; absent, those tests skip.
   target_compile_definitions(${name} PRIVATE MDN_DATA_DIR="${PROJECT_SOURCE_DIR}/.cache/data/meshes")
   add_test(NAME ${name} COMMAND ${name})

@@ -1,6 +1,7 @@
 // Helpers shared by the cmocka tests: meshes made in code, handles, and fetching results.
 #pragma once
 
+#include "core/buffers.hpp"
 #include "tools/mesh_data.hpp"
 
 #include <meshdenoise/meshdenoise.h>
@@ -22,6 +23,13 @@ extern "C" {
 namespace test {
 
 using mdn::tools::MeshData;
+
+// The library's internal mesh of the data, in the caller's order (validated like
+// mdn_mesh_create; throws mdn::Error), for tests of internal components.
+inline mdn::Mesh to_mesh(const MeshData &data) {
+    return mdn::import_mesh({data.xyz.data(), MDN_FLOAT64, 0, data.vertex_count()},
+                            {data.triangles.data(), MDN_UINT32, 0, data.triangle_count()});
+}
 
 inline mdn_mesh *create(const MeshData &data) {
     mdn_mesh *mesh = nullptr;
@@ -113,7 +121,7 @@ struct BoxQuality {
 // Quality on a box made by mdn::tools::box(n, size).
 inline BoxQuality box_quality(const MeshData &clean, const MeshData &result, double size) {
     const double h = 0.5 * size, rad = 180.0 / std::acos(-1.0);
-    const mdn::Mesh mesh = mdn::tools::to_mesh(clean);
+    const mdn::Mesh mesh = test::to_mesh(clean);
     double flat = 0, dihedral = 0;
     int flat_count = 0, edge_count = 0;
     for (std::size_t t = 0; t < clean.triangle_count(); ++t) {

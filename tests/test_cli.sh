@@ -10,8 +10,9 @@ check() { # description, then a command that must succeed
   local what=$1; shift
   if "$@" >"$work/out" 2>"$work/err"; then echo "ok   $what"; else echo "FAIL $what"; cat "$work/out" "$work/err"; fails=$((fails + 1)); fi
 }
-must_fail() { # description, expected message fragment, command
+must_fail() { # description, expected message fragment (not empty), command
   local what=$1 message=$2; shift 2
+  [ -n "$message" ] || { echo "FAIL $what: must_fail needs a message to look for"; fails=$((fails + 1)); return; }
   if "$@" >"$work/out" 2>"$work/err"; then echo "FAIL $what (exit 0)"; fails=$((fails + 1));
   elif ! grep -q -- "$message" "$work/err"; then echo "FAIL $what (message)"; cat "$work/err"; fails=$((fails + 1));
   else echo "ok   $what"; fi
@@ -40,7 +41,7 @@ check "seeded noise is reproducible" bash -c "'$cli' --generate torus --add-nois
 
 must_fail "unreadable file" "cannot read mesh file" "$cli" "$work/missing.off" --method taubin
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$work/bad.off"
-must_fail "bad index in file" "" "$cli" "$work/bad.off" --method taubin
+must_fail "bad index in file" "has no faces" "$cli" "$work/bad.off" --method taubin
 must_fail "unknown method" "unknown method 'gauss'" "$cli" "$work/a.off" --method gauss
 must_fail "unknown parameter" "unknown option --sigma" "$cli" "$work/a.off" --method taubin --sigma 2
 must_fail "out of bounds" "must lie in" "$cli" "$work/a.off" --method taubin --lambda 3
@@ -48,6 +49,12 @@ must_fail "not a number" "expects a number" "$cli" "$work/a.off" --method taubin
 must_fail "bad choice" "valid options: uniform, cotangent" "$cli" "$work/a.off" --method taubin --weights fancy
 must_fail "no preset" "has no preset" "$cli" "$work/a.off" --method taubin --preset paper
 must_fail "no input" "give one input file" "$cli" --method taubin
+must_fail "noise level not a number" "--add-noise expects a number, got 'abc'" "$cli" --generate box --add-noise abc
+must_fail "integer with a suffix" "--iterations expects an integer, got '2x'" "$cli" --generate box --method taubin --iterations 2x
+must_fail "negative seed" "--seed expects an integer in \[0," "$cli" --generate box --add-noise 0.1 --seed -1
+must_fail "empty number" "--lambda expects a number, got ''" "$cli" --generate box --method taubin --lambda ''
+check "choice by index" "$cli" --generate box --method taubin --weights 1 -q
+check "help names the library's default method" grep -q "default: the library's, gradient-nlm" "$work/help"
 
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -72,7 +72,7 @@ void test_bilateral_sharper_than_laplacian(void **) {
 void test_boundary_and_isolated_vertices_stay(void **) {
     MeshData patch = test::noisy(mdn::tools::grid_patch(20, 1.0), 0.25, 23);
     patch.xyz.insert(patch.xyz.end(), {0.5, 0.5, 3.0}); // isolated
-    const mdn::Mesh mesh = mdn::tools::to_mesh(patch);
+    const mdn::Mesh mesh = test::to_mesh(patch);
     for (mdn_method method : kMethods) {
         mdn_params *p = test::params(method);
         const MeshData out = test::denoise(patch, p);

@@ -16,7 +16,7 @@ using test::BoxQuality;
 namespace {
 
 double bbox_diagonal(const MeshData &m) {
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     return mdn::bounding_box_diagonal(mesh, mesh.positions);
 }
 
@@ -100,7 +100,7 @@ void test_boundary_vertices_fixed(void **) {
     const MeshData noisy = test::noisy(clean, 0.25, 5);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     const MeshData out = test::denoise(noisy, p);
-    const mdn::Mesh mesh = mdn::tools::to_mesh(clean);
+    const mdn::Mesh mesh = test::to_mesh(clean);
     double interior_before = 0, interior_after = 0;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
         if (mesh.topology.is(v, mdn::kVertexBoundary)) {
@@ -178,7 +178,7 @@ void test_cancellation_at_every_stage(void **) {
 }
 
 double volume(const MeshData &m) {
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     return mdn::signed_volume(mesh, mesh.positions);
 }
 

@@ -28,7 +28,7 @@ MeshData translated(MeshData m, double dx) {
 // Runs every method; each must succeed with finite output and keep the vertices the topology
 // says are fixed (isolated and non-manifold ones always, boundary ones by default).
 void expect_all_methods_cope(const char *what, const MeshData &m) {
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     for (std::size_t method = 0; method < mdn_method_count(); ++method) {
         mdn_params *p = test::params(static_cast<mdn_method>(method));
         mdn_mesh *handle = test::create(m);
@@ -52,7 +52,7 @@ void test_non_manifold_edge(void **) {
     m.xyz.insert(m.xyz.end(), {0.0, 0.0, 3.0});
     m.triangles.insert(m.triangles.end(), {m.triangles[0], m.triangles[1],
                                            static_cast<std::uint32_t>(m.vertex_count() - 1)});
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     assert_int_equal(mesh.topology.non_manifold_edge_count, 1);
     assert_true(mesh.topology.is(static_cast<int>(m.triangles[0]), mdn::kVertexNonManifold));
     expect_all_methods_cope("non-manifold edge", m);
@@ -66,7 +66,7 @@ void test_bow_tie_vertex(void **) {
     const auto shared = static_cast<std::uint32_t>(a.vertex_count());
     for (std::size_t i = a.triangles.size(); i < m.triangles.size(); ++i)
         if (m.triangles[i] == shared) m.triangles[i] = 0;
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     assert_true(mesh.topology.is(0, mdn::kVertexNonManifold));
     assert_true(mesh.topology.is(static_cast<int>(shared), mdn::kVertexIsolated));
     expect_all_methods_cope("bow-tie vertex", m);

@@ -8,7 +8,7 @@ using test::MeshData;
 namespace {
 
 double volume(const MeshData &m) {
-    const mdn::Mesh mesh = mdn::tools::to_mesh(m);
+    const mdn::Mesh mesh = test::to_mesh(m);
     return mdn::signed_volume(mesh, mesh.positions);
 }
 
@@ -67,7 +67,7 @@ void test_plane_is_fixed_point(void **) {
 
 void test_boundary_fixed_by_default(void **) {
     MeshData patch = test::noisy(mdn::tools::grid_patch(16, 1.0), 0.3, 7);
-    const mdn::Mesh mesh = mdn::tools::to_mesh(patch);
+    const mdn::Mesh mesh = test::to_mesh(patch);
     for (int fix : {1, 0}) {
         mdn_params *p = test::params(MDN_METHOD_LAPLACIAN);
         assert_int_equal(mdn_params_set_int(p, "fix_boundary", fix), MDN_OK);

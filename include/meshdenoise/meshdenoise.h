@@ -285,6 +285,14 @@ typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
 MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params,
                                mdn_progress_fn progress, void *user);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Additions (appended in 0.1; the declarations above never change)                          */
+/* ------------------------------------------------------------------------------------------ */
+
+/* The method used when mdn_denoise() is given NULL params (today MDN_METHOD_GRADIENT_NLM).
+ * Bindings and tools read it instead of naming a method themselves. */
+MDN_API mdn_method mdn_default_method(void);
+
 #ifdef __cplusplus
 }
 #endif

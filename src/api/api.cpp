@@ -1,17 +1,13 @@
 // The C entry points: argument checks, one guarded() try/catch each, and delegation to the
 // internal C++ code. Nothing else lives here.
-#include "api/error.hpp"
-#include "api/params.hpp"
+#include "api/guarded.hpp"
+#include "api/handles.hpp"
 #include "core/buffers.hpp"
+#include "core/denoise.hpp"
 #include "core/locality.hpp"
-#include "core/mesh.hpp"
-#include "core/normalization.hpp"
-#include "core/progress.hpp"
-#include "geometry/measures.hpp"
-#include "methods/methods.hpp"
 
+#include <cmath>
 #include <cstring>
-#include <memory>
 #include <new>
 
 using mdn::Error;
@@ -147,8 +143,10 @@ mdn_status mdn_params_create(mdn_method method, mdn_params **out) {
 
 void mdn_params_destroy(mdn_params *params) { delete params; }
 
+mdn_method mdn_default_method(void) { return mdn::default_method().id; }
+
 mdn_method mdn_params_method(const mdn_params *params) {
-    return params ? params->set.spec().id : MDN_METHOD_GRADIENT_NLM;
+    return params ? params->set.spec().id : mdn_default_method();
 }
 
 mdn_status mdn_params_set_int(mdn_params *params, const char *name, long long value) {
@@ -176,8 +174,7 @@ mdn_status mdn_params_get_double(const mdn_params *params, const char *name, dou
     return guarded([&] {
         require_not_null(params, "params");
         require_not_null(value, "value");
-        params->set.lookup(name);
-        *value = params->set.real(name);
+        *value = params->set.value(name);
     });
 }
 
@@ -189,7 +186,7 @@ mdn_status mdn_params_get_int(const mdn_params *params, const char *name, long l
             throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name +
                                                         "' is a double; read it with "
                                                         "mdn_params_get_double");
-        *value = params->set.integer(name);
+        *value = std::llround(params->set.value(name));
     });
 }
 
@@ -201,7 +198,7 @@ mdn_status mdn_params_get_choice(const mdn_params *params, const char *name, con
         if (p.type != MDN_PARAM_CHOICE)
             throw Error(MDN_ERROR_INVALID_ARGUMENT,
                         std::string("parameter '") + name + "' is not a choice");
-        *option = p.options[static_cast<size_t>(params->set.integer(name))];
+        *option = p.options[static_cast<size_t>(params->set.value(name))];
     });
 }
 
@@ -269,39 +266,10 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
                        void *user) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
-        std::unique_ptr<mdn_params> defaults;
-        if (params == nullptr) {
-            defaults.reset(new mdn_params{mdn::ParamSet(method_spec(MDN_METHOD_GRADIENT_NLM))});
-            params = defaults.get();
-        }
-        const mdn::ParamSet &set = params->set;
+        const mdn::ParamSet defaults(mdn::default_method());
+        const mdn::ParamSet &set = params ? params->set : defaults;
         mdn::Progress tracker(progress, user);
-        mdn::Mesh &m = mesh->mesh;
-        // All used vertices at one point: no scale to measure, nothing to denoise; every
-        // method's answer is the input.
-        const double diagonal = mdn::bounding_box_diagonal(m, m.positions);
-        if (diagonal == 0.0) {
-            tracker.report(1.0, "done");
-            return;
-        }
-        const mdn::Normalization frame(m, diagonal);
-        const mdn::Points normalized = frame.apply(m.positions);
-        mdn::Points result;
-        switch (set.spec().id) {
-        case MDN_METHOD_GRADIENT_NLM: mdn::run_gradient_nlm(m, normalized, set, tracker, result); break;
-        case MDN_METHOD_BILATERAL: mdn::run_bilateral(m, normalized, set, tracker, result); break;
-        case MDN_METHOD_VERTEX_NLM: mdn::run_vertex_nlm(m, normalized, set, tracker, result); break;
-        case MDN_METHOD_TAUBIN: mdn::run_taubin(m, normalized, set, tracker, result); break;
-        case MDN_METHOD_LAPLACIAN: mdn::run_laplacian(m, normalized, set, tracker, result); break;
-        default: throw Error(MDN_ERROR_INTERNAL, "method without an implementation");
-        }
-        mdn::Points denoised = frame.undo(result, normalized, m.positions);
-        if (!denoised.allFinite())
-            throw Error(MDN_ERROR_NUMERICAL, std::string("method ") + set.spec().name +
-                                                 " produced non-finite coordinates");
-        tracker.enter(1.0, 1.0);
-        tracker.report(1.0, "done");
-        m.positions.swap(denoised); // the only lasting write to the mesh: all or nothing
+        mdn::denoise(mesh->mesh, set.call(), tracker);
     });
 }
 

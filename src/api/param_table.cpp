@@ -1,128 +1,236 @@
 #include "api/param_table.hpp"
 
+#include "methods/bilateral.hpp"
+#include "methods/gradient_nlm.hpp"
+#include "methods/laplacian.hpp"
+#include "methods/taubin.hpp"
+#include "methods/vertex_nlm.hpp"
+
+#include <cmath>
 #include <cstring>
+#include <utility>
 
 namespace mdn {
 namespace {
 
-// Parameters several methods share. Defined once, listed per method.
-ParamSpec iterations_param(double default_value, const char *what) {
-    return {"iterations", MDN_PARAM_INT, default_value, 1, 10000, what, {}};
-}
-const ParamSpec kFixBoundary = {
-    "fix_boundary", MDN_PARAM_INT, 1, 0, 1,
-    "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
-    "(vertices on non-manifold edges and bow-tie vertices are always fixed)",
-    {}};
-const ParamSpec kThreads = {"threads", MDN_PARAM_INT, 0, 0, 1024,
-                            "maximum number of threads inside a call; 0 = all the runtime offers",
-                            {}};
-const ParamSpec kWeights = {"weights", MDN_PARAM_CHOICE, 0, 0, 1,
-                            "Laplacian edge weights: uniform (umbrella) or cotangent (negative "
-                            "weights clamped to 0, normalised per vertex)",
-                            {"uniform", "cotangent"}};
+// The rows of one method's parameters, each bound to a member of its options struct O. The
+// default of a row is the member's initialiser.
+template <class O> class Rows {
+public:
+    Rows &integer(const char *name, int O::*member, double lo, double hi, const char *doc) {
+        return add(name, MDN_PARAM_INT, lo, hi, doc, {},
+                   [member](const O &o) { return static_cast<double>(o.*member); },
+                   [member](O &o, double v) { o.*member = static_cast<int>(std::lround(v)); });
+    }
+    Rows &flag(const char *name, bool O::*member, const char *doc) {
+        return add(name, MDN_PARAM_INT, 0, 1, doc, {},
+                   [member](const O &o) { return o.*member ? 1.0 : 0.0; },
+                   [member](O &o, double v) { o.*member = v != 0.0; });
+    }
+    Rows &real(const char *name, double O::*member, double lo, double hi, const char *doc) {
+        return add(name, MDN_PARAM_DOUBLE, lo, hi, doc, {},
+                   [member](const O &o) { return o.*member; },
+                   [member](O &o, double v) { o.*member = v; });
+    }
+    // Options map names onto enum values explicitly; the C API sees an option's index.
+    template <class E>
+    Rows &choice(const char *name, E O::*member, std::vector<std::pair<const char *, E>> options,
+                 const char *doc) {
+        std::vector<const char *> names;
+        for (const auto &option : options) names.push_back(option.first);
+        const double last = static_cast<double>(options.size() - 1);
+        return add(
+            name, MDN_PARAM_CHOICE, 0, last, doc, std::move(names),
+            [member, options](const O &o) {
+                for (std::size_t i = 0; i < options.size(); ++i)
+                    if (options[i].second == o.*member) return static_cast<double>(i);
+                return -1.0; // unreachable: every value the table can set is listed
+            },
+            [member, options](O &o, double v) { o.*member = options[static_cast<std::size_t>(v)].second; });
+    }
+    // The parameters every method has.
+    Rows &common() {
+        flag("fix_boundary", &O::fix_boundary,
+             "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
+             "(vertices on non-manifold edges and bow-tie vertices are always fixed)");
+        return integer("threads", &O::threads, 0, 1024,
+                       "maximum number of threads inside a call; 0 = all the runtime offers");
+    }
 
-std::vector<MethodSpec> build_table() {
-    std::vector<MethodSpec> table;
-    table.push_back(
-        {MDN_METHOD_GRADIENT_NLM,
-         "gradient-nlm",
-         {iterations_param(3, "number of filter + reconstruction rounds (paper: 2-3)"),
-          {"patch_samples", MDN_PARAM_INT, 7, 3, 15,
-           "s: the similarity patch is sampled on an s x s grid (paper: 7)", {}},
-          {"patch_radius", MDN_PARAM_DOUBLE, 2.0, 0.5, 20,
-           "half-width of the similarity patch, in mean edge lengths", {}},
-          {"patch_sigma", MDN_PARAM_DOUBLE, 2.0, 0.1, 100,
-           "a: standard deviation of the Gaussian weighting of patch samples, in samples", {}},
-          {"search_radius", MDN_PARAM_DOUBLE, 3.0, 0, 50,
-           "radius of the search window, in mean edge lengths (0 = no filtering)", {}},
-          {"h_scale", MDN_PARAM_DOUBLE, 10.0, 1e-3, 1000,
-           "h = h_scale x spread of the local edge lengths (paper: 10-15)", {}},
-          {"normal_sigma", MDN_PARAM_DOUBLE, 0.35, 0, 4,
-           "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' "
-           "smoothed normals (0 = off, the paper)", {}},
-          {"reproject", MDN_PARAM_INT, 1, 0, 1,
-           "1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)", {}},
-          {"domain_smoothing", MDN_PARAM_INT, 2, 0, 100,
-           "uniform-Laplacian steps on the copy the first iteration's operators are built on "
-           "(0 = the paper)", {}},
-          {"reuse_domain", MDN_PARAM_INT, 0, 0, 1,
-           "1 = keep the first iteration's Laplacian and divergence operators for all iterations "
-           "(one factorisation); 0 = rebuild them on each iteration's mesh (the paper)", {}},
-          {"formulation", MDN_PARAM_CHOICE, 1, 0, 1,
-           "reconstruction: least-squares (the paper's (K^T K + C^T C) x = K^T d + C^T c) or "
-           "galerkin (the energy form (K + C^T C) x = d + C^T c: sparser, far faster at scale)",
-           {"least-squares", "galerkin"}},
-          {"solver", MDN_PARAM_CHOICE, 0, 0, 2,
-           "linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse "
-           "Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)",
-           {"auto", "direct", "cg"}},
-          {"solver_tolerance", MDN_PARAM_DOUBLE, 1e-6, 1e-14, 1e-1,
-           "cg: stop when the residual has fallen by this factor from its start (a tolerance "
-           "on the update)", {}},
-          {"barycenter_weight", MDN_PARAM_DOUBLE, 1.0, 1e-3, 1e3,
-           "weight of the face barycenter constraints against the gradient term (paper: 1)", {}},
-          kFixBoundary, kThreads},
-         {{"paper", {{"search_radius", 6.0}, {"h_scale", 10.0}, {"normal_sigma", 0.0},
-                     {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0},
-                     {"formulation", 0}}}}});
-    table.push_back(
-        {MDN_METHOD_BILATERAL,
-         "bilateral",
-         {iterations_param(3, "number of filtering steps"),
-          {"sigma_c", MDN_PARAM_DOUBLE, 1.0, 0.1, 20,
-           "closeness (spatial) standard deviation, in mean edge lengths; neighbours within "
-           "2 sigma_c", {}},
-          {"sigma_s", MDN_PARAM_DOUBLE, 0.2, 0.01, 20,
-           "similarity (normal offset) standard deviation, in mean edge lengths", {}},
-          kFixBoundary, kThreads},
-         {{"paper", {{"sigma_c", 1.5}, {"sigma_s", 2.0}, {"iterations", 3}}}}});
-    table.push_back(
-        {MDN_METHOD_VERTEX_NLM,
-         "vertex-nlm",
-         {iterations_param(3, "number of filtering steps"),
-          {"sigma_d", MDN_PARAM_DOUBLE, 0.6, 0.1, 20,
-           "spatial standard deviation, in mean edge lengths; neighbours within 2 sigma_d", {}},
-          {"patch_samples", MDN_PARAM_INT, 7, 3, 15,
-           "s: the similarity patch is sampled on an s x s grid", {}},
-          {"patch_radius", MDN_PARAM_DOUBLE, 2.0, 0.5, 20,
-           "half-width of the similarity patch, in mean edge lengths", {}},
-          {"patch_sigma", MDN_PARAM_DOUBLE, 2.0, 0.1, 100,
-           "standard deviation of the Gaussian weighting of patch samples, in samples", {}},
-          {"h_scale", MDN_PARAM_DOUBLE, 2.0, 1e-3, 1000,
-           "h = h_scale x spread of the edge lengths at the vertex", {}},
-          kFixBoundary, kThreads},
-         {}});
-    table.push_back(
-        {MDN_METHOD_TAUBIN,
-         "taubin",
-         {iterations_param(10, "number of lambda|mu step pairs"),
-          {"lambda", MDN_PARAM_DOUBLE, 0.5, 1e-6, 1,
-           "shrinking step size (positive), a fraction of the umbrella vector",
-           {}},
-          {"mu", MDN_PARAM_DOUBLE, -0.53, -1, -1e-6,
-           "inflating step size (negative); |mu| slightly above lambda keeps the volume",
-           {}},
-          kWeights, kFixBoundary, kThreads},
-         {}});
-    table.push_back({MDN_METHOD_LAPLACIAN,
-                     "laplacian",
-                     {iterations_param(5, "number of smoothing steps"),
-                      {"lambda", MDN_PARAM_DOUBLE, 0.5, 1e-6, 1,
-                       "step size, a fraction of the umbrella vector (1 = move to the weighted "
-                       "neighbour average)",
-                       {}},
-                      kWeights, kFixBoundary, kThreads},
-                     {}});
-    return table;
+    std::vector<ParamSpec> rows;
+
+private:
+    template <class Get, class Set>
+    Rows &add(const char *name, mdn_param_type type, double lo, double hi, const char *doc,
+              std::vector<const char *> options, Get get, Set set) {
+        const double default_value = get(O{});
+        rows.push_back({name, type, default_value, lo, hi, doc, std::move(options),
+                        [get](const std::any &o) { return get(std::any_cast<const O &>(o)); },
+                        [set](std::any &o, double v) { set(std::any_cast<O &>(o), v); }});
+        return *this;
+    }
+};
+
+template <class O>
+using RunFunction = void (*)(const Mesh &, const Points &, const VertexMask &, const O &,
+                             Progress &, Points &);
+
+template <class O>
+MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &rows,
+                  std::vector<Preset> presets = {}) {
+    return {id, name, std::move(rows.rows), std::move(presets), O{},
+            [name, run](const std::any &any) {
+                const O options = std::any_cast<const O &>(any);
+                return MethodCall{name, options.fix_boundary,
+                                  [options, run](const Mesh &mesh, const Points &input,
+                                                 const VertexMask &fixed, Progress &progress,
+                                                 Points &out) {
+                                      run(mesh, input, fixed, options, progress, out);
+                                  }};
+            }};
+}
+
+template <class O> void iterations(Rows<O> &rows, const char *what) {
+    rows.integer("iterations", &O::iterations, 1, 10000, what);
+}
+
+template <class O> void umbrella_weights(Rows<O> &rows) {
+    rows.choice("weights", &O::weights,
+                {{"uniform", EdgeWeights::Uniform}, {"cotangent", EdgeWeights::Cotangent}},
+                "Laplacian edge weights: uniform (umbrella) or cotangent (negative weights "
+                "clamped to 0, normalised per vertex)");
+}
+
+MethodSpec gradient_nlm_row() {
+    using O = gradient_nlm::Options;
+    Rows<O> rows;
+    iterations(rows, "number of filter + reconstruction rounds (paper: 2-3)");
+    rows.integer("patch_samples", &O::patch_samples, 3, 15,
+                 "s: the similarity patch is sampled on an s x s grid (paper: 7)")
+        .real("patch_radius", &O::patch_radius, 0.5, 20,
+              "half-width of the similarity patch, in mean edge lengths")
+        .real("patch_sigma", &O::patch_sigma, 0.1, 100,
+              "a: standard deviation of the Gaussian weighting of patch samples, in samples")
+        .real("search_radius", &O::search_radius, 0, 50,
+              "radius of the search window, in mean edge lengths (0 = no filtering)")
+        .real("h_scale", &O::h_scale, 1e-3, 1000,
+              "h = h_scale x spread of the local edge lengths (paper: 10-15)")
+        .real("spread_floor", &O::spread_floor, 1e-6, 10,
+              "least edge-length spread in h, in mean edge lengths (keeps h > 0 on regular "
+              "meshes)")
+        .real("normal_sigma", &O::normal_sigma, 0, 4,
+              "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' "
+              "smoothed normals (0 = off, the paper)")
+        .flag("reproject", &O::reproject,
+              "1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)")
+        .integer("domain_smoothing", &O::domain_smoothing, 0, 100,
+                 "uniform-Laplacian steps on the copy the first iteration's operators are built on "
+                 "(0 = the paper)")
+        .real("domain_step", &O::domain_step, 1e-3, 1,
+              "step size of those steps, a fraction of the umbrella vector")
+        .flag("reuse_domain", &O::reuse_domain,
+              "1 = keep the first iteration's Laplacian and divergence operators for all "
+              "iterations (one factorisation); 0 = rebuild them on each iteration's mesh (the "
+              "paper)")
+        .choice("formulation", &O::formulation,
+                {{"least-squares", PoissonFormulation::LeastSquares},
+                 {"galerkin", PoissonFormulation::Galerkin}},
+                "reconstruction: least-squares (the paper's (K^T K + C^T C) x = K^T d + C^T c) or "
+                "galerkin (the energy form (K + C^T C) x = d + C^T c: sparser, far faster at "
+                "scale)")
+        .choice("solver", &O::solver,
+                {{"auto", SolverKind::Auto},
+                 {"direct", SolverKind::Direct},
+                 {"cg", SolverKind::ConjugateGradient}},
+                "linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse "
+                "Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)")
+        .real("solver_tolerance", &O::solver_tolerance, 1e-14, 1e-1,
+              "cg: stop when the residual has fallen by this factor from its start (a tolerance "
+              "on the update)")
+        .real("barycenter_weight", &O::barycenter_weight, 1e-3, 1e3,
+              "weight of the face barycenter constraints against the gradient term (paper: 1)")
+        .common();
+    return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &gradient_nlm::run, rows,
+                  {{"paper",
+                    {{"search_radius", 6.0},
+                     {"h_scale", 10.0},
+                     {"normal_sigma", 0.0},
+                     {"reproject", 0},
+                     {"domain_smoothing", 0},
+                     {"reuse_domain", 0},
+                     {"formulation", 0}}}});
+}
+
+MethodSpec bilateral_row() {
+    using O = bilateral::Options;
+    Rows<O> rows;
+    iterations(rows, "number of filtering steps");
+    rows.real("sigma_c", &O::sigma_c, 0.1, 20,
+              "closeness (spatial) standard deviation, in mean edge lengths")
+        .real("sigma_s", &O::sigma_s, 0.01, 20,
+              "similarity (normal offset) standard deviation, in mean edge lengths")
+        .real("support", &O::support, 0.5, 10,
+              "neighbours within support x sigma_c (Fleishman et al.: 2)")
+        .common();
+    return method(MDN_METHOD_BILATERAL, "bilateral", &bilateral::run, rows,
+                  {{"paper", {{"sigma_c", 1.5}, {"sigma_s", 2.0}, {"iterations", 3}}}});
+}
+
+MethodSpec vertex_nlm_row() {
+    using O = vertex_nlm::Options;
+    Rows<O> rows;
+    iterations(rows, "number of filtering steps");
+    rows.real("sigma_d", &O::sigma_d, 0.1, 20, "spatial standard deviation, in mean edge lengths")
+        .integer("patch_samples", &O::patch_samples, 3, 15,
+                 "s: the similarity patch is sampled on an s x s grid")
+        .real("patch_radius", &O::patch_radius, 0.5, 20,
+              "half-width of the similarity patch, in mean edge lengths")
+        .real("patch_sigma", &O::patch_sigma, 0.1, 100,
+              "standard deviation of the Gaussian weighting of patch samples, in samples")
+        .real("h_scale", &O::h_scale, 1e-3, 1000,
+              "h = h_scale x spread of the edge lengths at the vertex")
+        .real("spread_floor", &O::spread_floor, 1e-6, 10,
+              "least edge-length spread in h, in mean edge lengths")
+        .real("support", &O::support, 0.5, 10, "neighbours within support x sigma_d")
+        .common();
+    return method(MDN_METHOD_VERTEX_NLM, "vertex-nlm", &vertex_nlm::run, rows);
+}
+
+MethodSpec taubin_row() {
+    using O = taubin::Options;
+    Rows<O> rows;
+    iterations(rows, "number of lambda|mu step pairs");
+    rows.real("lambda", &O::lambda, 1e-6, 1,
+              "shrinking step size (positive), a fraction of the umbrella vector")
+        .real("mu", &O::mu, -1, -1e-6,
+              "inflating step size (negative); |mu| slightly above lambda keeps the volume");
+    umbrella_weights(rows);
+    rows.common();
+    return method(MDN_METHOD_TAUBIN, "taubin", &taubin::run, rows);
+}
+
+MethodSpec laplacian_row() {
+    using O = laplacian::Options;
+    Rows<O> rows;
+    iterations(rows, "number of smoothing steps");
+    rows.real("lambda", &O::lambda, 1e-6, 1,
+              "step size, a fraction of the umbrella vector (1 = move to the weighted neighbour "
+              "average)");
+    umbrella_weights(rows);
+    rows.common();
+    return method(MDN_METHOD_LAPLACIAN, "laplacian", &laplacian::run, rows);
 }
 
 } // namespace
 
+// In the C enum's order; the first row is the default method.
 const std::vector<MethodSpec> &method_table() {
-    static const std::vector<MethodSpec> table = build_table();
+    static const std::vector<MethodSpec> table = {gradient_nlm_row(), bilateral_row(),
+                                                  vertex_nlm_row(), taubin_row(), laplacian_row()};
     return table;
 }
+
+const MethodSpec &default_method() { return method_table().front(); }
 
 const MethodSpec *find_method(mdn_method method) {
     for (const MethodSpec &spec : method_table())

@@ -1,6 +1,6 @@
 #include "api/params.hpp"
 
-#include "api/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -8,21 +8,15 @@
 
 namespace mdn {
 
-ParamSet::ParamSet(const MethodSpec &spec) : spec_(&spec) {
-    values_.reserve(spec.params.size());
-    for (const ParamSpec &p : spec.params) values_.push_back(p.default_value);
-}
+ParamSet::ParamSet(const MethodSpec &spec) : spec_(&spec), options_(spec.defaults) {}
 
-std::size_t ParamSet::index_of(const char *name) const {
+const ParamSpec &ParamSet::lookup(const char *name) const {
     require_not_null(name, "parameter name");
-    for (std::size_t i = 0; i < spec_->params.size(); ++i)
-        if (std::strcmp(spec_->params[i].name, name) == 0) return i;
+    if (const ParamSpec *p = spec_->find(name)) return *p;
     throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + spec_->name +
                                                 " has no parameter '" + name +
                                                 "'; its parameters are: " + spec_->param_names());
 }
-
-const ParamSpec &ParamSet::lookup(const char *name) const { return spec_->params[index_of(name)]; }
 
 void ParamSet::store(const ParamSpec &p, double value) {
     if (!(value >= p.lo && value <= p.hi)) { // also rejects NaN
@@ -31,7 +25,7 @@ void ParamSet::store(const ParamSpec &p, double value) {
             << ", " << p.hi << "], got " << value;
         throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
     }
-    values_[index_of(p.name)] = value;
+    p.set(options_, value);
 }
 
 void ParamSet::set_int(const char *name, long long value) {
@@ -86,14 +80,5 @@ void ParamSet::apply_preset(const char *preset) {
                                                 (valid.empty() ? std::string("; it has none")
                                                                : "; its presets: " + valid));
 }
-
-double ParamSet::real(const char *name) const {
-    for (std::size_t i = 0; i < spec_->params.size(); ++i)
-        if (std::strcmp(spec_->params[i].name, name) == 0) return values_[i];
-    throw Error(MDN_ERROR_INTERNAL, std::string("method ") + spec_->name +
-                                        " reads undeclared parameter '" + name + "'");
-}
-
-int ParamSet::integer(const char *name) const { return static_cast<int>(std::lround(real(name))); }
 
 } // namespace mdn

@@ -1,9 +1,10 @@
-// A method's parameter values, validated against the parameter table.
+// A method's parameter values, validated against the parameter table: a value of the method's
+// typed options struct that the table's rows read and write.
 #pragma once
 
 #include "api/param_table.hpp"
 
-#include <vector>
+#include <any>
 
 namespace mdn {
 
@@ -20,25 +21,21 @@ public:
     void set_choice(const char *name, const char *option);
     void apply_preset(const char *preset);
 
-    // Readers used by the methods; an unknown name is a programming error (Error INTERNAL).
-    double real(const char *name) const;
-    int integer(const char *name) const;
-    bool flag(const char *name) const { return integer(name) != 0; }
+    // A parameter's value (a choice's as its option's index); throws
+    // Error(MDN_ERROR_INVALID_ARGUMENT) for an unknown name.
+    double value(const char *name) const { return lookup(name).get(options_); }
+
+    // The method bound to these values, for core/denoise.hpp.
+    MethodCall call() const { return spec_->bind(options_); }
 
     // The spec of a parameter; throws Error(MDN_ERROR_INVALID_ARGUMENT) for an unknown name.
     const ParamSpec &lookup(const char *name) const;
 
 private:
-    std::size_t index_of(const char *name) const;
     void store(const ParamSpec &p, double value);
 
     const MethodSpec *spec_;
-    std::vector<double> values_;
+    std::any options_;
 };
 
 } // namespace mdn
-
-// The opaque handle of the C API.
-struct mdn_params {
-    mdn::ParamSet set;
-};

@@ -1,6 +1,6 @@
 #include "core/buffers.hpp"
 
-#include "api/error.hpp"
+#include "core/error.hpp"
 #include "core/fault_injection.hpp"
 
 #include <cmath>

@@ -1,7 +1,7 @@
 #include "core/fault_injection.hpp"
 
 #ifdef MDN_FAULT_INJECTION
-#include "api/error.hpp"
+#include "core/error.hpp"
 
 #include <atomic>
 #include <new>

@@ -111,10 +111,10 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
     return topology;
 }
 
-std::vector<std::uint8_t> fixed_vertices(const Topology &topology, bool fix_boundary) {
+VertexMask fixed_vertices(const Topology &topology, bool fix_boundary) {
     const std::uint8_t mask =
         kVertexNonManifold | kVertexIsolated | (fix_boundary ? kVertexBoundary : 0);
-    std::vector<std::uint8_t> fixed(topology.vertex_flags.size());
+    VertexMask fixed(topology.vertex_flags.size());
     for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = (topology.vertex_flags[v] & mask) != 0;
     return fixed;
 }

@@ -56,15 +56,11 @@ struct Mesh {
 // Builds the topology of a triangle list over vertex_count vertices (indices already valid).
 Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles);
 
+// One byte per vertex, 1 = set: the vertices a method must not move (core/denoise.hpp decides).
+using VertexMask = std::vector<std::uint8_t>;
+
 // Vertices a method must not move: isolated and non-manifold ones always, boundary ones when
-// fix_boundary is set. One byte per vertex, 1 = fixed.
-std::vector<std::uint8_t> fixed_vertices(const Topology &topology, bool fix_boundary);
+// fix_boundary is set.
+VertexMask fixed_vertices(const Topology &topology, bool fix_boundary);
 
 } // namespace mdn
-
-// The opaque handle of the C API: the mesh in locality order (core/locality.hpp) and, per
-// internal vertex, the caller's index of it.
-struct mdn_mesh {
-    mdn::Mesh mesh;
-    std::vector<int> original_vertex;
-};

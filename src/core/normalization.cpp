@@ -20,12 +20,10 @@ Points Normalization::apply(const Points &positions) const {
 }
 
 Points Normalization::undo(const Points &result, const Points &normalized_input,
-                           const Points &original) const {
-    Points out(result.rows(), 3);
+                           const Points &original, const VertexMask &fixed) const {
+    Points out = original;
     for (Eigen::Index v = 0; v < result.rows(); ++v)
-        out.row(v) = result.row(v) == normalized_input.row(v)
-                         ? Eigen::RowVector3d(original.row(v))
-                         : Eigen::RowVector3d(result.row(v) * scale_ + centre_.transpose());
+        if (!fixed[v]) out.row(v) += (result.row(v) - normalized_input.row(v)) * scale_;
     return out;
 }
 

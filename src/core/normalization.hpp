@@ -14,9 +14,11 @@ public:
     Normalization(const Mesh &mesh, double diagonal);
 
     Points apply(const Points &positions) const;
-    // Maps a method's result back. Vertices the method left exactly where they were (fixed,
-    // isolated) get their original coordinates back bit for bit.
-    Points undo(const Points &result, const Points &normalized_input, const Points &original) const;
+    // Maps a method's result back as displacements: original + (result - normalized_input) x
+    // scale, so a vertex the method did not move keeps its coordinates bit for bit, and a
+    // fixed one (core/denoise.hpp decides) always does.
+    Points undo(const Points &result, const Points &normalized_input, const Points &original,
+                const VertexMask &fixed) const;
 
 private:
     Vec3 centre_;

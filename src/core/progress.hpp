@@ -1,7 +1,7 @@
 // Progress reporting and cancellation for one mdn_denoise call.
 #pragma once
 
-#include "api/error.hpp"
+#include "core/error.hpp"
 
 #include <meshdenoise/meshdenoise.h>
 

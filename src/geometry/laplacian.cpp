@@ -37,21 +37,8 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
         }
 }
 
-SparseMatrix stiffness_matrix(const Mesh &mesh, const FaceGradients &g) {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(9 * static_cast<std::size_t>(mesh.triangle_count()));
-    for (int t = 0; t < mesh.triangle_count(); ++t)
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b)
-                entries.emplace_back(mesh.triangles[t][a], mesh.triangles[t][b],
-                                     g.areas[t] * g.gradients[t][a].dot(g.gradients[t][b]));
-    SparseMatrix K(mesh.vertex_count(), mesh.vertex_count());
-    K.setFromTriplets(entries.begin(), entries.end());
-    return K;
-}
-
 void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const std::vector<std::uint8_t> &fixed, int threads, Points &out) {
+                   double step, const VertexMask &fixed, int threads, Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
     out.resize(n, 3);

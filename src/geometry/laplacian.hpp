@@ -21,16 +21,10 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
                   std::vector<double> &weights);
 
-// The cotangent stiffness matrix K, K_ij = sum_t S(t) grad phi_i(t) . grad phi_j(t): symmetric,
-// positive semi-definite, rows summing to 0 (K = -Laplacian, the sign of Eq. 4 flipped so that
-// K x = div(grad x) with the divergence of face_gradients.hpp). n x n; every edge and diagonal
-// entry is stored even when its value is 0, so the pattern depends on connectivity only.
-SparseMatrix stiffness_matrix(const Mesh &mesh, const FaceGradients &g);
-
 // One explicit umbrella step, out_i = p_i + step * sum_j w_ij (p_j - p_i) / sum_j w_ij with
 // negative weights clamped to 0 (falling back to uniform where all are 0). Fixed vertices
 // (fixed[i] != 0) are copied unchanged. out must not alias p.
 void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const std::vector<std::uint8_t> &fixed, int threads, Points &out);
+                   double step, const VertexMask &fixed, int threads, Points &out);
 
 } // namespace mdn

@@ -17,7 +17,7 @@
 //  - Search window: faces reached from t across shared edges whose barycenters lie within
 //    search_radius x (mean edge length) of t's. search_radius 0 leaves the field unfiltered.
 //  - Edge-length spread: the standard deviation of the lengths of the edges at t's corners,
-//    floored at kSpreadFloor x (mean edge length), so a perfectly regular mesh keeps h > 0.
+//    floored at spread_floor x (mean edge length), so a perfectly regular mesh keeps h > 0.
 //  - Patch distance: sum_k g_k (P_t[k] - P_t'[k])^2 with Gaussian sample weights g (standard
 //    deviation patch_sigma, in samples) normalised to sum 1: a weighted mean squared height
 //    difference, in length^2 like h^2.
@@ -32,9 +32,12 @@
 //  - reuse_domain (beyond the paper for speed): keep the first iteration's domain, so the
 //    system is factorised once and later iterations only re-solve;
 //  - domain_smoothing: the first iteration builds its Laplacian and divergence on a copy of
-//    the mesh smoothed by this many uniform-Laplacian steps (step 0.5), because the projector
+//    the mesh smoothed by this many uniform-Laplacian steps (of domain_step), because the projector
 //    field is blind to the orientation of folded noisy triangles, which would otherwise survive
 //    the solve.
+// Every constant is an option (gradient_nlm.hpp): spread_floor, domain_step.
+#include "methods/gradient_nlm.hpp"
+
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 #include "geometry/face_gradients.hpp"
@@ -42,36 +45,16 @@
 #include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
 #include "geometry/patch_descriptor.hpp"
-#include "methods/methods.hpp"
-#include "solve/poisson_reconstruction.hpp"
-
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
-#include <future>
+#include <optional>
 
-namespace mdn {
+namespace mdn::gradient_nlm {
 namespace {
 
-constexpr double kSpreadFloor = 0.02;
 constexpr int kChunk = 4096; // faces between two progress reports
 constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
-
-struct Settings {
-    int iterations, samples, domain_smoothing, threads;
-    bool reuse_domain;
-    double patch_radius, patch_sigma, search_radius, h_scale, normal_sigma, barycenter_weight;
-    bool reproject, fix_boundary;
-
-    explicit Settings(const ParamSet &p)
-        : iterations(p.integer("iterations")), samples(p.integer("patch_samples")),
-          domain_smoothing(p.integer("domain_smoothing")),
-          threads(resolve_threads(p.integer("threads"))), reuse_domain(p.flag("reuse_domain")), patch_radius(p.real("patch_radius")),
-          patch_sigma(p.real("patch_sigma")), search_radius(p.real("search_radius")),
-          h_scale(p.real("h_scale")), normal_sigma(p.real("normal_sigma")),
-          barycenter_weight(p.real("barycenter_weight")), reproject(p.flag("reproject")),
-          fix_boundary(p.flag("fix_boundary")) {}
-};
 
 // Per-thread scratch, created once per run.
 struct Scratch {
@@ -97,15 +80,14 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
 
 class GradientNlm {
 public:
-    GradientNlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress)
-        : mesh_(mesh), input_(input), s_(params), progress_(progress),
-          fixed_(fixed_vertices(mesh.topology, s_.fix_boundary)),
-          poisson_(mesh, fixed_, input, s_.barycenter_weight,
-                   static_cast<PoissonFormulation>(params.integer("formulation")),
-                   {static_cast<SolverKind>(params.integer("solver")),
-                    params.real("solver_tolerance"), s_.threads}),
-          patches_(s_.samples, s_.patch_sigma, mesh.triangle_count()) {
-        for (int i = 0; i < s_.threads; ++i) scratch_.emplace_back(mesh);
+    GradientNlm(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                const Options &options, Progress &progress)
+        : mesh_(mesh), input_(input), s_(options), threads_(resolve_threads(options.threads)),
+          progress_(progress), fixed_(fixed),
+          poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
+                   {s_.solver, s_.solver_tolerance, threads_}),
+          patches_(s_.patch_samples, s_.patch_sigma, mesh.triangle_count()) {
+        for (int i = 0; i < threads_; ++i) scratch_.emplace_back(mesh);
     }
 
     void run(Points &out) {
@@ -129,7 +111,7 @@ private:
         for_chunks(
             m, kChunk,
             [&](int first, int last) {
-#pragma omp parallel for schedule(dynamic, 64) num_threads(s_.threads)
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
                 for (int t = first; t < last; ++t)
                     errors.run([&] {
                         MDN_FAULT_POINT();
@@ -145,30 +127,30 @@ private:
         const double mean_edge = mean_edge_length(mesh_, current);
 
         FaceGradients g;
-        compute_face_gradients(mesh_, current, s_.threads, g);
+        compute_face_gradients(mesh_, current, threads_, g);
         gradient_.resize(m);
-#pragma omp parallel for schedule(static) num_threads(s_.threads)
+#pragma omp parallel for schedule(static) num_threads(threads_)
         for (int t = 0; t < m; ++t) gradient_[t] = position_gradient(mesh_, g, current, t);
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
-        if (it == 0 && s_.domain_smoothing > 0) std::vector<std::array<Vec3, 3>>().swap(g.gradients);
-        if (it > 0 && !s_.reuse_domain) kept_domain_ = FaceGradients();
+        const bool smoothed_domain = it == 0 && s_.domain_smoothing > 0;
+        if (smoothed_domain) std::vector<std::array<Vec3, 3>>().swap(g.gradients);
+        if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
-        // The domain operators depend only on the mesh entering the iteration, not on the
-        // filtered field: with two or more threads they are assembled and factorised on a
-        // second thread while this one filters (joined below, or by the future's destructor if
-        // the filter throws, e.g. on cancellation).
-        std::future<void> operators;
+        // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
+        // mesh for all with reuse_domain, else this iteration's mesh.
+        if (smoothed_domain) kept_domain_ = smoothed_copy(current);
+        else if (it == 0 && s_.reuse_domain) kept_domain_ = g;
+        const FaceGradients &domain = kept_domain_ ? *kept_domain_ : g;
+        stage(begin, span, 0.0, 0.35);
         if (it == 0 || !s_.reuse_domain) {
-            auto build = [this, it, &current, &g] { build_domain(it, current, g); };
-            if (s_.threads > 1) operators = std::async(std::launch::async, build);
-            else build();
+            progress_.report(0.0, "factorise");
+            poisson_.set_domain(domain);
         }
 
         filtered_ = gradient_;
         if (s_.search_radius > 0.0) {
-            stage(begin, span, 0.0, 0.35);
             describe(g, current, mean_edge);
             stage(begin, span, 0.35, 0.8);
             filter(g, mean_edge);
@@ -176,42 +158,31 @@ private:
 
         stage(begin, span, 0.8, 1.0);
         progress_.report(0.0, "solve");
-        if (operators.valid()) operators.get(); // rethrows a failure of the factorisation
         Points div, next;
-        divergence(mesh_, *domain_, filtered_, s_.threads, div);
+        divergence(mesh_, domain, filtered_, threads_, div);
         poisson_.solve(div, g.barycenters, current, next);
         current.swap(next);
         progress_.report(1.0, "solve");
     }
 
-    // The domain mesh: the current one, in the first iteration optionally a smoothed copy (and
-    // with reuse_domain the first iteration's for all, factorised once). One thread: it runs
-    // beside the filter's threads, or alone when the call may use only one.
-    void build_domain(int it, const Points &current, const FaceGradients &g) {
-        constexpr int threads = 1;
-        if (it == 0 && s_.domain_smoothing > 0) {
-            Points smoothed = current, next;
-            std::vector<double> uniform;
-            edge_weights(mesh_, current, EdgeWeights::Uniform, threads, uniform);
-            for (int k = 0; k < s_.domain_smoothing; ++k) {
-                umbrella_step(mesh_, smoothed, uniform, 0.5, fixed_, threads, next);
-                smoothed.swap(next);
-            }
-            compute_face_gradients(mesh_, smoothed, threads, kept_domain_);
-            domain_ = &kept_domain_;
-        } else if (s_.reuse_domain) {
-            kept_domain_ = g; // outlives this iteration
-            domain_ = &kept_domain_;
-        } else {
-            domain_ = &g; // used within this iteration only: no copy
+    // The face gradients of the mesh smoothed by domain_smoothing umbrella steps.
+    FaceGradients smoothed_copy(const Points &current) const {
+        Points smoothed = current, next;
+        std::vector<double> uniform;
+        edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
+        for (int k = 0; k < s_.domain_smoothing; ++k) {
+            umbrella_step(mesh_, smoothed, uniform, s_.domain_step, fixed_, threads_, next);
+            smoothed.swap(next);
         }
-        poisson_.set_domain(*domain_);
+        FaceGradients domain;
+        compute_face_gradients(mesh_, smoothed, threads_, domain);
+        return domain;
     }
 
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
-        const PatchDescriptor descriptor(s_.samples, s_.patch_radius * mean_edge);
+        const PatchDescriptor descriptor(s_.patch_samples, s_.patch_radius * mean_edge);
         patches_.set_unit(mean_edge);
-        frame_normals(mesh_, g, s_.threads, frames_);
+        frame_normals(mesh_, g, threads_, frames_);
         for_faces("descriptors", [&](int t, Scratch &scratch) {
             scratch.walker.face_vertex_rings(t, 2, scratch.items);
             scratch.heights.resize(descriptor.size());
@@ -220,12 +191,12 @@ private:
             patches_.store(t, scratch.heights.data());
         });
         std::vector<Eigen::Vector3d> moments;
-        edge_length_moments(mesh_, current, s_.threads, moments);
+        edge_length_moments(mesh_, current, threads_, moments);
         spread_.resize(mesh_.triangle_count());
         for (int t = 0; t < mesh_.triangle_count(); ++t) {
             const Triangle &tri = mesh_.triangles[t];
             spread_[t] = edge_length_spread(moments[tri[0]] + moments[tri[1]] + moments[tri[2]],
-                                            kSpreadFloor * mean_edge);
+                                            s_.spread_floor * mean_edge);
         }
     }
 
@@ -264,12 +235,12 @@ private:
 
     const Mesh &mesh_;
     const Points &input_;
-    const Settings s_;
+    const Options &s_;
+    const int threads_;
     Progress &progress_;
-    std::vector<std::uint8_t> fixed_;
+    const VertexMask &fixed_;
     PoissonReconstruction poisson_;
-    FaceGradients kept_domain_;              // a domain that is not the current mesh's
-    const FaceGradients *domain_ = nullptr; // the operators' mesh: kept_domain_ or the current
+    std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;
     std::vector<Mat3> gradient_, filtered_;
     std::vector<Vec3> frames_;
@@ -279,9 +250,9 @@ private:
 
 } // namespace
 
-void run_gradient_nlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
-              Points &out) {
-    GradientNlm(mesh, input, params, progress).run(out);
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
+         Progress &progress, Points &out) {
+    GradientNlm(mesh, input, fixed, options, progress).run(out);
 }
 
-} // namespace mdn
+} // namespace mdn::gradient_nlm

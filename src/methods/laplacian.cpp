@@ -1,12 +1,13 @@
-// Explicit Laplacian smoothing: p <- p + lambda * L(p), iterated. Shrinks the mesh; the
-// baseline every other method is measured against.
+#include "methods/laplacian.hpp"
+
 #include "methods/umbrella_iteration.hpp"
 
-namespace mdn {
+namespace mdn::laplacian {
 
-void run_laplacian(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
-              Points &out) {
-    iterate_umbrella(mesh, input, params, {params.real("lambda")}, progress, out);
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
+         Progress &progress, Points &out) {
+    iterate_umbrella(mesh, input, fixed, {options.iterations, options.weights, options.threads},
+                     {options.lambda}, progress, out);
 }
 
-} // namespace mdn
+} // namespace mdn::laplacian

@@ -23,7 +23,7 @@ void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std:
 // Parallel over vertices in chunks with progress reports between them; deterministic.
 template <class Weight>
 void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec3> &normals,
-                        const std::vector<std::uint8_t> &fixed, double radius, int threads,
+                        const VertexMask &fixed, double radius, int threads,
                         Progress &progress, const char *stage, Weight &&weight, Points &out) {
     const int n = mesh.vertex_count();
     out = p;

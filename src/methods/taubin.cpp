@@ -1,13 +1,13 @@
-// Taubin's lambda|mu smoothing (Taubin 1995): a shrinking step with lambda > 0 followed by an
-// inflating step with mu < -lambda, a low-pass filter that keeps the volume far better than
-// plain Laplacian smoothing.
+#include "methods/taubin.hpp"
+
 #include "methods/umbrella_iteration.hpp"
 
-namespace mdn {
+namespace mdn::taubin {
 
-void run_taubin(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
-              Points &out) {
-    iterate_umbrella(mesh, input, params, {params.real("lambda"), params.real("mu")}, progress, out);
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
+         Progress &progress, Points &out) {
+    iterate_umbrella(mesh, input, fixed, {options.iterations, options.weights, options.threads},
+                     {options.lambda, options.mu}, progress, out);
 }
 
-} // namespace mdn
+} // namespace mdn::taubin

@@ -2,18 +2,15 @@
 
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
-#include "geometry/laplacian.hpp"
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const Points &input, const ParamSet &params,
-                      std::initializer_list<double> steps,
+void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                      const UmbrellaIteration &settings, std::initializer_list<double> steps,
                       Progress &progress, Points &out) {
-    const int iterations = params.integer("iterations");
-    const auto kind = static_cast<EdgeWeights>(params.integer("weights"));
-    const int threads = resolve_threads(params.integer("threads"));
-    const std::vector<std::uint8_t> fixed =
-        fixed_vertices(mesh.topology, params.flag("fix_boundary"));
+    const int iterations = settings.iterations;
+    const EdgeWeights kind = settings.weights;
+    const int threads = resolve_threads(settings.threads);
 
     Points current = input, next;
     std::vector<double> weights;

@@ -2,14 +2,22 @@
 // operator once per step size in steps (Laplacian: {lambda}; Taubin: {lambda, mu}).
 #pragma once
 
-#include "methods/methods.hpp"
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+#include "geometry/laplacian.hpp"
 
 #include <initializer_list>
 
 namespace mdn {
 
-void iterate_umbrella(const Mesh &mesh, const Points &input, const ParamSet &params,
-                      std::initializer_list<double> steps,
+struct UmbrellaIteration {
+    int iterations;
+    EdgeWeights weights;
+    int threads; // 0 = what the runtime offers
+};
+
+void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                      const UmbrellaIteration &settings, std::initializer_list<double> steps,
                       Progress &progress, Points &out);
 
 } // namespace mdn

@@ -7,19 +7,20 @@
 // gradient method's (geometry/patch_descriptor.hpp: bicubic B-spline height patches over the
 // 2-ring, canonical orientation), and h_v = h_scale x the spread of edge lengths at v as there,
 // so that comparing the two methods isolates what the gradient domain and the Poisson solve add.
-// Neighbours: vertices reached through the mesh within 2 sigma_d, the vertex itself included
+// Neighbours: vertices reached through the mesh within support x sigma_d, the vertex itself included
 // (weight 1, as the centre pixel in non-local means), so that a vertex unlike all its
 // neighbours stays where it is. Yoshizawa's own kernels
 // (local RBF approximations) and eta parameters are not reproduced; sigma_d is a multiple of the
 // mean edge length measured once on the input.
+#include "methods/vertex_nlm.hpp"
+
 #include "geometry/measures.hpp"
 #include "geometry/patch_descriptor.hpp"
-#include "methods/methods.hpp"
 #include "methods/normal_offset_filter.hpp"
 
 #include <cmath>
 
-namespace mdn {
+namespace mdn::vertex_nlm {
 namespace {
 
 // The patch frame: the mean of the vertex normals over the 1-ring, less noisy than the vertex's
@@ -38,21 +39,19 @@ void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threa
 
 } // namespace
 
-void run_vertex_nlm(const Mesh &mesh, const Points &input, const ParamSet &params, Progress &progress,
-              Points &out) {
-    const int iterations = params.integer("iterations"), samples = params.integer("patch_samples");
-    const int threads = resolve_threads(params.integer("threads"));
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
+         Progress &progress, Points &out) {
+    const int iterations = options.iterations, samples = options.patch_samples;
+    const int threads = resolve_threads(options.threads);
     const double edge = mean_edge_length(mesh, input);
-    const double sigma_d = params.real("sigma_d") * edge, h_scale = params.real("h_scale");
+    const double sigma_d = options.sigma_d * edge, h_scale = options.h_scale;
     const double spatial = -0.5 / (sigma_d * sigma_d);
-    const std::vector<std::uint8_t> fixed = fixed_vertices(mesh.topology, params.flag("fix_boundary"));
-    const PatchDescriptor descriptor(samples, params.real("patch_radius") * edge);
-    PatchTable patches(samples, params.real("patch_sigma"), mesh.vertex_count());
+    const PatchDescriptor descriptor(samples, options.patch_radius * edge);
+    PatchTable patches(samples, options.patch_sigma, mesh.vertex_count());
     patches.set_unit(edge); // distances in edge^2, and h below too
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<double>> heights(threads, std::vector<double>(descriptor.size()));
-    constexpr double kSpreadFloor = 0.02; // as in the gradient method
     ExceptionCollector errors;
 
     Points current = input, next;
@@ -75,14 +74,14 @@ void run_vertex_nlm(const Mesh &mesh, const Points &input, const ParamSet &param
                     walkers[k].vertex_rings(v, 2, rings[k]);
                     descriptor.describe(point(current, v), frames[v], current, rings[k], heights[k].data());
                     patches.store(v, heights[k].data());
-                    const double h = h_scale * edge_length_spread(moments[v], kSpreadFloor * edge) / edge;
+                    const double h = h_scale * edge_length_spread(moments[v], options.spread_floor * edge) / edge;
                     inverse_h2[v] = 1.0 / (h * h);
                 });
                 errors.rethrow();
             },
             [&](double done) { progress.report(done, "descriptors"); });
         progress.enter(begin + 0.4 * span, begin + span);
-        normal_offset_step(mesh, current, normals, fixed, 2.0 * sigma_d, threads, progress, "filter",
+        normal_offset_step(mesh, current, normals, fixed, options.support * sigma_d, threads, progress, "filter",
                            [&](int v, int q, double distance2, double) {
                                return std::exp(spatial * distance2 - patches.distance2(v, q) * inverse_h2[v]);
                            },
@@ -92,4 +91,4 @@ void run_vertex_nlm(const Mesh &mesh, const Points &input, const ParamSet &param
     out.swap(current);
 }
 
-} // namespace mdn
+} // namespace mdn::vertex_nlm

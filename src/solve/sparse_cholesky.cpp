@@ -1,6 +1,6 @@
 #include "solve/sparse_cholesky.hpp"
 
-#include "api/error.hpp"
+#include "core/error.hpp"
 #include "core/fault_injection.hpp"
 
 namespace mdn {

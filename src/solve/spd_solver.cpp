@@ -1,6 +1,6 @@
 #include "solve/spd_solver.hpp"
 
-#include "api/error.hpp"
+#include "core/error.hpp"
 
 #include <cmath>
 #include <vector>

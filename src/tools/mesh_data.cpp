@@ -1,9 +1,7 @@
 #include "tools/mesh_data.hpp"
 
-#include "core/buffers.hpp"
-#include "geometry/measures.hpp"
-
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <unordered_map>
@@ -14,16 +12,26 @@
 
 namespace mdn::tools {
 
-Mesh to_mesh(const MeshData &data) {
-    return import_mesh({data.xyz.data(), MDN_FLOAT64, 0, data.vertex_count()},
-                       {data.triangles.data(), MDN_UINT32, 0, data.triangle_count()});
-}
-
-Points to_points(const MeshData &data) {
-    return Eigen::Map<const Points>(data.xyz.data(), static_cast<Eigen::Index>(data.vertex_count()), 3);
-}
-
 namespace {
+
+using Point = std::array<double, 3>;
+
+Point at(const MeshData &data, std::size_t v) {
+    return {data.xyz[3 * v], data.xyz[3 * v + 1], data.xyz[3 * v + 2]};
+}
+
+double distance(const Point &a, const Point &b) {
+    const double x = a[0] - b[0], y = a[1] - b[1], z = a[2] - b[2];
+    return std::sqrt(x * x + y * y + z * z);
+}
+
+Point cross(const Point &a, const Point &b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+double dot(const Point &a, const Point &b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+Point minus(const Point &a, const Point &b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
 void add_triangle(MeshData &data, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
     data.triangles.insert(data.triangles.end(), {a, b, c});
@@ -151,14 +159,56 @@ MeshData grid_patch(int n, double size) {
     return data;
 }
 
+std::vector<bool> used_vertices(const MeshData &data) {
+    std::vector<bool> used(data.vertex_count());
+    for (std::uint32_t v : data.triangles) used[v] = true;
+    return used;
+}
+
+double mean_edge_length(const MeshData &data) {
+    std::vector<std::uint64_t> edges;
+    edges.reserve(data.triangles.size());
+    for (std::size_t f = 0; f < data.triangles.size(); f += 3)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t a = data.triangles[f + k], b = data.triangles[f + (k + 1) % 3];
+            edges.push_back(std::min(a, b) << 32 | std::max(a, b));
+        }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    double sum = 0.0;
+    for (std::uint64_t e : edges) sum += distance(at(data, e >> 32), at(data, e & 0xffffffffu));
+    return edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
+}
+
+double bounding_box_diagonal(const MeshData &data) {
+    const std::vector<bool> used = used_vertices(data);
+    Point lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    for (std::size_t v = 0; v < data.vertex_count(); ++v)
+        if (used[v])
+            for (int k = 0; k < 3; ++k) {
+                lo[k] = std::min(lo[k], data.xyz[3 * v + k]);
+                hi[k] = std::max(hi[k], data.xyz[3 * v + k]);
+            }
+    const double d = distance(hi, lo);
+    return std::isfinite(d) ? d : 0.0;
+}
+
+double signed_volume(const MeshData &data) {
+    double volume = 0.0;
+    for (std::size_t f = 0; f < data.triangles.size(); f += 3)
+        volume += dot(at(data, data.triangles[f]),
+                      cross(at(data, data.triangles[f + 1]), at(data, data.triangles[f + 2])));
+    return volume / 6.0;
+}
+
 void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed) {
-    const Mesh mesh = to_mesh(data);
-    const double sigma = level * mean_edge_length(mesh, mesh.positions);
+    const std::vector<bool> used = used_vertices(data);
+    const double sigma = level * mean_edge_length(data);
     std::mt19937_64 engine(seed);
     const double pi = std::acos(-1.0);
     auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
-        if (mesh.topology.is(static_cast<int>(v), kVertexIsolated)) continue;
+        if (!used[v]) continue;
         for (int k = 0; k < 3; k += 2) {
             // Box-Muller: two independent normals per pair of uniforms.
             const double r = std::sqrt(-2.0 * std::log(uniform())), angle = 2 * pi * uniform();
@@ -178,24 +228,32 @@ Comparison compare(const MeshData &reference, const MeshData &result) {
     if (reference.triangles != result.triangles)
         throw std::runtime_error("the meshes do not share their connectivity: both have " + counts(reference) +
                                  " but the triangles differ");
-    const Mesh mesh = to_mesh(reference);
-    const Points ref = mesh.positions, res = to_points(result);
+    const std::vector<bool> used = used_vertices(reference);
     Comparison c{};
-    c.volume_ratio = signed_volume(mesh, res) / signed_volume(mesh, ref);
-    c.mean_vertex_distance = mean_vertex_distance(mesh, ref, res);
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        if (!mesh.topology.is(v, kVertexIsolated))
-            c.max_vertex_distance = std::max(c.max_vertex_distance, (ref.row(v) - res.row(v)).norm());
-    c.bbox_diagonal = bounding_box_diagonal(mesh, ref);
+    c.volume_ratio = signed_volume(result) / signed_volume(reference);
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t v = 0; v < reference.vertex_count(); ++v)
+        if (used[v]) {
+            const double d = distance(at(reference, v), at(result, v));
+            sum += d;
+            ++count;
+            c.max_vertex_distance = std::max(c.max_vertex_distance, d);
+        }
+    c.mean_vertex_distance = count ? sum / static_cast<double>(count) : 0.0;
+    c.bbox_diagonal = bounding_box_diagonal(reference);
     double angle_sum = 0.0;
-    for (const Triangle &t : mesh.triangles) {
-        auto normal = [&](const Points &p) {
-            return Vec3((point(p, t[1]) - point(p, t[0])).cross(point(p, t[2]) - point(p, t[0])));
+    for (std::size_t f = 0; f < reference.triangles.size(); f += 3) {
+        auto normal = [&](const MeshData &m) {
+            const Point p0 = at(m, m.triangles[f]);
+            return cross(minus(at(m, m.triangles[f + 1]), p0), minus(at(m, m.triangles[f + 2]), p0));
         };
-        const Vec3 a = normal(ref), b = normal(res);
-        angle_sum += std::atan2(a.cross(b).norm(), a.dot(b));
+        const Point a = normal(reference), b = normal(result);
+        const Point axb = cross(a, b);
+        angle_sum += std::atan2(std::sqrt(dot(axb, axb)), dot(a, b));
     }
-    c.mean_normal_error_deg = angle_sum / mesh.triangle_count() * 180.0 / std::acos(-1.0);
+    c.mean_normal_error_deg =
+        angle_sum / static_cast<double>(reference.triangle_count()) * 180.0 / std::acos(-1.0);
     return c;
 }
 

@@ -1,8 +1,7 @@
 // Plain vertex/triangle arrays as the tools and tests hand them to the C API, and the helpers
-// around them: file I/O, shapes generated in code, noise, comparison metrics.
+// around them: file I/O, shapes generated in code, noise, comparison metrics. Outside the
+// library: it uses no internal header, so the tools exercise the library as callers do.
 #pragma once
-
-#include "core/mesh.hpp"
 
 #include <cstdint>
 #include <string>
@@ -18,10 +17,14 @@ struct MeshData {
     std::size_t triangle_count() const { return triangles.size() / 3; }
 };
 
-// The library's internal mesh of the data (validated like mdn_mesh_create; throws mdn::Error).
-Mesh to_mesh(const MeshData &data);
-// Positions as the library's n x 3 matrix.
-Points to_points(const MeshData &data);
+// Whether each vertex is used by a triangle (indices must be in range).
+std::vector<bool> used_vertices(const MeshData &data);
+// Mean length of the edges, each undirected edge once; 0 without edges.
+double mean_edge_length(const MeshData &data);
+// Diagonal of the bounding box of the used vertices.
+double bounding_box_diagonal(const MeshData &data);
+// Signed enclosed volume, sum of p0 . (p1 x p2) / 6 (closed, consistently oriented meshes).
+double signed_volume(const MeshData &data);
 
 // ---- files (OpenMesh): OBJ, OFF, PLY, STL by extension; throws std::runtime_error ----
 MeshData read_mesh(const std::string &path);

@@ -6,7 +6,9 @@
 #include <meshdenoise/meshdenoise.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -85,7 +87,7 @@ void print_help() {
         "Denoises a triangle mesh (OBJ, OFF, PLY, STL by extension) and prints a summary.\n\n"
         "options:\n"
         "  -o, --output FILE     write the denoised mesh\n"
-        "  --method NAME         the denoiser (default gradient-nlm)\n"
+        "  --method NAME         the denoiser (default: the library's, %s)\n"
         "  --preset NAME         start from a named preset of the method (e.g. paper)\n"
         "  --subdivide K         first split every triangle into 4, K times (scaling tests)\n"
         "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
@@ -96,7 +98,8 @@ void print_help() {
         "  -q, --quiet           no progress bar\n"
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
         "  -h, --help            this help\n\n"
-        "methods and their parameters (--name value; defaults and bounds from the library):\n");
+        "methods and their parameters (--name value; defaults and bounds from the library):\n",
+        mdn_method_name(mdn_default_method()));
     for_each_method([](const MethodInfo &method) {
         std::printf("\n  %s\n", method.name);
         for (const ParamInfo &p : method.params) {
@@ -134,25 +137,46 @@ void print_markdown() {
     });
 }
 
-void set_parameter(mdn_params *params, const char *name, const char *value) {
-    mdn_param_type type;
-    if (mdn_params_type(params, name, &type) != MDN_OK)
-        fail(std::string("unknown option --") + name + " (" + mdn_last_error() + ")");
+// The one number parser of every flag: the whole text must be a number (no trailing
+// characters, no empty string), finite, and in range.
+double parse_real(const std::string &flag, const char *text) {
     char *end = nullptr;
-    if (type == MDN_PARAM_DOUBLE) {
-        const double v = std::strtod(value, &end);
-        if (end == value || *end) fail(std::string("--") + name + " expects a number, got '" + value + "'");
-        check(mdn_params_set_double(params, name, v));
-        return;
-    }
-    const long long v = std::strtoll(value, &end, 10);
-    if (end != value && *end == '\0') {
-        check(mdn_params_set_int(params, name, v));
-    } else if (type == MDN_PARAM_CHOICE) {
-        check(mdn_params_set_choice(params, name, value));
-    } else {
-        fail(std::string("--") + name + " expects an integer, got '" + value + "'");
-    }
+    errno = 0;
+    const double v = std::strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        fail("--" + flag + " expects a number, got '" + text + "'");
+    return v;
+}
+
+long long parse_integer(const std::string &flag, const char *text, long long lo = LLONG_MIN,
+                        long long hi = LLONG_MAX) {
+    char *end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE)
+        fail("--" + flag + " expects an integer, got '" + text + "'");
+    if (v < lo || v > hi)
+        fail("--" + flag + " expects an integer in [" + std::to_string(lo) + ", " +
+             std::to_string(hi) + "], got " + text);
+    return v;
+}
+
+bool is_integer(const char *text) {
+    char *end = nullptr;
+    std::strtoll(text, &end, 10);
+    return end != text && *end == '\0';
+}
+
+void set_parameter(mdn_params *params, const std::string &name, const char *value) {
+    mdn_param_type type;
+    if (mdn_params_type(params, name.c_str(), &type) != MDN_OK)
+        fail("unknown option --" + name + " (" + mdn_last_error() + ")");
+    if (type == MDN_PARAM_DOUBLE)
+        check(mdn_params_set_double(params, name.c_str(), parse_real(name, value)));
+    else if (type == MDN_PARAM_INT || is_integer(value))
+        check(mdn_params_set_int(params, name.c_str(), parse_integer(name, value)));
+    else
+        check(mdn_params_set_choice(params, name.c_str(), value));
 }
 
 // Progress callback state: the bar, and the seconds between reports, each charged to the
@@ -187,138 +211,163 @@ MeshData generate(const std::string &shape) {
     fail("unknown shape '" + shape + "' (box, sphere, torus)");
 }
 
-} // namespace
-
-int main(int argc, char **argv) {
-    std::string input, output, noisy_output, clean_output, method_name = "gradient-nlm", preset, shape;
+// Everything the command line asks for.
+struct Request {
+    std::string input, output, noisy_output, clean_output, method_name, preset, shape;
     double noise_level = 0.0;
     int subdivisions = 0;
     unsigned long long seed = 1;
     bool quiet = false, tsv = false;
-    std::vector<std::pair<std::string, std::string>> settings;
+    std::vector<std::pair<std::string, std::string>> settings; // --PARAMETER VALUE, in order
+};
 
+// Parses argv; --help and --parameters-markdown print and exit here.
+Request parse(int argc, char **argv) {
+    Request r;
+    r.method_name = mdn_method_name(mdn_default_method());
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
+        const std::string flag = arg.rfind("--", 0) == 0 ? arg.substr(2) : arg;
         auto value = [&]() -> const char * {
             if (i + 1 >= argc) fail("option " + arg + " needs a value");
             return argv[++i];
         };
         if (arg == "-h" || arg == "--help") {
             print_help();
-            return 0;
+            std::exit(0);
         } else if (arg == "--parameters-markdown") {
             print_markdown();
-            return 0;
-        } else if (arg == "-o" || arg == "--output") output = value();
-        else if (arg == "--method") method_name = value();
-        else if (arg == "--preset") preset = value();
-        else if (arg == "--add-noise") noise_level = std::atof(value());
-        else if (arg == "--subdivide") subdivisions = std::atoi(value());
-        else if (arg == "--seed") seed = std::strtoull(value(), nullptr, 10);
-        else if (arg == "--noisy-output") noisy_output = value();
-        else if (arg == "--clean-output") clean_output = value();
-        else if (arg == "--generate") shape = value();
-        else if (arg == "-q" || arg == "--quiet") quiet = true;
-        else if (arg == "--tsv") tsv = true;
-        else if (arg.rfind("--", 0) == 0) settings.emplace_back(arg.substr(2), value());
-        else if (input.empty()) input = arg;
+            std::exit(0);
+        } else if (arg == "-o" || arg == "--output") r.output = value();
+        else if (arg == "--method") r.method_name = value();
+        else if (arg == "--preset") r.preset = value();
+        else if (arg == "--add-noise") r.noise_level = parse_real(flag, value());
+        else if (arg == "--subdivide") r.subdivisions = static_cast<int>(parse_integer(flag, value(), 0, 8));
+        else if (arg == "--seed") r.seed = static_cast<unsigned long long>(parse_integer(flag, value(), 0, LLONG_MAX));
+        else if (arg == "--noisy-output") r.noisy_output = value();
+        else if (arg == "--clean-output") r.clean_output = value();
+        else if (arg == "--generate") r.shape = value();
+        else if (arg == "-q" || arg == "--quiet") r.quiet = true;
+        else if (arg == "--tsv") r.tsv = true;
+        else if (arg.rfind("--", 0) == 0) r.settings.emplace_back(flag, value());
+        else if (r.input.empty()) r.input = arg;
         else fail("unexpected argument '" + arg + "' (see --help)");
     }
-    if (input.empty() == shape.empty()) fail("give one input file or --generate SHAPE (see --help)");
-    if (!(noise_level >= 0.0)) fail("--add-noise expects a level >= 0");
+    if (r.input.empty() == r.shape.empty()) fail("give one input file or --generate SHAPE (see --help)");
+    if (!(r.noise_level >= 0.0)) fail("--add-noise expects a level >= 0");
+    return r;
+}
 
+// The meshes of one run: the reference, its noisy copy (the input) and the result.
+struct Outcome {
+    MeshData clean, noisy, result;
+    double seconds = 0.0;
+    ProgressState progress;
+};
+
+Outcome run(const Request &r) {
     mdn_method method;
-    check(mdn_method_from_name(method_name.c_str(), &method));
+    check(mdn_method_from_name(r.method_name.c_str(), &method));
     ParamsHandle params;
     check(mdn_params_create(method, &params.params));
-    if (!preset.empty()) check(mdn_params_apply_preset(params.params, preset.c_str()));
-    for (const auto &[name, value] : settings) set_parameter(params.params, name.c_str(), value.c_str());
+    if (!r.preset.empty()) check(mdn_params_apply_preset(params.params, r.preset.c_str()));
+    for (const auto &[name, value] : r.settings) set_parameter(params.params, name, value.c_str());
 
-    MeshData clean;
+    Outcome o;
     try {
-        clean = shape.empty() ? mdn::tools::read_mesh(input) : generate(shape);
-    } catch (const std::exception &e) {
-        fail(e.what());
-    }
-    for (int k = 0; k < subdivisions; ++k) mdn::tools::subdivide_midpoints(clean);
-    MeshData noisy = clean;
-    try {
-        if (!clean_output.empty()) mdn::tools::write_mesh(clean_output, clean);
-        if (noise_level > 0) mdn::tools::add_gaussian_noise(noisy, noise_level, seed);
-        if (!noisy_output.empty()) mdn::tools::write_mesh(noisy_output, noisy);
+        o.clean = r.shape.empty() ? mdn::tools::read_mesh(r.input) : generate(r.shape);
+        for (int k = 0; k < r.subdivisions; ++k) mdn::tools::subdivide_midpoints(o.clean);
+        o.noisy = o.clean;
+        if (!r.clean_output.empty()) mdn::tools::write_mesh(r.clean_output, o.clean);
+        if (r.noise_level > 0) mdn::tools::add_gaussian_noise(o.noisy, r.noise_level, r.seed);
+        if (!r.noisy_output.empty()) mdn::tools::write_mesh(r.noisy_output, o.noisy);
+    } catch (const std::bad_alloc &) {
+        fail("out of memory while preparing the mesh");
     } catch (const std::exception &e) {
         fail(e.what());
     }
 
     MeshHandle mesh;
-    check(mdn_mesh_create(noisy.xyz.data(), noisy.vertex_count(), noisy.triangles.data(),
-                          noisy.triangle_count(), &mesh.mesh));
-    ProgressState progress;
-    progress.bar = !quiet && isatty(STDERR_FILENO);
-    const auto start = progress.last = std::chrono::steady_clock::now();
-    const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &progress);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (progress.bar) std::fprintf(stderr, "\n");
+    check(mdn_mesh_create(o.noisy.xyz.data(), o.noisy.vertex_count(), o.noisy.triangles.data(),
+                          o.noisy.triangle_count(), &mesh.mesh));
+    o.progress.bar = !r.quiet && isatty(STDERR_FILENO);
+    const auto start = o.progress.last = std::chrono::steady_clock::now();
+    const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &o.progress);
+    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o.progress.bar) std::fprintf(stderr, "\n");
     check(status);
 
-    MeshData result = noisy;
-    check(mdn_mesh_get_vertices(mesh.mesh, result.xyz.data(), result.vertex_count()));
-    if (!output.empty()) {
+    o.result = o.noisy;
+    check(mdn_mesh_get_vertices(mesh.mesh, o.result.xyz.data(), o.result.vertex_count()));
+    if (!r.output.empty()) {
         try {
-            mdn::tools::write_mesh(output, result);
+            mdn::tools::write_mesh(r.output, o.result);
         } catch (const std::exception &e) {
             fail(e.what());
         }
     }
+    return o;
+}
 
-    const mdn::tools::Comparison vs_input = mdn::tools::compare(noisy, result);
-    if (tsv) {
-        std::printf("method=%s\tvertices=%zu\ttriangles=%zu\tseconds=%.4f\tvolume_ratio_input=%.6f"
-                    "\tmethod_noise=%.6g\tmethod_noise_diag=%.6g",
-                    method_name.c_str(), result.vertex_count(), result.triangle_count(), seconds,
-                    vs_input.volume_ratio, vs_input.mean_vertex_distance,
-                    vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
-        for (const auto &[stage, stage_seconds] : progress.stage_seconds)
-            std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
-        if (noise_level > 0) {
-            const mdn::tools::Comparison n = mdn::tools::compare(clean, noisy);
-            const mdn::tools::Comparison r = mdn::tools::compare(clean, result);
-            std::printf("\tvolume_ratio_clean=%.6f\tvertex_distance_diag=%.6g\tnormal_error_deg=%.4f"
-                        "\tnoisy_volume_ratio_clean=%.6f\tnoisy_vertex_distance_diag=%.6g"
-                        "\tnoisy_normal_error_deg=%.4f",
-                        r.volume_ratio, r.mean_vertex_distance / r.bbox_diagonal,
-                        r.mean_normal_error_deg, n.volume_ratio,
-                        n.mean_vertex_distance / n.bbox_diagonal, n.mean_normal_error_deg);
-        }
-        std::printf("\n");
-        return 0;
+void print_tsv(const Request &r, const Outcome &o) {
+    const mdn::tools::Comparison vs_input = mdn::tools::compare(o.noisy, o.result);
+    std::printf("method=%s\tvertices=%zu\ttriangles=%zu\tseconds=%.4f\tvolume_ratio_input=%.6f"
+                "\tmethod_noise=%.6g\tmethod_noise_diag=%.6g",
+                r.method_name.c_str(), o.result.vertex_count(), o.result.triangle_count(),
+                o.seconds, vs_input.volume_ratio, vs_input.mean_vertex_distance,
+                vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+    for (const auto &[stage, stage_seconds] : o.progress.stage_seconds)
+        std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
+    if (r.noise_level > 0) {
+        const mdn::tools::Comparison n = mdn::tools::compare(o.clean, o.noisy);
+        const mdn::tools::Comparison d = mdn::tools::compare(o.clean, o.result);
+        std::printf("\tvolume_ratio_clean=%.6f\tvertex_distance_diag=%.6g\tnormal_error_deg=%.4f"
+                    "\tnoisy_volume_ratio_clean=%.6f\tnoisy_vertex_distance_diag=%.6g"
+                    "\tnoisy_normal_error_deg=%.4f",
+                    d.volume_ratio, d.mean_vertex_distance / d.bbox_diagonal,
+                    d.mean_normal_error_deg, n.volume_ratio,
+                    n.mean_vertex_distance / n.bbox_diagonal, n.mean_normal_error_deg);
     }
-    std::printf("input             %s\n", shape.empty() ? input.c_str() : ("generated " + shape).c_str());
-    std::printf("method            %s\n", method_name.c_str());
-    std::printf("vertices          %zu\n", result.vertex_count());
-    std::printf("triangles         %zu\n", result.triangle_count());
-    std::printf("seconds           %.3f  (", seconds);
-    for (std::size_t i = 0; i < progress.stage_seconds.size(); ++i)
-        std::printf("%s%s %.3f", i ? ", " : "", progress.stage_seconds[i].first.c_str(),
-                    progress.stage_seconds[i].second);
+    std::printf("\n");
+}
+
+void print_summary(const Request &r, const Outcome &o) {
+    const mdn::tools::Comparison vs_input = mdn::tools::compare(o.noisy, o.result);
+    std::printf("input             %s\n",
+                r.shape.empty() ? r.input.c_str() : ("generated " + r.shape).c_str());
+    std::printf("method            %s\n", r.method_name.c_str());
+    std::printf("vertices          %zu\n", o.result.vertex_count());
+    std::printf("triangles         %zu\n", o.result.triangle_count());
+    std::printf("seconds           %.3f  (", o.seconds);
+    for (std::size_t i = 0; i < o.progress.stage_seconds.size(); ++i)
+        std::printf("%s%s %.3f", i ? ", " : "", o.progress.stage_seconds[i].first.c_str(),
+                    o.progress.stage_seconds[i].second);
     std::printf(")\n");
     if (std::isfinite(vs_input.volume_ratio))
         std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
     else
         std::printf("volume ratio      n/a  (the input encloses no volume: an open or flat mesh)\n");
     std::printf("method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
-                vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
-    if (noise_level > 0) {
-        const mdn::tools::Comparison noisy_vs_clean = mdn::tools::compare(clean, noisy);
-        const mdn::tools::Comparison result_vs_clean = mdn::tools::compare(clean, result);
+                vs_input.mean_vertex_distance,
+                vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+    if (r.noise_level > 0) {
+        const mdn::tools::Comparison n = mdn::tools::compare(o.clean, o.noisy);
+        const mdn::tools::Comparison d = mdn::tools::compare(o.clean, o.result);
         std::printf("against the clean mesh       noisy      denoised\n");
-        std::printf("  volume ratio           %9.5f     %9.5f\n", noisy_vs_clean.volume_ratio,
-                    result_vs_clean.volume_ratio);
+        std::printf("  volume ratio           %9.5f     %9.5f\n", n.volume_ratio, d.volume_ratio);
         std::printf("  vertex distance / diag %9.3e     %9.3e\n",
-                    noisy_vs_clean.mean_vertex_distance / noisy_vs_clean.bbox_diagonal,
-                    result_vs_clean.mean_vertex_distance / result_vs_clean.bbox_diagonal);
-        std::printf("  face normal error deg  %9.3f     %9.3f\n", noisy_vs_clean.mean_normal_error_deg,
-                    result_vs_clean.mean_normal_error_deg);
+                    n.mean_vertex_distance / n.bbox_diagonal, d.mean_vertex_distance / d.bbox_diagonal);
+        std::printf("  face normal error deg  %9.3f     %9.3f\n", n.mean_normal_error_deg,
+                    d.mean_normal_error_deg);
     }
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    const Request request = parse(argc, argv);
+    const Outcome outcome = run(request);
+    if (request.tsv) print_tsv(request, outcome);
+    else print_summary(request, outcome);
     return 0;
 }

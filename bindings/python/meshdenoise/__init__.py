@@ -12,7 +12,7 @@ parameters() for introspection. The library is located as described in meshdenoi
 """
 
 from ._capi import library_path
-from ._core import (DEFAULT_METHOD, Mesh, ParameterInfo, Params, denoise, methods, parameters,
+from ._core import (Mesh, ParameterInfo, Params, default_method, denoise, methods, parameters,
                     presets, version)
 from ._errors import (CancelledError, InternalError, InvalidArgumentError, InvalidMeshError,
                       MeshDenoiseError, NumericalError, OutOfMemoryError)
@@ -22,6 +22,14 @@ __version__ = "0.1.0"
 __all__ = [
     "CancelledError", "DEFAULT_METHOD", "InternalError", "InvalidArgumentError",
     "InvalidMeshError", "Mesh", "MeshDenoiseError", "NumericalError", "OutOfMemoryError",
-    "ParameterInfo", "Params", "denoise", "library_path", "methods", "parameters", "presets",
+    "ParameterInfo", "Params", "default_method", "denoise", "library_path", "methods", "parameters", "presets",
     "version",
 ]
+
+
+def __getattr__(name):
+    # DEFAULT_METHOD is the library's fact (mdn_default_method()), read when first asked for,
+    # so that importing the package does not load the library.
+    if name == "DEFAULT_METHOD":
+        return default_method()
+    raise AttributeError("module %r has no attribute %r" % (__name__, name))

@@ -89,6 +89,7 @@ PROTOTYPES = {
     "mdn_params_preset_name": (ctypes.c_char_p, [params_p, ctypes.c_size_t]),
     "mdn_params_apply_preset": (c_status, [params_p, ctypes.c_char_p]),
     "mdn_denoise": (c_status, [mesh_p, params_p, PROGRESS_FN, ctypes.c_void_p]),
+    "mdn_default_method": (c_enum, []),
 }
 
 _lock = threading.Lock()

@@ -16,8 +16,6 @@ try:  # numpy is optional: without it, vertices and triangles are sequences of 3
 except ImportError:  # pragma: no cover - depends on the interpreter
     _np = None
 
-DEFAULT_METHOD = "gradient-nlm"
-
 _LLONG_MIN, _LLONG_MAX = -(2 ** 63), 2 ** 63 - 1
 _TYPE_NAMES = {_capi.PARAM_INT: "int", _capi.PARAM_DOUBLE: "double", _capi.PARAM_CHOICE: "choice"}
 
@@ -49,19 +47,28 @@ def methods():
     return [_text(lib.mdn_method_name(i)) for i in range(lib.mdn_method_count())]
 
 
+def default_method():
+    """The name of the library's default method (mdn_default_method(), e.g. "gradient-nlm"):
+    what every method=None below means."""
+    lib = _capi.lib()
+    return _text(lib.mdn_method_name(lib.mdn_default_method()))
+
+
 def _method_id(method):
+    if method is None:
+        return _capi.lib().mdn_default_method()
     value = _capi.c_enum()
     _capi.check(_capi.lib().mdn_method_from_name(_encode(method, "method"), ctypes.byref(value)))
     return value.value
 
 
-def parameters(method=DEFAULT_METHOD):
+def parameters(method=None):
     """The parameters of a method as a list of ParameterInfo."""
     with Params(method) as params:
         return params.describe()
 
 
-def presets(method=DEFAULT_METHOD):
+def presets(method=None):
     """The names of a method's presets (e.g. ["paper"])."""
     with Params(method) as params:
         return params.presets()
@@ -120,7 +127,7 @@ class Params(_Owned):
     that share one Params object take turns; give each thread its own (or pass method names).
     """
 
-    def __init__(self, method=DEFAULT_METHOD, preset=None, **values):
+    def __init__(self, method=None, preset=None, **values):
         self._handle = None
         self._lock = threading.RLock()
         self._in_use = 0
@@ -491,10 +498,11 @@ class Mesh(_Owned):
             return out
 
     # ---- denoising ----
-    def denoise(self, method=DEFAULT_METHOD, progress=None, preset=None, **params):
+    def denoise(self, method=None, progress=None, preset=None, **params):
         """Denoises the mesh in place.
 
-        method: a method name (see methods()) or a Params object. preset: a preset name applied
+        method: a method name (see methods()), None for the library's default method
+        (default_method()), or a Params object. preset: a preset name applied
         first; params: parameter values by C name. progress: a callable progress(fraction,
         stage) called on this thread; a true result cancels (CancelledError), an exception
         cancels and propagates. On any error the vertices stay exactly as they were.
@@ -542,7 +550,7 @@ class Mesh(_Owned):
                                                                  self.triangle_count)
 
 
-def denoise(vertices, triangles, method=DEFAULT_METHOD, progress=None, preset=None, **params):
+def denoise(vertices, triangles, method=None, progress=None, preset=None, **params):
     """Returns denoised copies of vertices: a numpy array of the input's float dtype for a numpy
     input, else a list of [x, y, z] lists. See Mesh.denoise() for the other arguments."""
     if isinstance(method, Params):

@@ -100,6 +100,14 @@ class LibraryTest(unittest.TestCase):
                              :len(meshdenoise.methods())])
         self.assertTrue(meshdenoise.library_path())
 
+    def test_default_method_comes_from_the_library(self):
+        lib = meshdenoise._capi.lib()
+        expected = lib.mdn_method_name(lib.mdn_default_method()).decode()
+        self.assertEqual(meshdenoise.default_method(), expected)
+        self.assertEqual(meshdenoise.DEFAULT_METHOD, expected)
+        with meshdenoise.Params() as params:
+            self.assertEqual(params.method, expected)
+
     def test_every_header_function_is_declared(self):
         header = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir,
                               os.pardir, "include", "meshdenoise", "meshdenoise.h")

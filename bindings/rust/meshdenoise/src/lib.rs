@@ -166,22 +166,23 @@ pub fn version_string() -> &'static str {
 
 // ---- methods ----------------------------------------------------------------------------------
 
-/// A denoising method (`mdn_method`). Some may not be built in a given library version: their
-/// [`Mesh::denoise`] fails with [`Status::InvalidArgument`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+/// A denoising method (`mdn_method`); the discriminants are the C values. Some may not be built
+/// in a given library version: their [`Mesh::denoise`] fails with [`Status::InvalidArgument`].
+/// [`Method::default()`] is the library's default method (`mdn_default_method()`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
+#[repr(i32)]
 pub enum Method {
     /// Wu, Xu and Xia 2011: non-local means on the gradient field + Poisson reconstruction.
-    #[default]
-    GradientNlm,
+    GradientNlm = sys::MDN_METHOD_GRADIENT_NLM,
     /// Fleishman et al. 2003.
-    Bilateral,
+    Bilateral = sys::MDN_METHOD_BILATERAL,
     /// Yoshizawa et al. 2006.
-    VertexNlm,
+    VertexNlm = sys::MDN_METHOD_VERTEX_NLM,
     /// Taubin 1995, lambda|mu smoothing.
-    Taubin,
+    Taubin = sys::MDN_METHOD_TAUBIN,
     /// Explicit Laplacian smoothing.
-    Laplacian,
+    Laplacian = sys::MDN_METHOD_LAPLACIAN,
 }
 
 impl Method {
@@ -196,13 +197,7 @@ impl Method {
 
     /// The C value.
     pub fn raw(self) -> sys::mdn_method {
-        match self {
-            Method::GradientNlm => sys::MDN_METHOD_GRADIENT_NLM,
-            Method::Bilateral => sys::MDN_METHOD_BILATERAL,
-            Method::VertexNlm => sys::MDN_METHOD_VERTEX_NLM,
-            Method::Taubin => sys::MDN_METHOD_TAUBIN,
-            Method::Laplacian => sys::MDN_METHOD_LAPLACIAN,
-        }
+        self as sys::mdn_method
     }
 
     /// The method of a C value, if this binding knows it.
@@ -210,16 +205,11 @@ impl Method {
         Method::ALL.iter().copied().find(|m| m.raw() == raw)
     }
 
-    /// The library's name ("gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian").
+    /// The library's name ("gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian");
+    /// empty for a method the run-time library does not have.
     pub fn name(self) -> &'static str {
         // SAFETY: a static string or NULL.
-        unsafe { static_str(sys::mdn_method_name(self.raw())) }.unwrap_or(match self {
-            Method::GradientNlm => "gradient-nlm",
-            Method::Bilateral => "bilateral",
-            Method::VertexNlm => "vertex-nlm",
-            Method::Taubin => "taubin",
-            Method::Laplacian => "laplacian",
-        })
+        unsafe { static_str(sys::mdn_method_name(self.raw())) }.unwrap_or("")
     }
 
     /// Looks a method up by its name; the error lists the valid ones.
@@ -239,6 +229,17 @@ impl Method {
         // SAFETY: never fails.
         let count = unsafe { sys::mdn_method_count() };
         (0..count).filter_map(|i| c_int::try_from(i).ok().and_then(Method::from_raw)).collect()
+    }
+}
+
+impl Default for Method {
+    /// The library's default method (`mdn_default_method()`), the one [`Mesh::denoise_default`]
+    /// runs.
+    fn default() -> Method {
+        // SAFETY: never fails.
+        let raw = unsafe { sys::mdn_default_method() };
+        // A default newer than this binding cannot be named here; the oldest method stands in.
+        Method::from_raw(raw).unwrap_or(Method::ALL[0])
     }
 }
 
@@ -697,7 +698,7 @@ impl Mesh {
         }
     }
 
-    /// Denoises in place with the default method (gradient-nlm) and its defaults.
+    /// Denoises in place with the default method ([`Method::default()`]) and its defaults.
     pub fn denoise_default(&mut self) -> Result<(), Error> {
         // SAFETY: live handle; NULL params means the default method.
         check(unsafe { sys::mdn_denoise(self.raw.as_ptr(), ptr::null(), None, ptr::null_mut()) })

@@ -96,7 +96,9 @@ fn version_and_methods() {
         assert_eq!(method.name().parse::<Method>().unwrap(), method);
         assert_eq!(method.to_string(), method.name());
     }
-    assert_eq!(Method::default(), Method::GradientNlm);
+    // SAFETY: never fails.
+    let raw = unsafe { meshdenoise::sys::mdn_default_method() };
+    assert_eq!(Method::default().raw(), raw);
     let error = Method::from_name("gaussian").unwrap_err();
     assert_eq!(error.status, Status::InvalidArgument);
     assert!(error.message.contains("taubin"), "{error}");

@@ -1,24 +1,11 @@
-// Internal error type and the thread-local last-error message of the C API.
+// The thread-local last-error message of the C API and the try/catch around every entry point.
 #pragma once
 
-#include <meshdenoise/meshdenoise.h>
+#include "core/error.hpp"
 
-#include <stdexcept>
-#include <string>
+#include <new>
 
 namespace mdn {
-
-// Thrown anywhere inside the library; the C entry points turn it into a status code plus the
-// thread-local message. Never crosses the ABI.
-class Error : public std::runtime_error {
-public:
-    Error(mdn_status status, const std::string &message)
-        : std::runtime_error(message), status_(status) {}
-    mdn_status status() const noexcept { return status_; }
-
-private:
-    mdn_status status_;
-};
 
 // Stores a message for mdn_last_error(). Does not allocate (fixed thread-local buffer, long
 // messages are truncated), so it is safe while handling std::bad_alloc.
@@ -43,12 +30,6 @@ template <class Body> mdn_status guarded(Body &&body) noexcept {
         set_last_error("unknown internal error");
         return MDN_ERROR_INTERNAL;
     }
-}
-
-// Throws MDN_ERROR_INVALID_ARGUMENT naming the argument when pointer is NULL.
-inline void require_not_null(const void *pointer, const char *what) {
-    if (pointer == nullptr)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
 }
 
 } // namespace mdn

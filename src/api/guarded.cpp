@@ -1,4 +1,4 @@
-#include "api/error.hpp"
+#include "api/guarded.hpp"
 
 #include <cstring>
 

@@ -1,0 +1,33 @@
+#include "core/denoise.hpp"
+
+#include "core/error.hpp"
+#include "core/normalization.hpp"
+#include "geometry/measures.hpp"
+
+#include <string>
+
+namespace mdn {
+
+void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
+    // All used vertices at one point: no scale to measure, nothing to denoise; every method's
+    // answer is the input.
+    const double diagonal = bounding_box_diagonal(mesh, mesh.positions);
+    if (diagonal == 0.0) {
+        progress.report(1.0, "done");
+        return;
+    }
+    const VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
+    const Normalization frame(mesh, diagonal);
+    const Points normalized = frame.apply(mesh.positions);
+    Points result;
+    method.run(mesh, normalized, fixed, progress, result);
+    Points denoised = frame.undo(result, normalized, mesh.positions, fixed);
+    if (!denoised.allFinite())
+        throw Error(MDN_ERROR_NUMERICAL,
+                    std::string("method ") + method.name + " produced non-finite coordinates");
+    progress.enter(1.0, 1.0);
+    progress.report(1.0, "done");
+    mesh.positions.swap(denoised); // the only lasting write to the mesh: all or nothing
+}
+
+} // namespace mdn

@@ -1,0 +1,29 @@
+// The denoise pipeline around every method: the one place that decides which vertices stay,
+// measures the scale, runs the method in normalised coordinates (core/normalization.hpp), checks
+// its result and commits it. The C layer only checks arguments and calls this.
+#pragma once
+
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+
+#include <functional>
+
+namespace mdn {
+
+// One method with its options bound: reads input (one row per vertex of mesh, whose own
+// positions it ignores), must leave every vertex of fixed exactly where input has it, writes
+// its result into out and never modifies the mesh.
+using MethodRun = std::function<void(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                                     Progress &progress, Points &out)>;
+
+struct MethodCall {
+    const char *name;  // for messages
+    bool fix_boundary; // open-boundary vertices stay
+    MethodRun run;
+};
+
+// Denoises mesh.positions with the method. All or nothing: on any error (cancellation
+// included) the positions are unchanged.
+void denoise(Mesh &mesh, const MethodCall &method, Progress &progress);
+
+} // namespace mdn

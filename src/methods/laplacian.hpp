@@ -1,0 +1,23 @@
+// Explicit Laplacian smoothing: p <- p + lambda * L(p), iterated. Shrinks the mesh; the baseline
+// every other method is measured against.
+#pragma once
+
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+#include "geometry/laplacian.hpp"
+
+namespace mdn::laplacian {
+
+struct Options {
+    int iterations = 5;  // smoothing steps
+    double lambda = 0.5; // step size, a fraction of the umbrella vector (1 = to the neighbour mean)
+    EdgeWeights weights = EdgeWeights::Uniform;
+    bool fix_boundary = true; // open-boundary vertices stay (core/denoise.hpp)
+    int threads = 0;          // most threads inside the call; 0 = what the runtime offers
+};
+
+// Shapes and conventions as gradient_nlm::run.
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
+         Progress &progress, Points &out);
+
+} // namespace mdn::laplacian
