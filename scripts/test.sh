@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
-# The whole test suite (this is what .ci/run runs):
-#  1. install dependencies (as root), build, run every test with CTest: the cmocka suites,
-#     the CLI, packaging consumers, README checks and the Python, Rust and C bindings;
-#  2. the cmocka suites again under AddressSanitizer + UndefinedBehaviorSanitizer, and
-#     valgrind memcheck on the C API tests (scripts/sanitize.sh);
-#  3. a bounded libFuzzer run, 60 s (scripts/fuzz.sh).
+# The whole test suite (this is what .ci/run runs), each part once:
+#  1. install the Debian packages it needs (as root), fetch CGAL's data meshes, build;
+#  2. CTest: the cmocka suites (API, components, methods, robustness, failure atomicity), the
+#     CLI, formatting, packaging consumers, README checks, the eval tool, the bench smoke test,
+#     and the Python, Rust and C bindings (log: build/ctest.log);
+#  3. the cmocka suites under AddressSanitizer + UndefinedBehaviorSanitizer, and valgrind
+#     memcheck on the C API tests (scripts/sanitize.sh);
+#  4. a bounded libFuzzer run, 60 s (scripts/fuzz.sh);
+# then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install_deps.sh" test
-"$root/scripts/build.sh"
-# Real meshes make some tests stronger; they are used when present and never required.
+# Real meshes make some tests stronger; in CI (CI set) the tests that need them fail without.
 "$root/scripts/fetch_data.sh" >/dev/null 2>&1 || echo "note: CGAL data not available; tests use generated meshes only"
-(cd "$root/build" && ctest --output-on-failure -j"$(nproc)")
-"$root/scripts/sanitize.sh"
-"$root/scripts/fuzz.sh"
-# The summary CI reads last: the main suite once more, quickly (everything is built).
-(cd "$root/build" && ctest -j"$(nproc)" | tail -n 3)
+"$root/scripts/build.sh"
+status=0
+(cd "$root/build" && ctest --output-on-failure -j"$(nproc)") 2>&1 | tee "$root/build/ctest.log" || status=$?
+if [ "$status" -eq 0 ]; then
+  "$root/scripts/sanitize.sh"
+  "$root/scripts/fuzz.sh"
+  echo "sanitizers, valgrind and fuzzing: clean"
+fi
+echo "---- CTest summary (build/ctest.log) ----"
+grep -E "tests passed|tests failed|The following tests FAILED|^\s+[0-9]+ - " "$root/build/ctest.log" || true
+exit "$status"

@@ -24,6 +24,7 @@ mdn_add_cmocka_test(test_smoothing)
 mdn_add_cmocka_test(test_gradient_nlm)
 mdn_add_cmocka_test(test_comparison_methods)
 mdn_add_cmocka_test(test_robustness)
+mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
 
 # The header in strict C11, linked against the shared library as a C program would be.
@@ -60,6 +61,9 @@ add_test(NAME test_readme
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
                  $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
                  $<TARGET_FILE_DIR:meshdenoise>)
+
+# The committed .clang-format is applied to every C/C++ file.
+add_test(NAME test_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
 
 # The evaluation tool (built only when CGAL is found) on generated meshes.
 if(TARGET meshdenoise_eval)

@@ -11,11 +11,15 @@ extern "C" {
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+// clang-format off: cmocka.h needs the headers above first
 #include <cmocka.h>
+// clang-format on
 }
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -26,6 +30,33 @@ using mdn::tools::MeshData;
 
 // The library's internal mesh of the data, in the caller's order (validated like
 // mdn_mesh_create; throws mdn::Error), for tests of internal components.
+// Thread-count determinism cannot be shown by a build without OpenMP (every call runs on one
+// thread): such a test skips and says so.
+#ifdef _OPENMP
+#define MDN_REQUIRE_THREADS() ((void)0)
+#else
+#define MDN_REQUIRE_THREADS()                                                                      \
+    do {                                                                                           \
+        print_message("built without OpenMP: one thread only, determinism not testable\n");        \
+        skip();                                                                                    \
+    } while (0)
+#endif
+
+// The path of a real mesh from scripts/fetch_data.sh. Absent, the test skips locally, but
+// fails in CI (CI set in the environment), where the test command fetches the data first.
+inline std::string data_mesh(const char *name) {
+    const std::string path = std::string(MDN_DATA_DIR) + "/" + name;
+    if (FILE *f = std::fopen(path.c_str(), "rb")) {
+        std::fclose(f);
+        return path;
+    }
+    if (std::getenv("CI") != nullptr)
+        fail_msg("%s is missing in CI (scripts/fetch_data.sh)", path.c_str());
+    print_message("no %s: run scripts/fetch_data.sh to enable this test\n", path.c_str());
+    skip();
+    return {};
+}
+
 inline mdn::Mesh to_mesh(const MeshData &data) {
     return mdn::import_mesh({data.xyz.data(), MDN_FLOAT64, 0, data.vertex_count()},
                             {data.triangles.data(), MDN_UINT32, 0, data.triangle_count()});
@@ -101,7 +132,8 @@ inline bool contains(const char *haystack, const char *needle) {
 // Faces of the clean box: does each touch a cube edge (two coordinates at +-h)?
 inline bool on_cube_edge(const MeshData &clean, std::uint32_t v, double h) {
     int extreme = 0;
-    for (int k = 0; k < 3; ++k) extreme += std::abs(std::abs(clean.xyz[3 * v + k]) - h) < 1e-12;
+    for (int k = 0; k < 3; ++k)
+        extreme += std::abs(std::abs(clean.xyz[3 * v + k]) - h) < 1e-12;
     return extreme >= 2;
 }
 
@@ -114,7 +146,7 @@ inline Eigen::Vector3d face_normal(const MeshData &m, std::size_t t) {
 }
 
 struct BoxQuality {
-    double flat_error_deg; // mean normal error of faces away from the cube's edges
+    double flat_error_deg;    // mean normal error of faces away from the cube's edges
     double edge_dihedral_deg; // mean angle between the normals across the cube's edges
 };
 
@@ -126,7 +158,8 @@ inline BoxQuality box_quality(const MeshData &clean, const MeshData &result, dou
     int flat_count = 0, edge_count = 0;
     for (std::size_t t = 0; t < clean.triangle_count(); ++t) {
         bool touches = false;
-        for (int k = 0; k < 3; ++k) touches = touches || on_cube_edge(clean, clean.triangles[3 * t + k], h);
+        for (int k = 0; k < 3; ++k)
+            touches = touches || on_cube_edge(clean, clean.triangles[3 * t + k], h);
         if (touches) continue;
         flat += std::acos(std::min(1.0, face_normal(clean, t).dot(face_normal(result, t)))) * rad;
         ++flat_count;
@@ -137,7 +170,10 @@ inline BoxQuality box_quality(const MeshData &clean, const MeshData &result, dou
         for (int s = ff.begin(t); s < ff.end(t); ++s) {
             const int f = ff.items[s];
             if (f < t || face_normal(clean, t).dot(face_normal(clean, f)) > 0.5) continue;
-            dihedral += std::acos(std::max(-1.0, std::min(1.0, face_normal(result, t).dot(face_normal(result, f))))) * rad;
+            dihedral +=
+                std::acos(std::max(
+                    -1.0, std::min(1.0, face_normal(result, t).dot(face_normal(result, f))))) *
+                rad;
             ++edge_count;
         }
     return {flat / flat_count, dihedral / edge_count};

@@ -20,8 +20,8 @@ MeshData tetrahedron_with_isolated_vertex() {
 
 mdn_status create_status(const MeshData &m) {
     mdn_mesh *mesh = reinterpret_cast<mdn_mesh *>(0x1);
-    const mdn_status status =
-        mdn_mesh_create(m.xyz.data(), m.vertex_count(), m.triangles.data(), m.triangle_count(), &mesh);
+    const mdn_status status = mdn_mesh_create(m.xyz.data(), m.vertex_count(), m.triangles.data(),
+                                              m.triangle_count(), &mesh);
     if (status != MDN_OK) assert_null(mesh); // *out is NULL on failure
     mdn_mesh_destroy(status == MDN_OK ? mesh : nullptr);
     return status;
@@ -51,7 +51,8 @@ void test_last_error_is_thread_local(void **) {
     MeshData bad = tetrahedron_with_isolated_vertex();
     bad.triangles[5] = 99;
     assert_int_equal(create_status(bad), MDN_ERROR_INVALID_MESH);
-    assert_true(test::contains(mdn_last_error(), "triangle 1 uses vertex 99 but the mesh has 5 vertices"));
+    assert_true(
+        test::contains(mdn_last_error(), "triangle 1 uses vertex 99 but the mesh has 5 vertices"));
     std::string other_thread_message = "unset";
     std::thread([&] { other_thread_message = mdn_last_error(); }).join();
     assert_string_equal(other_thread_message.c_str(), "");
@@ -96,7 +97,8 @@ void test_create_strided_interleaved(void **) {
             rounded.xyz[3 * v + k] = vertices[v].position[k];
         }
     for (std::size_t t = 0; t < triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) triangles[t].index[k] = m.triangles[3 * t + k];
+        for (int k = 0; k < 3; ++k)
+            triangles[t].index[k] = m.triangles[3 * t + k];
 
     mdn_mesh *strided = nullptr;
     assert_int_equal(mdn_mesh_create_strided(vertices.data(), MDN_FLOAT32, sizeof(Vertex32),
@@ -115,7 +117,8 @@ void test_create_strided_interleaved(void **) {
     assert_true(test::bit_identical(a, b));
 
     // Strided float output writes only the positions and rounds to nearest.
-    for (Vertex32 &v : vertices) v.colour = 0xdeadbeef;
+    for (Vertex32 &v : vertices)
+        v.colour = 0xdeadbeef;
     assert_int_equal(mdn_mesh_get_vertices_strided(strided, vertices.data(), MDN_FLOAT32,
                                                    sizeof(Vertex32), vertices.size()),
                      MDN_OK);
@@ -131,7 +134,8 @@ void test_create_strided_interleaved(void **) {
                      MDN_OK);
     for (std::size_t v = 0; v < m.vertex_count(); ++v) {
         assert_true(wide[4 * v + 3] == -7.0);
-        for (int k = 0; k < 3; ++k) assert_true(wide[4 * v + k] == a.xyz[3 * v + k]);
+        for (int k = 0; k < 3; ++k)
+            assert_true(wide[4 * v + k] == a.xyz[3 * v + k]);
     }
     mdn_params_destroy(p);
     mdn_mesh_destroy(strided);
@@ -153,7 +157,8 @@ void test_invalid_meshes(void **) {
     m = good;
     m.triangles[11] = 5;
     assert_int_equal(create_status(m), MDN_ERROR_INVALID_MESH);
-    assert_true(test::contains(mdn_last_error(), "triangle 3 uses vertex 5 but the mesh has 5 vertices"));
+    assert_true(
+        test::contains(mdn_last_error(), "triangle 3 uses vertex 5 but the mesh has 5 vertices"));
 
     m = good;
     m.triangles[4] = m.triangles[3];
@@ -191,7 +196,8 @@ void test_invalid_arguments(void **) {
     assert_int_equal(mdn_mesh_create(nullptr, 5, good.triangles.data(), 4, &mesh),
                      MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "positions is NULL"));
-    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, nullptr, 4, &mesh), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, nullptr, 4, &mesh),
+                     MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "triangles is NULL"));
     assert_int_equal(mdn_mesh_create(good.xyz.data(), 5, good.triangles.data(), 4, nullptr),
                      MDN_ERROR_INVALID_ARGUMENT);
@@ -201,7 +207,8 @@ void test_invalid_arguments(void **) {
     assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 16, 5,
                                              good.triangles.data(), MDN_UINT32, 0, 4, &mesh),
                      MDN_ERROR_INVALID_ARGUMENT);
-    assert_true(test::contains(mdn_last_error(), "position stride 16 is smaller than one element (24 bytes)"));
+    assert_true(test::contains(mdn_last_error(),
+                               "position stride 16 is smaller than one element (24 bytes)"));
     assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 0, 5,
                                              good.triangles.data(), MDN_UINT32, 8, 4, &mesh),
                      MDN_ERROR_INVALID_ARGUMENT);
@@ -215,8 +222,9 @@ void test_invalid_arguments(void **) {
                      MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "triangle count"));
     // Counts that fit in memory arithmetic but exceed the library's index range.
-    assert_int_equal(mdn_mesh_create(good.xyz.data(), (std::size_t)1 << 31, good.triangles.data(), 4, &mesh),
-                     MDN_ERROR_INVALID_MESH);
+    assert_int_equal(
+        mdn_mesh_create(good.xyz.data(), (std::size_t)1 << 31, good.triangles.data(), 4, &mesh),
+        MDN_ERROR_INVALID_MESH);
     assert_true(test::contains(mdn_last_error(), "at most 2147483647"));
     // Unknown enum values.
     assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), static_cast<mdn_scalar>(9), 0, 5,
@@ -224,7 +232,8 @@ void test_invalid_arguments(void **) {
                      MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "unknown scalar type 9"));
     assert_int_equal(mdn_mesh_create_strided(good.xyz.data(), MDN_FLOAT64, 0, 5,
-                                             good.triangles.data(), static_cast<mdn_index>(4), 0, 4, &mesh),
+                                             good.triangles.data(), static_cast<mdn_index>(4), 0, 4,
+                                             &mesh),
                      MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "unknown index type 4"));
     assert_null(mesh);
@@ -236,7 +245,8 @@ void test_fetch_errors_leave_buffer(void **) {
     std::vector<double> small(3 * 4, 42.0);
     assert_int_equal(mdn_mesh_get_vertices(mesh, small.data(), 4), MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "holds 4 vertices but the mesh has 5"));
-    for (double v : small) assert_true(v == 42.0);
+    for (double v : small)
+        assert_true(v == 42.0);
     assert_int_equal(mdn_mesh_get_vertices(nullptr, small.data(), 4), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_mesh_get_vertices(mesh, nullptr, 5), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_mesh_get_vertices_strided(mesh, small.data(), MDN_FLOAT32, 8, 5),
@@ -291,7 +301,8 @@ void test_params_introspection(void **) {
         mdn_params_destroy(p);
     }
     mdn_params *p = nullptr;
-    assert_int_equal(mdn_params_create(static_cast<mdn_method>(17), &p), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_params_create(static_cast<mdn_method>(17), &p),
+                     MDN_ERROR_INVALID_ARGUMENT);
     assert_null(p);
     assert_int_equal(mdn_params_create(MDN_METHOD_TAUBIN, nullptr), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_params_count(nullptr), 0);
@@ -323,7 +334,8 @@ void test_params_set_get(void **) {
     assert_int_equal(mdn_params_set_double(p, "iterations", 3.0), MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "is an integer"));
     assert_int_equal(mdn_params_set_double(p, "sigma", 1.0), MDN_ERROR_INVALID_ARGUMENT);
-    assert_true(test::contains(mdn_last_error(), "has no parameter 'sigma'; its parameters are: iterations, lambda, mu"));
+    assert_true(test::contains(
+        mdn_last_error(), "has no parameter 'sigma'; its parameters are: iterations, lambda, mu"));
     assert_int_equal(mdn_params_set_int(nullptr, "iterations", 3), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_params_set_int(p, nullptr, 3), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_params_get_int(p, "lambda", &integer), MDN_ERROR_INVALID_ARGUMENT);

@@ -38,7 +38,8 @@ void test_noise_reduced_on_sphere_and_box(void **) {
             // Both shrink a sphere a little (their steps follow the mean curvature), so the
             // surface distance falls less than the roughness.
             assert_true(d1 < 0.95 * d0);
-            if (sphere) assert_true(test::sphere_roughness(out) < 0.5 * test::sphere_roughness(noisy));
+            if (sphere)
+                assert_true(test::sphere_roughness(out) < 0.5 * test::sphere_roughness(noisy));
             assert_true(after.mean_normal_error_deg < 0.7 * before.mean_normal_error_deg);
             mdn_params_destroy(p);
         }
@@ -60,9 +61,10 @@ void test_bilateral_sharper_than_laplacian(void **) {
         assert_int_equal(mdn_params_set_int(laplacian, "iterations", iterations), MDN_OK);
         l = test::box_quality(clean, test::denoise(noisy, laplacian), 2.0);
     } while (l.flat_error_deg > b.flat_error_deg && iterations < 50);
-    print_message("flat-face error: bilateral %.2f, laplacian x%d %.2f deg; edge dihedral: bilateral "
-                  "%.1f, laplacian %.1f deg (clean 90)\n",
-                  b.flat_error_deg, iterations, l.flat_error_deg, b.edge_dihedral_deg, l.edge_dihedral_deg);
+    print_message(
+        "flat-face error: bilateral %.2f, laplacian x%d %.2f deg; edge dihedral: bilateral "
+        "%.1f, laplacian %.1f deg (clean 90)\n",
+        b.flat_error_deg, iterations, l.flat_error_deg, b.edge_dihedral_deg, l.edge_dihedral_deg);
     assert_true(l.flat_error_deg <= b.flat_error_deg);
     assert_true(b.edge_dihedral_deg > l.edge_dihedral_deg + 10.0);
     mdn_params_destroy(bilateral);
@@ -78,11 +80,14 @@ void test_boundary_and_isolated_vertices_stay(void **) {
         const MeshData out = test::denoise(patch, p);
         std::size_t moved_interior = 0;
         for (int v = 0; v < mesh.vertex_count(); ++v) {
-            const bool same = out.xyz[3 * v] == patch.xyz[3 * v] && out.xyz[3 * v + 1] == patch.xyz[3 * v + 1] &&
+            const bool same = out.xyz[3 * v] == patch.xyz[3 * v] &&
+                              out.xyz[3 * v + 1] == patch.xyz[3 * v + 1] &&
                               out.xyz[3 * v + 2] == patch.xyz[3 * v + 2];
-            if (mesh.topology.is(v, mdn::kVertexBoundary) || mesh.topology.is(v, mdn::kVertexIsolated))
+            if (mesh.topology.is(v, mdn::kVertexBoundary) ||
+                mesh.topology.is(v, mdn::kVertexIsolated))
                 assert_true(same);
-            else moved_interior += !same;
+            else
+                moved_interior += !same;
         }
         assert_true(moved_interior > 300);
         mdn_params_destroy(p);
@@ -104,6 +109,7 @@ void test_cancellation_leaves_mesh(void **) {
 }
 
 void test_threads_identical(void **) {
+    MDN_REQUIRE_THREADS();
     const MeshData noisy = test::noisy(mdn::tools::box(14, 1.0), 0.2, 25);
     for (mdn_method method : kMethods) {
         mdn_params *p = test::params(method);

@@ -62,8 +62,8 @@ void test_create_fails_cleanly(void **) {
     for (const Case &c : kCases) {
         mdn_mesh *mesh = reinterpret_cast<mdn_mesh *>(0x1);
         mdn::testing::arm_fault(c.fault, 1);
-        const mdn_status status = mdn_mesh_create(m.xyz.data(), m.vertex_count(), m.triangles.data(),
-                                                  m.triangle_count(), &mesh);
+        const mdn_status status = mdn_mesh_create(m.xyz.data(), m.vertex_count(),
+                                                  m.triangles.data(), m.triangle_count(), &mesh);
         mdn::testing::disarm_fault();
         assert_int_equal(status, c.status);
         assert_null(mesh);

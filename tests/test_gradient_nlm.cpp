@@ -9,9 +9,9 @@
 #include <fstream>
 #include <tuple>
 
-using test::MeshData;
 using test::box_quality;
 using test::BoxQuality;
+using test::MeshData;
 
 namespace {
 
@@ -22,7 +22,8 @@ double bbox_diagonal(const MeshData &m) {
 
 double max_deviation(const MeshData &a, const MeshData &b) {
     double worst = 0;
-    for (std::size_t i = 0; i < a.xyz.size(); ++i) worst = std::max(worst, std::abs(a.xyz[i] - b.xyz[i]));
+    for (std::size_t i = 0; i < a.xyz.size(); ++i)
+        worst = std::max(worst, std::abs(a.xyz[i] - b.xyz[i]));
     return worst;
 }
 
@@ -65,7 +66,9 @@ void test_plane_and_sphere_are_fixed_points(void **) {
         const MeshData round = test::denoise(sphere, p);
         double worst_radial = 0;
         for (std::size_t v = 0; v < round.vertex_count(); ++v)
-            worst_radial = std::max(worst_radial, std::abs(Eigen::Map<const Eigen::Vector3d>(&round.xyz[3 * v]).norm() - 1.0));
+            worst_radial = std::max(
+                worst_radial,
+                std::abs(Eigen::Map<const Eigen::Vector3d>(&round.xyz[3 * v]).norm() - 1.0));
         print_message("sphere, %s: mean |r - 1| %.3g, max %.3g\n", formulation,
                       test::sphere_error(round, 1.0), worst_radial);
         assert_true(test::sphere_error(round, 1.0) < mean_bound);
@@ -80,12 +83,14 @@ void test_box_keeps_sharp_edges(void **) {
     const MeshData noisy = test::noisy(clean, 0.2, 4);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     mdn_params *taubin = test::params(MDN_METHOD_TAUBIN);
-    const BoxQuality before = box_quality(clean, noisy, 2.0), ours = box_quality(clean, test::denoise(noisy, p), 2.0),
+    const BoxQuality before = box_quality(clean, noisy, 2.0),
+                     ours = box_quality(clean, test::denoise(noisy, p), 2.0),
                      smooth = box_quality(clean, test::denoise(noisy, taubin), 2.0);
     print_message("box flat-face error: noisy %.2f, gradient-nlm %.2f, taubin %.2f deg\n",
                   before.flat_error_deg, ours.flat_error_deg, smooth.flat_error_deg);
-    print_message("box edge dihedral:   noisy %.1f, gradient-nlm %.1f, taubin %.1f deg (clean 90)\n",
-                  before.edge_dihedral_deg, ours.edge_dihedral_deg, smooth.edge_dihedral_deg);
+    print_message(
+        "box edge dihedral:   noisy %.1f, gradient-nlm %.1f, taubin %.1f deg (clean 90)\n",
+        before.edge_dihedral_deg, ours.edge_dihedral_deg, smooth.edge_dihedral_deg);
     assert_true(ours.flat_error_deg < 2.0);
     assert_true(ours.flat_error_deg < 0.25 * before.flat_error_deg);
     assert_true(ours.edge_dihedral_deg > 80.0);
@@ -104,7 +109,8 @@ void test_boundary_vertices_fixed(void **) {
     double interior_before = 0, interior_after = 0;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
         if (mesh.topology.is(v, mdn::kVertexBoundary)) {
-            for (int k = 0; k < 3; ++k) assert_true(out.xyz[3 * v + k] == noisy.xyz[3 * v + k]);
+            for (int k = 0; k < 3; ++k)
+                assert_true(out.xyz[3 * v + k] == noisy.xyz[3 * v + k]);
         } else {
             interior_before += std::abs(noisy.xyz[3 * v + 2]);
             interior_after += std::abs(out.xyz[3 * v + 2]);
@@ -122,16 +128,18 @@ void test_components_independent(void **) {
     MeshData pair = sphere;
     const std::uint32_t offset = static_cast<std::uint32_t>(sphere.vertex_count());
     for (std::size_t v = 0; v < sphere.vertex_count(); ++v)
-        pair.xyz.insert(pair.xyz.end(), {sphere.xyz[3 * v] + 10.0, sphere.xyz[3 * v + 1], sphere.xyz[3 * v + 2]});
-    for (std::uint32_t i : sphere.triangles) pair.triangles.push_back(i + offset);
+        pair.xyz.insert(pair.xyz.end(),
+                        {sphere.xyz[3 * v] + 10.0, sphere.xyz[3 * v + 1], sphere.xyz[3 * v + 2]});
+    for (std::uint32_t i : sphere.triangles)
+        pair.triangles.push_back(i + offset);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     const MeshData alone = test::denoise(sphere, p), both = test::denoise(pair, p);
     double worst = 0;
     for (std::size_t v = 0; v < sphere.vertex_count(); ++v)
         for (int k = 0; k < 3; ++k) {
             worst = std::max(worst, std::abs(both.xyz[3 * v + k] - alone.xyz[3 * v + k]));
-            worst = std::max(worst, std::abs(both.xyz[3 * (v + offset) + k] - (k == 0 ? 10.0 : 0.0) -
-                                             alone.xyz[3 * v + k]));
+            worst = std::max(worst, std::abs(both.xyz[3 * (v + offset) + k] -
+                                             (k == 0 ? 10.0 : 0.0) - alone.xyz[3 * v + k]));
         }
     print_message("components: max difference to the single-sphere result %.3g\n", worst);
     assert_true(worst < 1e-8);
@@ -194,6 +202,7 @@ void test_volume_preserved(void **) {
 }
 
 void test_threads_bit_identical(void **) {
+    MDN_REQUIRE_THREADS();
     const MeshData noisy = test::noisy(mdn::tools::box(12, 1.0), 0.2, 9);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     assert_int_equal(mdn_params_set_int(p, "threads", 1), MDN_OK);
@@ -210,7 +219,8 @@ void test_threads_bit_identical(void **) {
 void test_solvers_agree(void **) {
     const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 240, 100), 0.2, 12);
     const double edge = 2 * std::acos(-1.0) * 1.0 / 240; // about the mean edge length
-    for (const auto &[formulation, bound] : {std::pair{"least-squares", 5e-4}, std::pair{"galerkin", 5e-4}}) {
+    for (const auto &[formulation, bound] :
+         {std::pair{"least-squares", 5e-4}, std::pair{"galerkin", 5e-4}}) {
         mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
         assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
         assert_int_equal(mdn_params_set_choice(p, "solver", "direct"), MDN_OK);
@@ -234,7 +244,8 @@ void test_identity_both_formulations(void **) {
             assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
             assert_int_equal(mdn_params_set_choice(p, "solver", solver), MDN_OK);
             const double deviation = max_deviation(test::denoise(m, p), m) / bbox_diagonal(m);
-            print_message("identity, %s, %s: %.3g of the diagonal\n", formulation, solver, deviation);
+            print_message("identity, %s, %s: %.3g of the diagonal\n", formulation, solver,
+                          deviation);
             assert_true(deviation < 1e-9);
             mdn_params_destroy(p);
         }
@@ -247,9 +258,10 @@ void test_paper_preset(void **) {
     assert_int_equal(mdn_params_apply_preset(p, "paper"), MDN_OK);
     double value;
     const std::pair<const char *, double> expected[] = {
-        {"iterations", 3}, {"patch_samples", 7}, {"search_radius", 6}, {"h_scale", 10},
-        {"normal_sigma", 0}, {"reproject", 0}, {"domain_smoothing", 0}, {"reuse_domain", 0},
-        {"barycenter_weight", 1}, {"formulation", 0}};
+        {"iterations", 3},       {"patch_samples", 7}, {"search_radius", 6},
+        {"h_scale", 10},         {"normal_sigma", 0},  {"reproject", 0},
+        {"domain_smoothing", 0}, {"reuse_domain", 0},  {"barycenter_weight", 1},
+        {"formulation", 0}};
     for (const auto &[name, v] : expected) {
         assert_int_equal(mdn_params_get_double(p, name, &value), MDN_OK);
         assert_true(value == v);
@@ -260,19 +272,38 @@ void test_paper_preset(void **) {
     mdn_params_destroy(p);
 }
 
+// The patch similarity changes the weights: with a small h the filter averages only similar
+// patches, with a huge one all alike. (A descriptor stage that stored zeros would make the two
+// runs identical.)
+void test_patch_similarity_takes_effect(void **) {
+    const MeshData noisy = test::noisy(mdn::tools::box(12, 1.0), 0.2, 14);
+    auto run = [&](double h_scale) {
+        mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+        assert_int_equal(mdn_params_apply_preset(p, "paper"), MDN_OK);
+        assert_int_equal(mdn_params_set_double(p, "h_scale", h_scale), MDN_OK);
+        const MeshData out = test::denoise(noisy, p);
+        mdn_params_destroy(p);
+        return out;
+    };
+    const MeshData selective = run(1.0), uniform = run(1000.0);
+    double moved = 0.0;
+    for (std::size_t k = 0; k < noisy.xyz.size(); ++k)
+        moved += std::abs(selective.xyz[k] - uniform.xyz[k]);
+    moved /= static_cast<double>(noisy.vertex_count());
+    const double edge = 1.0 / 12;
+    print_message("h_scale 1 vs 1000: mean coordinate difference %.4f mean edges\n", moved / edge);
+    assert_true(moved > 0.01 * edge);
+}
+
 // On the paper's model, at the defaults, when the data package has been fetched.
 void test_fandisk_quality(void **) {
-    const std::string path = std::string(MDN_DATA_DIR) + "/fandisk.off";
-    if (!std::ifstream(path)) {
-        print_message("no %s: run scripts/fetch_data.sh to enable this test\n", path.c_str());
-        skip();
-    }
-    const MeshData clean = mdn::tools::read_mesh(path);
+    const MeshData clean = mdn::tools::read_mesh(test::data_mesh("fandisk.off"));
     MeshData noisy = clean;
     mdn::tools::add_gaussian_noise(noisy, 0.2, 1);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     const mdn::tools::Comparison c = mdn::tools::compare(clean, test::denoise(noisy, p));
-    print_message("fandisk: normal error %.3f deg, volume ratio %.5f\n", c.mean_normal_error_deg, c.volume_ratio);
+    print_message("fandisk: normal error %.3f deg, volume ratio %.5f\n", c.mean_normal_error_deg,
+                  c.volume_ratio);
     assert_true(c.mean_normal_error_deg < 4.0);
     assert_true(std::abs(c.volume_ratio - 1.0) < 0.003);
     mdn_params_destroy(p);
@@ -293,6 +324,7 @@ int main() {
         cmocka_unit_test(test_paper_preset),
         cmocka_unit_test(test_solvers_agree),
         cmocka_unit_test(test_identity_both_formulations),
+        cmocka_unit_test(test_patch_similarity_takes_effect),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

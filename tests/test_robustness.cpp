@@ -16,12 +16,14 @@ MeshData sphere() { return test::noisy(mdn::tools::icosphere(2, 1.0), 0.2, 31); 
 MeshData join(MeshData a, const MeshData &b) {
     const auto offset = static_cast<std::uint32_t>(a.vertex_count());
     a.xyz.insert(a.xyz.end(), b.xyz.begin(), b.xyz.end());
-    for (std::uint32_t i : b.triangles) a.triangles.push_back(i + offset);
+    for (std::uint32_t i : b.triangles)
+        a.triangles.push_back(i + offset);
     return a;
 }
 
 MeshData translated(MeshData m, double dx) {
-    for (std::size_t v = 0; v < m.vertex_count(); ++v) m.xyz[3 * v] += dx;
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+        m.xyz[3 * v] += dx;
     return m;
 }
 
@@ -37,10 +39,12 @@ void expect_all_methods_cope(const char *what, const MeshData &m) {
             fail_msg("%s, %s: %s (%s)", what, mdn_method_name(static_cast<mdn_method>(method)),
                      mdn_status_string(status), mdn_last_error());
         const MeshData out = test::fetch(handle, m);
-        for (double x : out.xyz) assert_true(std::isfinite(x));
+        for (double x : out.xyz)
+            assert_true(std::isfinite(x));
         for (int v = 0; v < mesh.vertex_count(); ++v)
             if (mesh.topology.vertex_flags[v] != 0)
-                for (int k = 0; k < 3; ++k) assert_true(out.xyz[3 * v + k] == m.xyz[3 * v + k]);
+                for (int k = 0; k < 3; ++k)
+                    assert_true(out.xyz[3 * v + k] == m.xyz[3 * v + k]);
         mdn_mesh_destroy(handle);
         mdn_params_destroy(p);
     }
@@ -74,7 +78,8 @@ void test_bow_tie_vertex(void **) {
 
 void test_inconsistent_orientation(void **) {
     MeshData m = sphere();
-    for (std::size_t t = 0; t < m.triangle_count(); t += 7) std::swap(m.triangles[3 * t], m.triangles[3 * t + 1]);
+    for (std::size_t t = 0; t < m.triangle_count(); t += 7)
+        std::swap(m.triangles[3 * t], m.triangles[3 * t + 1]);
     expect_all_methods_cope("flipped triangles", m);
 }
 
@@ -86,19 +91,22 @@ void test_duplicate_triangles(void **) {
 
 void test_degenerate_triangles(void **) {
     MeshData m = mdn::tools::grid_patch(8, 1.0);
-    for (int k = 0; k < 3; ++k) m.xyz[3 * 20 + k] = m.xyz[3 * 21 + k]; // zero-area pair
-    m.xyz[3 * 40 + 1] += 0.5 * (1.0 / 8);                              // needles around 40
+    for (int k = 0; k < 3; ++k)
+        m.xyz[3 * 20 + k] = m.xyz[3 * 21 + k]; // zero-area pair
+    m.xyz[3 * 40 + 1] += 0.5 * (1.0 / 8);      // needles around 40
     m.xyz[3 * 30 + 2] = 1e-9;
     expect_all_methods_cope("zero-area and needle triangles", test::noisy(m, 0.05, 3));
 }
 
 void test_collinear_and_coincident(void **) {
     MeshData line;
-    for (int i = 0; i < 6; ++i) line.xyz.insert(line.xyz.end(), {double(i), 0.0, 0.0});
+    for (int i = 0; i < 6; ++i)
+        line.xyz.insert(line.xyz.end(), {double(i), 0.0, 0.0});
     line.triangles = {0, 1, 2, 1, 2, 3, 2, 3, 4, 3, 4, 5};
     expect_all_methods_cope("collinear vertices", line);
     MeshData point = line;
-    for (double &x : point.xyz) x = 0.25;
+    for (double &x : point.xyz)
+        x = 0.25;
     expect_all_methods_cope("coincident vertices", point);
     // Coincident vertices with the boundary free to move: nothing to solve, still finite.
     for (std::size_t method = 0; method < mdn_method_count(); ++method) {
@@ -106,7 +114,8 @@ void test_collinear_and_coincident(void **) {
         assert_int_equal(mdn_params_set_int(p, "fix_boundary", 0), MDN_OK);
         for (const MeshData *m : {&line, &point}) {
             const MeshData out = test::denoise(*m, p);
-            for (double x : out.xyz) assert_true(std::isfinite(x));
+            for (double x : out.xyz)
+                assert_true(std::isfinite(x));
         }
         mdn_params_destroy(p);
     }
@@ -137,7 +146,8 @@ void test_holes_and_many_components(void **) {
         t.triangles = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
         return t;
     }();
-    for (int c = 0; c < 300; ++c) many = join(many, translated(test::noisy(tetra, 0.1, c), 3.0 * c));
+    for (int c = 0; c < 300; ++c)
+        many = join(many, translated(test::noisy(tetra, 0.1, c), 3.0 * c));
     expect_all_methods_cope("300 tetrahedra", many);
 }
 
@@ -149,7 +159,8 @@ void test_scale_invariance(void **) {
         const MeshData reference = test::denoise(base, p);
         for (double scale : {1e6, 1e-30, 1e30}) {
             MeshData scaled = base;
-            for (double &x : scaled.xyz) x *= scale;
+            for (double &x : scaled.xyz)
+                x *= scale;
             const MeshData out = test::denoise(scaled, p);
             double worst = 0;
             for (std::size_t i = 0; i < out.xyz.size(); ++i)
@@ -166,11 +177,13 @@ void test_scale_invariance(void **) {
 // a cancellation in one thread does not touch the others.
 void test_concurrent_handles(void **) {
     std::vector<MeshData> inputs;
-    for (int i = 0; i < 4; ++i) inputs.push_back(test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 40 + i));
+    for (int i = 0; i < 4; ++i)
+        inputs.push_back(test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 40 + i));
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     assert_int_equal(mdn_params_set_int(p, "threads", 2), MDN_OK);
     std::vector<MeshData> sequential;
-    for (const MeshData &m : inputs) sequential.push_back(test::denoise(m, p));
+    for (const MeshData &m : inputs)
+        sequential.push_back(test::denoise(m, p));
 
     std::vector<MeshData> parallel(4);
     std::vector<mdn_status> statuses(4, MDN_ERROR_INTERNAL);
@@ -179,17 +192,20 @@ void test_concurrent_handles(void **) {
     for (int i = 0; i < 4; ++i)
         threads.emplace_back([&, i] {
             mdn_mesh *mesh = nullptr;
-            mdn_mesh_create(inputs[i].xyz.data(), inputs[i].vertex_count(), inputs[i].triangles.data(),
-                            inputs[i].triangle_count(), &mesh);
+            mdn_mesh_create(inputs[i].xyz.data(), inputs[i].vertex_count(),
+                            inputs[i].triangles.data(), inputs[i].triangle_count(), &mesh);
             // Thread 3 cancels half-way; the others run to the end.
-            auto cancel = [](void *, double fraction, const char *) { return fraction > 0.5 ? 1 : 0; };
+            auto cancel = [](void *, double fraction, const char *) {
+                return fraction > 0.5 ? 1 : 0;
+            };
             statuses[i] = mdn_denoise(mesh, p, i == 3 ? +cancel : nullptr, nullptr);
             messages[i] = mdn_last_error();
             parallel[i] = inputs[i];
             mdn_mesh_get_vertices(mesh, parallel[i].xyz.data(), parallel[i].vertex_count());
             mdn_mesh_destroy(mesh);
         });
-    for (std::thread &t : threads) t.join();
+    for (std::thread &t : threads)
+        t.join();
     for (int i = 0; i < 3; ++i) {
         assert_int_equal(statuses[i], MDN_OK);
         assert_true(test::bit_identical(parallel[i], sequential[i]));

@@ -21,7 +21,8 @@ void test_sphere_taubin_keeps_volume_laplacian_shrinks(void **) {
     mdn_params *laplacian = test::params(MDN_METHOD_LAPLACIAN);
     const MeshData t = test::denoise(noisy, taubin), l = test::denoise(noisy, laplacian);
 
-    const double taubin_ratio = volume(t) / clean_volume, laplacian_ratio = volume(l) / clean_volume;
+    const double taubin_ratio = volume(t) / clean_volume,
+                 laplacian_ratio = volume(l) / clean_volume;
     print_message("volume ratio: taubin %.4f laplacian %.4f\n", taubin_ratio, laplacian_ratio);
     assert_true(std::abs(taubin_ratio - 1.0) < 0.02);
     assert_true(laplacian_ratio < 0.99); // measurable shrinkage
@@ -77,12 +78,15 @@ void test_boundary_fixed_by_default(void **) {
             if (!mesh.topology.is(v, mdn::kVertexBoundary)) continue;
             ++boundary;
             bool same = true;
-            for (int k = 0; k < 3; ++k) same = same && out.xyz[3 * v + k] == patch.xyz[3 * v + k];
+            for (int k = 0; k < 3; ++k)
+                same = same && out.xyz[3 * v + k] == patch.xyz[3 * v + k];
             moved += !same;
         }
         assert_int_equal(boundary, 64);
-        if (fix) assert_int_equal(moved, 0);
-        else assert_true(moved > 50);
+        if (fix)
+            assert_int_equal(moved, 0);
+        else
+            assert_true(moved > 50);
         mdn_params_destroy(p);
     }
 }
@@ -114,12 +118,14 @@ void test_threads_give_identical_results(void **) {
 void test_degenerate_triangles_stay_finite(void **) {
     // Coincident and collinear corners: cotangents are floored, nothing becomes NaN.
     MeshData m = mdn::tools::grid_patch(6, 1.0);
-    for (int k = 0; k < 3; ++k) m.xyz[3 * 8 + k] = m.xyz[3 * 9 + k];  // two coincident vertices
-    m.xyz[3 * 16 + 1] = m.xyz[3 * 15 + 1];                                // a flattened corner
+    for (int k = 0; k < 3; ++k)
+        m.xyz[3 * 8 + k] = m.xyz[3 * 9 + k]; // two coincident vertices
+    m.xyz[3 * 16 + 1] = m.xyz[3 * 15 + 1];   // a flattened corner
     mdn_params *p = test::params(MDN_METHOD_LAPLACIAN);
     assert_int_equal(mdn_params_set_choice(p, "weights", "cotangent"), MDN_OK);
     const MeshData out = test::denoise(m, p);
-    for (double x : out.xyz) assert_true(std::isfinite(x));
+    for (double x : out.xyz)
+        assert_true(std::isfinite(x));
     mdn_params_destroy(p);
 }
 

@@ -13,7 +13,8 @@ static int next_number(FILE *in, double *value) {
     int c;
     while ((c = fgetc(in)) != EOF) {
         if (c == '#') {
-            while ((c = fgetc(in)) != EOF && c != '\n') continue;
+            while ((c = fgetc(in)) != EOF && c != '\n')
+                continue;
         } else if (c != ' ' && c != '\t' && c != '\r' && c != '\n') {
             ungetc(c, in);
             return fscanf(in, "%lf", value) == 1;
@@ -28,12 +29,15 @@ static int read_off(const char *path, double **xyz, size_t *nv, uint32_t **tri, 
     char magic[4] = {0};
     double counts[3], value;
     size_t capacity = 0;
-    if (!in) { perror(path); return -1; }
+    if (!in) {
+        perror(path);
+        return -1;
+    }
     *xyz = NULL, *tri = NULL, *nt = 0;
-    if (fscanf(in, " %3s", magic) != 1 || magic[0] != 'O' || magic[1] != 'F' || magic[2] != 'F'
-        || !next_number(in, &counts[0]) || !next_number(in, &counts[1])
-        || !next_number(in, &counts[2]) || counts[0] < 1 || counts[1] < 1
-        || counts[0] > 2147483647.0 || counts[1] > 2147483647.0) {
+    if (fscanf(in, " %3s", magic) != 1 || magic[0] != 'O' || magic[1] != 'F' || magic[2] != 'F' ||
+        !next_number(in, &counts[0]) || !next_number(in, &counts[1]) ||
+        !next_number(in, &counts[2]) || counts[0] < 1 || counts[1] < 1 ||
+        counts[0] > 2147483647.0 || counts[1] > 2147483647.0) {
         fprintf(stderr, "%s: not an OFF file with vertex and face counts\n", path);
         goto fail;
     }
@@ -72,7 +76,8 @@ static int read_off(const char *path, double **xyz, size_t *nv, uint32_t **tri, 
         }
         /* a face line may end with a colour: skip the rest of the line */
         int c;
-        while ((c = fgetc(in)) != EOF && c != '\n') continue;
+        while ((c = fgetc(in)) != EOF && c != '\n')
+            continue;
     }
     fclose(in);
     return 0;
@@ -87,14 +92,20 @@ fail:
 static int write_off(const char *path, const double *xyz, size_t nv, const uint32_t *tri,
                      size_t nt) {
     FILE *out = fopen(path, "w");
-    if (!out) { perror(path); return -1; }
+    if (!out) {
+        perror(path);
+        return -1;
+    }
     fprintf(out, "OFF\n%zu %zu 0\n", nv, nt);
     for (size_t v = 0; v < nv; ++v)
         fprintf(out, "%.17g %.17g %.17g\n", xyz[3 * v], xyz[3 * v + 1], xyz[3 * v + 2]);
     for (size_t t = 0; t < nt; ++t)
         fprintf(out, "3 %u %u %u\n", (unsigned)tri[3 * t], (unsigned)tri[3 * t + 1],
                 (unsigned)tri[3 * t + 2]);
-    if (fclose(out) != 0) { perror(path); return -1; }
+    if (fclose(out) != 0) {
+        perror(path);
+        return -1;
+    }
     return 0;
 }
 

@@ -31,15 +31,15 @@
 #include <stdint.h>
 
 #if defined(_WIN32)
-#  if defined(MDN_BUILDING_LIBRARY)
-#    define MDN_API __declspec(dllexport)
-#  elif defined(MDN_STATIC)
-#    define MDN_API
-#  else
-#    define MDN_API __declspec(dllimport)
-#  endif
+#if defined(MDN_BUILDING_LIBRARY)
+#define MDN_API __declspec(dllexport)
+#elif defined(MDN_STATIC)
+#define MDN_API
 #else
-#  define MDN_API __attribute__((visibility("default")))
+#define MDN_API __declspec(dllimport)
+#endif
+#else
+#define MDN_API __attribute__((visibility("default")))
 #endif
 
 #ifdef __cplusplus
@@ -94,8 +94,16 @@ MDN_API const char *mdn_last_error(void);
 /* A triangle mesh owned by the library: vertex positions plus fixed connectivity. */
 typedef struct mdn_mesh mdn_mesh;
 
-typedef enum mdn_scalar { MDN_FLOAT32 = 0, MDN_FLOAT64 = 1, MDN_SCALAR_MAX_ENUM = 0x7fffffff } mdn_scalar;
-typedef enum mdn_index { MDN_UINT32 = 0, MDN_UINT64 = 1, MDN_INDEX_MAX_ENUM = 0x7fffffff } mdn_index;
+typedef enum mdn_scalar {
+    MDN_FLOAT32 = 0,
+    MDN_FLOAT64 = 1,
+    MDN_SCALAR_MAX_ENUM = 0x7fffffff
+} mdn_scalar;
+typedef enum mdn_index {
+    MDN_UINT32 = 0,
+    MDN_UINT64 = 1,
+    MDN_INDEX_MAX_ENUM = 0x7fffffff
+} mdn_index;
 
 /* Creates a mesh from tightly packed xyz doubles (3 * vertex_count values) and tightly packed
  * uint32 triangles (3 * triangle_count indices, zero-based). Both buffers are copied; the caller
@@ -136,16 +144,14 @@ MDN_API size_t mdn_mesh_triangle_count(const mdn_mesh *mesh);
 /* Copies the current vertex positions into xyz, 3 packed doubles per vertex. vertex_capacity is
  * the number of vertices xyz has room for; it must be at least mdn_mesh_vertex_count().
  * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or a too small capacity (xyz is then untouched). */
-MDN_API mdn_status mdn_mesh_get_vertices(const mdn_mesh *mesh, double *xyz,
-                                         size_t vertex_capacity);
+MDN_API mdn_status mdn_mesh_get_vertices(const mdn_mesh *mesh, double *xyz, size_t vertex_capacity);
 
 /* Copies the current vertex positions as float32 or float64 with a byte stride (0 = packed);
  * only the 3 position values of each element are written, the rest of a strided element is left
  * as it was. Float32 output is rounded to nearest. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL,
  * a too small capacity, a stride smaller than 3 elements or an overflowing byte size. */
 MDN_API mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
-                                                 mdn_scalar position_type,
-                                                 size_t position_stride,
+                                                 mdn_scalar position_type, size_t position_stride,
                                                  size_t vertex_capacity);
 
 /* ------------------------------------------------------------------------------------------ */
@@ -207,18 +213,15 @@ MDN_API mdn_status mdn_params_set_double(mdn_params *params, const char *name, d
 /* Sets a choice parameter by the name of the option (e.g. "weights" to "cotangent").
  * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL, an unknown parameter, a parameter that is not a
  * choice, or an unknown option (the message lists the valid ones). */
-MDN_API mdn_status mdn_params_set_choice(mdn_params *params, const char *name,
-                                         const char *option);
+MDN_API mdn_status mdn_params_set_choice(mdn_params *params, const char *name, const char *option);
 
 /* Reads any parameter as a double (a choice gives its index). Errors:
  * MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name; *value is then untouched. */
-MDN_API mdn_status mdn_params_get_double(const mdn_params *params, const char *name,
-                                         double *value);
+MDN_API mdn_status mdn_params_get_double(const mdn_params *params, const char *name, double *value);
 
 /* Reads an integer or choice parameter. A double parameter is the wrong type. Errors:
  * MDN_ERROR_INVALID_ARGUMENT; *value is then untouched. */
-MDN_API mdn_status mdn_params_get_int(const mdn_params *params, const char *name,
-                                      long long *value);
+MDN_API mdn_status mdn_params_get_int(const mdn_params *params, const char *name, long long *value);
 
 /* Reads a choice parameter's current option name (a static string). Errors:
  * MDN_ERROR_INVALID_ARGUMENT for NULL, an unknown name or a parameter that is not a choice. */
@@ -242,8 +245,7 @@ MDN_API mdn_status mdn_params_type(const mdn_params *params, const char *name,
 
 /* The default of a parameter (a choice: the index of its default option). Errors:
  * MDN_ERROR_INVALID_ARGUMENT for NULL or an unknown name. */
-MDN_API mdn_status mdn_params_default(const mdn_params *params, const char *name,
-                                      double *value);
+MDN_API mdn_status mdn_params_default(const mdn_params *params, const char *name, double *value);
 
 /* A one-line description of a parameter including its unit, a static string; NULL for NULL or
  * an unknown name. */
@@ -282,8 +284,8 @@ typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
  * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or a method not available in this build;
  * MDN_ERROR_CANCELLED when progress returned non-zero; MDN_ERROR_NUMERICAL when the result would
  * not be finite; MDN_ERROR_OUT_OF_MEMORY. On any failure the vertices are exactly as before. */
-MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params,
-                               mdn_progress_fn progress, void *user);
+MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn progress,
+                               void *user);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Additions (appended in 0.1; the declarations above never change)                          */

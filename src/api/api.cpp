@@ -79,8 +79,8 @@ mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
                                          size_t vertex_capacity) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
-        mdn::export_positions(mesh->mesh.positions, mesh->original_vertex, positions,
-                              position_type, position_stride, vertex_capacity);
+        mdn::export_positions(mesh->mesh.positions, mesh->original_vertex, positions, position_type,
+                              position_stride, vertex_capacity);
     });
 }
 

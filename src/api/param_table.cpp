@@ -18,26 +18,29 @@ namespace {
 template <class O> class Rows {
 public:
     Rows &integer(const char *name, int O::*member, double lo, double hi, const char *doc) {
-        return add(name, MDN_PARAM_INT, lo, hi, doc, {},
-                   [member](const O &o) { return static_cast<double>(o.*member); },
-                   [member](O &o, double v) { o.*member = static_cast<int>(std::lround(v)); });
+        return add(
+            name, MDN_PARAM_INT, lo, hi, doc, {},
+            [member](const O &o) { return static_cast<double>(o.*member); },
+            [member](O &o, double v) { o.*member = static_cast<int>(std::lround(v)); });
     }
     Rows &flag(const char *name, bool O::*member, const char *doc) {
-        return add(name, MDN_PARAM_INT, 0, 1, doc, {},
-                   [member](const O &o) { return o.*member ? 1.0 : 0.0; },
-                   [member](O &o, double v) { o.*member = v != 0.0; });
+        return add(
+            name, MDN_PARAM_INT, 0, 1, doc, {},
+            [member](const O &o) { return o.*member ? 1.0 : 0.0; },
+            [member](O &o, double v) { o.*member = v != 0.0; });
     }
     Rows &real(const char *name, double O::*member, double lo, double hi, const char *doc) {
-        return add(name, MDN_PARAM_DOUBLE, lo, hi, doc, {},
-                   [member](const O &o) { return o.*member; },
-                   [member](O &o, double v) { o.*member = v; });
+        return add(
+            name, MDN_PARAM_DOUBLE, lo, hi, doc, {}, [member](const O &o) { return o.*member; },
+            [member](O &o, double v) { o.*member = v; });
     }
     // Options map names onto enum values explicitly; the C API sees an option's index.
     template <class E>
     Rows &choice(const char *name, E O::*member, std::vector<std::pair<const char *, E>> options,
                  const char *doc) {
         std::vector<const char *> names;
-        for (const auto &option : options) names.push_back(option.first);
+        for (const auto &option : options)
+            names.push_back(option.first);
         const double last = static_cast<double>(options.size() - 1);
         return add(
             name, MDN_PARAM_CHOICE, 0, last, doc, std::move(names),
@@ -46,7 +49,9 @@ public:
                     if (options[i].second == o.*member) return static_cast<double>(i);
                 return -1.0; // unreachable: every value the table can set is listed
             },
-            [member, options](O &o, double v) { o.*member = options[static_cast<std::size_t>(v)].second; });
+            [member, options](O &o, double v) {
+                o.*member = options[static_cast<std::size_t>(v)].second;
+            });
     }
     // The parameters every method has.
     Rows &common() {
@@ -78,16 +83,15 @@ using RunFunction = void (*)(const Mesh &, const Points &, const VertexMask &, c
 template <class O>
 MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &rows,
                   std::vector<Preset> presets = {}) {
-    return {id, name, std::move(rows.rows), std::move(presets), O{},
-            [name, run](const std::any &any) {
-                const O options = std::any_cast<const O &>(any);
-                return MethodCall{name, options.fix_boundary,
-                                  [options, run](const Mesh &mesh, const Points &input,
-                                                 const VertexMask &fixed, Progress &progress,
-                                                 Points &out) {
-                                      run(mesh, input, fixed, options, progress, out);
-                                  }};
-            }};
+    return {
+        id, name, std::move(rows.rows), std::move(presets), O{}, [name, run](const std::any &any) {
+            const O options = std::any_cast<const O &>(any);
+            return MethodCall{
+                name, options.fix_boundary,
+                [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                               Progress &progress,
+                               Points &out) { run(mesh, input, fixed, options, progress, out); }};
+        }};
 }
 
 template <class O> void iterations(Rows<O> &rows, const char *what) {

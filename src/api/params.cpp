@@ -38,10 +38,8 @@ void ParamSet::set_double(const char *name, double value) {
     if (p.type != MDN_PARAM_DOUBLE)
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     std::string("parameter '") + name + "' of method " + spec_->name + " is " +
-                        (p.type == MDN_PARAM_INT ? "an integer" : "a choice") +
-                        "; set it with " +
-                        (p.type == MDN_PARAM_INT ? "mdn_params_set_int"
-                                                 : "mdn_params_set_choice"));
+                        (p.type == MDN_PARAM_INT ? "an integer" : "a choice") + "; set it with " +
+                        (p.type == MDN_PARAM_INT ? "mdn_params_set_int" : "mdn_params_set_choice"));
     store(p, value);
 }
 
@@ -49,9 +47,8 @@ void ParamSet::set_choice(const char *name, const char *option) {
     const ParamSpec &p = lookup(name);
     require_not_null(option, "option");
     if (p.type != MDN_PARAM_CHOICE)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    std::string("parameter '") + name + "' of method " + spec_->name +
-                        " is not a choice");
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name + "' of method " +
+                                                    spec_->name + " is not a choice");
     std::string valid;
     for (std::size_t i = 0; i < p.options.size(); ++i) {
         if (std::strcmp(p.options[i], option) == 0) {
@@ -60,8 +57,9 @@ void ParamSet::set_choice(const char *name, const char *option) {
         }
         valid += (i ? ", " : "") + std::string(p.options[i]);
     }
-    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name + "' has no option '" +
-                                                option + "'; valid options: " + valid);
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("parameter '") + name +
+                                                "' has no option '" + option +
+                                                "'; valid options: " + valid);
 }
 
 void ParamSet::apply_preset(const char *preset) {
@@ -69,16 +67,17 @@ void ParamSet::apply_preset(const char *preset) {
     for (const Preset &candidate : spec_->presets) {
         if (std::strcmp(candidate.name, preset) != 0) continue;
         ParamSet fresh(*spec_);
-        for (const PresetSetting &s : candidate.settings) fresh.store(fresh.lookup(s.name), s.value);
+        for (const PresetSetting &s : candidate.settings)
+            fresh.store(fresh.lookup(s.name), s.value);
         *this = fresh;
         return;
     }
     std::string valid;
-    for (const Preset &candidate : spec_->presets) valid += (valid.empty() ? "" : ", ") + std::string(candidate.name);
-    throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("method ") + spec_->name +
-                                                " has no preset '" + preset + "'" +
-                                                (valid.empty() ? std::string("; it has none")
-                                                               : "; its presets: " + valid));
+    for (const Preset &candidate : spec_->presets)
+        valid += (valid.empty() ? "" : ", ") + std::string(candidate.name);
+    throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                std::string("method ") + spec_->name + " has no preset '" + preset + "'" +
+                    (valid.empty() ? std::string("; it has none") : "; its presets: " + valid));
 }
 
 } // namespace mdn

@@ -20,9 +20,9 @@ std::size_t scalar_size(mdn_scalar type) {
     case MDN_FLOAT64: return sizeof(double);
     case MDN_SCALAR_MAX_ENUM: break;
     }
-    throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                "unknown scalar type " + std::to_string(static_cast<int>(type)) +
-                    " (use MDN_FLOAT32 or MDN_FLOAT64)");
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, "unknown scalar type " +
+                                                std::to_string(static_cast<int>(type)) +
+                                                " (use MDN_FLOAT32 or MDN_FLOAT64)");
 }
 
 std::size_t index_size(mdn_index type) {
@@ -31,9 +31,9 @@ std::size_t index_size(mdn_index type) {
     case MDN_UINT64: return sizeof(std::uint64_t);
     case MDN_INDEX_MAX_ENUM: break;
     }
-    throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                "unknown index type " + std::to_string(static_cast<int>(type)) +
-                    " (use MDN_UINT32 or MDN_UINT64)");
+    throw Error(MDN_ERROR_INVALID_ARGUMENT, "unknown index type " +
+                                                std::to_string(static_cast<int>(type)) +
+                                                " (use MDN_UINT32 or MDN_UINT64)");
 }
 
 // The effective stride of a buffer of count elements of 3 values each, after checking that the
@@ -91,9 +91,10 @@ Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles)
     for (int v = 0; v < n; ++v) {
         const unsigned char *element = pbytes + static_cast<std::size_t>(v) * pstride;
         for (int axis = 0; axis < 3; ++axis) {
-            const double value = positions.type == MDN_FLOAT64
-                                     ? load<double>(element + axis * sizeof(double))
-                                     : static_cast<double>(load<float>(element + axis * sizeof(float)));
+            const double value =
+                positions.type == MDN_FLOAT64
+                    ? load<double>(element + axis * sizeof(double))
+                    : static_cast<double>(load<float>(element + axis * sizeof(float)));
             if (!std::isfinite(value)) {
                 std::ostringstream msg;
                 msg << "vertex " << v << " has a non-finite coordinate (" << axis_name(axis)

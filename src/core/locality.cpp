@@ -53,7 +53,8 @@ std::vector<int> reorder_for_locality(Mesh &mesh) {
     const int n = mesh.vertex_count(), m = mesh.triangle_count();
     const MortonCode morton(mesh.positions);
     std::vector<std::uint64_t> key(n);
-    for (int v = 0; v < n; ++v) key[v] = morton(point(mesh.positions, v));
+    for (int v = 0; v < n; ++v)
+        key[v] = morton(point(mesh.positions, v));
     const std::vector<int> original = sorted_by(key);
     std::vector<int> renamed(n);
     Points positions(n, 3);
@@ -66,12 +67,14 @@ std::vector<int> reorder_for_locality(Mesh &mesh) {
     for (int t = 0; t < m; ++t) {
         const Triangle &tri = mesh.triangles[t];
         key[t] = morton((point(mesh.positions, tri[0]) + point(mesh.positions, tri[1]) +
-                         point(mesh.positions, tri[2])) / 3.0);
+                         point(mesh.positions, tri[2])) /
+                        3.0);
     }
     const std::vector<int> face_order = sorted_by(key);
     std::vector<Triangle> triangles(m);
     for (int t = 0; t < m; ++t)
-        for (int k = 0; k < 3; ++k) triangles[t][k] = renamed[mesh.triangles[face_order[t]][k]];
+        for (int k = 0; k < 3; ++k)
+            triangles[t][k] = renamed[mesh.triangles[face_order[t]][k]];
 
     mesh.positions.swap(positions);
     mesh.triangles.swap(triangles);

@@ -10,11 +10,13 @@ namespace {
 Adjacency group_by_key(int key_count, const std::vector<std::pair<int, int>> &pairs) {
     Adjacency adjacency;
     adjacency.offsets.assign(static_cast<std::size_t>(key_count) + 1, 0);
-    for (const auto &[key, item] : pairs) ++adjacency.offsets[key + 1];
+    for (const auto &[key, item] : pairs)
+        ++adjacency.offsets[key + 1];
     std::partial_sum(adjacency.offsets.begin(), adjacency.offsets.end(), adjacency.offsets.begin());
     adjacency.items.resize(pairs.size());
     std::vector<int> cursor(adjacency.offsets.begin(), adjacency.offsets.end() - 1);
-    for (const auto &[key, item] : pairs) adjacency.items[cursor[key]++] = item;
+    for (const auto &[key, item] : pairs)
+        adjacency.items[cursor[key]++] = item;
     return adjacency;
 }
 
@@ -31,7 +33,8 @@ void mark_bow_ties(const std::vector<Triangle> &triangles, Topology &topology) {
         parent.resize(count);
         std::iota(parent.begin(), parent.end(), 0);
         auto root = [&](int a) {
-            while (parent[a] != a) a = parent[a] = parent[parent[a]];
+            while (parent[a] != a)
+                a = parent[a] = parent[parent[a]];
             return a;
         };
         spokes.clear();
@@ -43,7 +46,8 @@ void mark_bow_ties(const std::vector<Triangle> &triangles, Topology &topology) {
             if (spokes[s].first == spokes[s - 1].first)
                 parent[root(spokes[s].second)] = root(spokes[s - 1].second);
         int fans = 0;
-        for (int a = 0; a < count; ++a) fans += (root(a) == a);
+        for (int a = 0; a < count; ++a)
+            fans += (root(a) == a);
         if (fans > 1) topology.vertex_flags[v] |= kVertexNonManifold;
     }
 }
@@ -57,7 +61,8 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
     std::vector<std::pair<int, int>> pairs;
     pairs.reserve(3 * static_cast<std::size_t>(m));
     for (int f = 0; f < m; ++f)
-        for (int v : triangles[f]) pairs.emplace_back(v, f);
+        for (int v : triangles[f])
+            pairs.emplace_back(v, f);
     topology.vertex_faces = group_by_key(vertex_count, pairs);
 
     // Undirected edges as sorted (min, max, face) records; runs of one key are one edge.
@@ -80,7 +85,8 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
     neighbour_pairs.reserve(records.size());
     for (std::size_t r = 0; r < records.size();) {
         std::size_t s = r;
-        while (s < records.size() && records[s].a == records[r].a && records[s].b == records[r].b) ++s;
+        while (s < records.size() && records[s].a == records[r].a && records[s].b == records[r].b)
+            ++s;
         const int a = records[r].a, b = records[r].b;
         neighbour_pairs.emplace_back(a, b);
         neighbour_pairs.emplace_back(b, a);
@@ -115,7 +121,8 @@ VertexMask fixed_vertices(const Topology &topology, bool fix_boundary) {
     const std::uint8_t mask =
         kVertexNonManifold | kVertexIsolated | (fix_boundary ? kVertexBoundary : 0);
     VertexMask fixed(topology.vertex_flags.size());
-    for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = (topology.vertex_flags[v] & mask) != 0;
+    for (std::size_t v = 0; v < fixed.size(); ++v)
+        fixed[v] = (topology.vertex_flags[v] & mask) != 0;
     return fixed;
 }
 

@@ -29,9 +29,9 @@ struct Adjacency {
 };
 
 enum VertexFlag : std::uint8_t {
-    kVertexBoundary = 1,     // on an edge with one triangle
-    kVertexNonManifold = 2,  // on an edge with three or more triangles, or a bow-tie vertex
-    kVertexIsolated = 4,     // used by no triangle
+    kVertexBoundary = 1,    // on an edge with one triangle
+    kVertexNonManifold = 2, // on an edge with three or more triangles, or a bow-tie vertex
+    kVertexIsolated = 4,    // used by no triangle
 };
 
 struct Topology {

@@ -28,7 +28,8 @@ public:
         if (overall > 1.0) overall = 1.0;
         last_ = overall;
         if (callback_(user_, overall, stage) != 0)
-            throw Error(MDN_ERROR_CANCELLED, std::string("cancelled by the progress callback during ") + stage);
+            throw Error(MDN_ERROR_CANCELLED,
+                        std::string("cancelled by the progress callback during ") + stage);
     }
 
 private:

@@ -19,8 +19,8 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
                            point(positions, tri[2])};
         const Vec3 edge[3] = {p[2] - p[1], p[0] - p[2], p[1] - p[0]}; // opposite each corner
         const Vec3 cross = edge[2].cross(-edge[1]);                   // (p1 - p0) x (p2 - p0)
-        const double longest2 = std::max({edge[0].squaredNorm(), edge[1].squaredNorm(),
-                                          edge[2].squaredNorm()});
+        const double longest2 =
+            std::max({edge[0].squaredNorm(), edge[1].squaredNorm(), edge[2].squaredNorm()});
         const double area = 0.5 * cross.norm();
         Vec3 n;
         if (area > 0.0) {
@@ -28,8 +28,9 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
         } else {
             // Collinear corners: any unit vector perpendicular to the longest edge keeps the
             // operator finite; with coincident corners everything below is zero anyway.
-            const Vec3 &e = edge[0].squaredNorm() == longest2 ? edge[0]
-                            : edge[1].squaredNorm() == longest2 ? edge[1] : edge[2];
+            const Vec3 &e = edge[0].squaredNorm() == longest2   ? edge[0]
+                            : edge[1].squaredNorm() == longest2 ? edge[1]
+                                                                : edge[2];
             n = e.unitOrthogonal();
             if (!n.allFinite()) n = Vec3::UnitZ();
         }
@@ -38,8 +39,8 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
         out.areas[t] = effective;
         out.barycenters[t] = (p[0] + p[1] + p[2]) / 3.0;
         for (int k = 0; k < 3; ++k)
-            out.gradients[t][k] = effective > 0.0 ? Vec3(n.cross(edge[k]) / (2.0 * effective))
-                                                  : Vec3::Zero();
+            out.gradients[t][k] =
+                effective > 0.0 ? Vec3(n.cross(edge[k]) / (2.0 * effective)) : Vec3::Zero();
     }
 }
 

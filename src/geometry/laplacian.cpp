@@ -57,7 +57,8 @@ void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> 
         }
         if (!(total > 0.0)) {
             sum.setZero();
-            for (int s = nb.begin(v); s < nb.end(v); ++s) sum += point(p, nb.items[s]);
+            for (int s = nb.begin(v); s < nb.end(v); ++s)
+                sum += point(p, nb.items[s]);
             total = nb.size(v);
         }
         out.row(v) = p.row(v) + step * (sum / total - point(p, v)).transpose();

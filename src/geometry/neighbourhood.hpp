@@ -20,7 +20,8 @@ public:
     void vertex_rings(int v, int rings, std::vector<int> &out);
     // Faces connected to face t through shared edges whose centres lie within radius of t's,
     // t first. centres: one point per face (e.g. barycenters).
-    void faces_within(int t, const std::vector<Vec3> &centres, double radius, std::vector<int> &out);
+    void faces_within(int t, const std::vector<Vec3> &centres, double radius,
+                      std::vector<int> &out);
     // Vertices connected to v through edges that lie within radius of v, v first.
     void vertices_within(int v, const Points &positions, double radius, std::vector<int> &out);
 
@@ -30,8 +31,12 @@ private:
     template <class Visit, class Within>
     void grow_within(const Adjacency &adjacency, int seed, Visit &&visit, Within &&within,
                      std::vector<int> &out);
-    bool visit_vertex(int v) { return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true); }
-    bool visit_face(int t) { return face_stamp_[t] == stamp_ ? false : (face_stamp_[t] = stamp_, true); }
+    bool visit_vertex(int v) {
+        return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true);
+    }
+    bool visit_face(int t) {
+        return face_stamp_[t] == stamp_ ? false : (face_stamp_[t] = stamp_, true);
+    }
     void next_walk();
 
     const Mesh &mesh_;

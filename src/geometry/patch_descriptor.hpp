@@ -16,8 +16,10 @@
 //    bicubic polynomials, so the same minimiser is computed in the monomial basis of
 //    (u / R, v / R), with the penalty carried over by the change of basis: the normal matrix is
 //    then built from 49 moments per point instead of a 16 x 16 rank-one update.
-//  - Orientation: image patches share an orientation, surface patches do not. The in-plane
-//    rotation is fixed canonically: the first axis follows the principal direction of the
+//  - Orientation: image patches share an orientation, surface patches do not. The square is
+//    aligned with the principal directions of a quadric fitted over the disc of radius R
+//    (rotation invariant), and the sampled grid's in-plane rotation is fixed canonically: the
+//    first axis follows the principal direction of the
 //    fitted surface's Hessian at the centre with the largest |curvature|, its sign chosen so
 //    that the first moment sum(h * u) of the samples is >= 0; the second axis is n x first.
 //    The grid is then sampled with half-width R / sqrt(2), so the rotated grid stays inside
@@ -52,6 +54,14 @@ public:
     static std::vector<double> sample_weights(int samples, double sigma);
 
 private:
+    // The tangent basis of the patch: e1 along the principal direction of larger |curvature|
+    // of a quadric fitted over the disc of radius R, e2 = normal x e1. The square the spline is
+    // fitted on then turns with the surface, so the descriptor does not depend on an arbitrary
+    // tangent basis (it would otherwise: the square's data and the net's penalty are not
+    // rotation invariant).
+    void principal_frame(const Vec3 &centre, const Vec3 &normal, const Points &positions,
+                         const std::vector<int> &vertices, Vec3 &e1, Vec3 &e2) const;
+
     using Coefficients = Eigen::Matrix<double, 16, 1>; // c[4 a + b] multiplies x^a y^b
     using Normal16 = Eigen::Matrix<double, 16, 16>;
 
@@ -75,7 +85,8 @@ public:
     void store(std::size_t index, const double *heights);
     // The weighted squared distance between two stored patches, in unit^2.
     double distance2(std::size_t a, std::size_t b) const {
-        const Eigen::Map<const Eigen::VectorXf> pa(&values_[a * size_], size_), pb(&values_[b * size_], size_);
+        const Eigen::Map<const Eigen::VectorXf> pa(&values_[a * size_], size_),
+            pb(&values_[b * size_], size_);
         return static_cast<double>((pa - pb).squaredNorm());
     }
 

@@ -1,9 +1,9 @@
 // Bilateral mesh denoising (Fleishman, Drori and Cohen-Or, SIGGRAPH 2003). Per vertex v with
-// normal n: neighbours q within support x sigma_c (2 in the paper), offset h = <n, q - v>, t = |q - v|; the vertex moves
-// along n by sum(Wc Ws h) / sum(Wc Ws) with closeness Wc = exp(-t^2 / 2 sigma_c^2) and
-// similarity Ws = exp(-h^2 / 2 sigma_s^2). sigma_c and sigma_s are multiples of the mean edge
-// length (the natural reading of the values 1.5 / 2.0 that Wu et al. used), measured once on the
-// input so every iteration filters at the same scale.
+// normal n: neighbours q within support x sigma_c (2 in the paper), offset h = <n, q - v>, t = |q -
+// v|; the vertex moves along n by sum(Wc Ws h) / sum(Wc Ws) with closeness Wc = exp(-t^2 / 2
+// sigma_c^2) and similarity Ws = exp(-h^2 / 2 sigma_s^2). sigma_c and sigma_s are multiples of the
+// mean edge length (the natural reading of the values 1.5 / 2.0 that Wu et al. used), measured once
+// on the input so every iteration filters at the same scale.
 #include "methods/bilateral.hpp"
 
 #include "geometry/measures.hpp"
@@ -24,14 +24,17 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
     Points current = input, next;
     std::vector<Vec3> normals;
     for (int it = 0; it < iterations; ++it) {
-        progress.enter(static_cast<double>(it) / iterations, static_cast<double>(it + 1) / iterations);
+        progress.enter(static_cast<double>(it) / iterations,
+                       static_cast<double>(it + 1) / iterations);
         vertex_normals(mesh, current, threads, normals);
-        normal_offset_step(mesh, current, normals, fixed, options.support * sigma_c, threads, progress, "filter",
-                           [&](int v, int q, double distance2, double offset) {
-                               // The neighbourhood of Fleishman et al. excludes the vertex.
-                               return q == v ? 0.0 : std::exp(closeness * distance2 + similarity * offset * offset);
-                           },
-                           next);
+        normal_offset_step(
+            mesh, current, normals, fixed, options.support * sigma_c, threads, progress, "filter",
+            [&](int v, int q, double distance2, double offset) {
+                // The neighbourhood of Fleishman et al. excludes the vertex.
+                return q == v ? 0.0
+                              : std::exp(closeness * distance2 + similarity * offset * offset);
+            },
+            next);
         current.swap(next);
     }
     out.swap(current);

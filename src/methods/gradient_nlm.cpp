@@ -53,7 +53,7 @@
 namespace mdn::gradient_nlm {
 namespace {
 
-constexpr int kChunk = 4096; // faces between two progress reports
+constexpr int kChunk = 4096;                 // faces between two progress reports
 constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 
 // Per-thread scratch, created once per run.
@@ -72,7 +72,8 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
     for (int t = 0; t < mesh.triangle_count(); ++t) {
         Vec3 sum = Vec3::Zero();
         for (int v : mesh.triangles[t])
-            for (int s = vf.begin(v); s < vf.end(v); ++s) sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
+            for (int s = vf.begin(v); s < vf.end(v); ++s)
+                sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
         const double norm = sum.norm();
         out[t] = norm > 0.0 ? Vec3(sum / norm) : g.normals[t];
     }
@@ -87,13 +88,15 @@ public:
           poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
                    {s_.solver, s_.solver_tolerance, threads_}),
           patches_(s_.patch_samples, s_.patch_sigma, mesh.triangle_count()) {
-        for (int i = 0; i < threads_; ++i) scratch_.emplace_back(mesh);
+        for (int i = 0; i < threads_; ++i)
+            scratch_.emplace_back(mesh);
     }
 
     void run(Points &out) {
         Points current = input_;
         for (int it = 0; it < s_.iterations; ++it) {
-            const double begin = static_cast<double>(it) / s_.iterations, span = 1.0 / s_.iterations;
+            const double begin = static_cast<double>(it) / s_.iterations,
+                         span = 1.0 / s_.iterations;
             iterate(it, current, begin, span);
         }
         out.swap(current);
@@ -130,7 +133,8 @@ private:
         compute_face_gradients(mesh_, current, threads_, g);
         gradient_.resize(m);
 #pragma omp parallel for schedule(static) num_threads(threads_)
-        for (int t = 0; t < m; ++t) gradient_[t] = position_gradient(mesh_, g, current, t);
+        for (int t = 0; t < m; ++t)
+            gradient_[t] = position_gradient(mesh_, g, current, t);
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
@@ -140,8 +144,10 @@ private:
 
         // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
         // mesh for all with reuse_domain, else this iteration's mesh.
-        if (smoothed_domain) kept_domain_ = smoothed_copy(current);
-        else if (it == 0 && s_.reuse_domain) kept_domain_ = g;
+        if (smoothed_domain)
+            kept_domain_ = smoothed_copy(current);
+        else if (it == 0 && s_.reuse_domain)
+            kept_domain_ = g;
         const FaceGradients &domain = kept_domain_ ? *kept_domain_ : g;
         stage(begin, span, 0.0, 0.35);
         if (it == 0 || !s_.reuse_domain) {

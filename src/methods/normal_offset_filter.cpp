@@ -4,7 +4,8 @@
 
 namespace mdn {
 
-void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out) {
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads,
+                    std::vector<Vec3> &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     out.resize(mesh.vertex_count());
 #pragma omp parallel for schedule(static) num_threads(threads)

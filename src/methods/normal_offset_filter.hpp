@@ -19,12 +19,13 @@ namespace mdn {
 void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
 
 // One step. weight(v, q, distance2, offset) returns the weight of neighbour q; q = v (offset 0)
-// comes first, so a method decides whether the vertex's own position damps the move. Fixed vertices and vertices with a zero normal or no weighted neighbour stay.
-// Parallel over vertices in chunks with progress reports between them; deterministic.
+// comes first, so a method decides whether the vertex's own position damps the move. Fixed vertices
+// and vertices with a zero normal or no weighted neighbour stay. Parallel over vertices in chunks
+// with progress reports between them; deterministic.
 template <class Weight>
 void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec3> &normals,
-                        const VertexMask &fixed, double radius, int threads,
-                        Progress &progress, const char *stage, Weight &&weight, Points &out) {
+                        const VertexMask &fixed, double radius, int threads, Progress &progress,
+                        const char *stage, Weight &&weight, Points &out) {
     const int n = mesh.vertex_count();
     out = p;
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
@@ -34,22 +35,23 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
         n, 8192,
         [&](int first, int last) {
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-            for (int v = first; v < last; ++v) errors.run([&] {
-                if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
-                MDN_FAULT_POINT();
-                std::vector<int> &near = found[thread_index()];
-                walkers[thread_index()].vertices_within(v, p, radius, near);
-                const Vec3 pv = point(p, v), nv = normals[v];
-                double sum = 0.0, total = 0.0;
-                for (std::size_t i = 0; i < near.size(); ++i) {
-                    const Vec3 d = point(p, near[i]) - pv;
-                    const double offset = nv.dot(d);
-                    const double w = weight(v, near[i], d.squaredNorm(), offset);
-                    sum += w * offset;
-                    total += w;
-                }
-                if (total > 0.0) out.row(v) = (pv + nv * (sum / total)).transpose();
-            });
+            for (int v = first; v < last; ++v)
+                errors.run([&] {
+                    if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
+                    MDN_FAULT_POINT();
+                    std::vector<int> &near = found[thread_index()];
+                    walkers[thread_index()].vertices_within(v, p, radius, near);
+                    const Vec3 pv = point(p, v), nv = normals[v];
+                    double sum = 0.0, total = 0.0;
+                    for (std::size_t i = 0; i < near.size(); ++i) {
+                        const Vec3 d = point(p, near[i]) - pv;
+                        const double offset = nv.dot(d);
+                        const double w = weight(v, near[i], d.squaredNorm(), offset);
+                        sum += w * offset;
+                        total += w;
+                    }
+                    if (total > 0.0) out.row(v) = (pv + nv * (sum / total)).transpose();
+                });
             errors.rethrow();
         },
         [&](double done) { progress.report(done, stage); });

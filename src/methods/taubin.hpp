@@ -10,9 +10,9 @@
 namespace mdn::taubin {
 
 struct Options {
-    int iterations = 10;  // lambda|mu step pairs
-    double lambda = 0.5;  // shrinking step (positive), a fraction of the umbrella vector
-    double mu = -0.53;    // inflating step (negative); |mu| slightly above lambda keeps the volume
+    int iterations = 10; // lambda|mu step pairs
+    double lambda = 0.5; // shrinking step (positive), a fraction of the umbrella vector
+    double mu = -0.53;   // inflating step (negative); |mu| slightly above lambda keeps the volume
     EdgeWeights weights = EdgeWeights::Uniform;
     bool fix_boundary = true; // open-boundary vertices stay (core/denoise.hpp)
     int threads = 0;          // most threads inside the call; 0 = what the runtime offers

@@ -7,8 +7,8 @@
 // gradient method's (geometry/patch_descriptor.hpp: bicubic B-spline height patches over the
 // 2-ring, canonical orientation), and h_v = h_scale x the spread of edge lengths at v as there,
 // so that comparing the two methods isolates what the gradient domain and the Poisson solve add.
-// Neighbours: vertices reached through the mesh within support x sigma_d, the vertex itself included
-// (weight 1, as the centre pixel in non-local means), so that a vertex unlike all its
+// Neighbours: vertices reached through the mesh within support x sigma_d, the vertex itself
+// included (weight 1, as the centre pixel in non-local means), so that a vertex unlike all its
 // neighbours stays where it is. Yoshizawa's own kernels
 // (local RBF approximations) and eta parameters are not reproduced; sigma_d is a multiple of the
 // mean edge length measured once on the input.
@@ -25,13 +25,15 @@ namespace {
 
 // The patch frame: the mean of the vertex normals over the 1-ring, less noisy than the vertex's
 // own (a tilted frame adds a height ramp to the patch larger than the noise).
-void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threads, std::vector<Vec3> &out) {
+void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threads,
+                   std::vector<Vec3> &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(normals.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int v = 0; v < mesh.vertex_count(); ++v) {
         Vec3 sum = normals[v];
-        for (int s = nb.begin(v); s < nb.end(v); ++s) sum += normals[nb.items[s]];
+        for (int s = nb.begin(v); s < nb.end(v); ++s)
+            sum += normals[nb.items[s]];
         const double norm = sum.norm();
         out[v] = norm > 0.0 ? Vec3(sum / norm) : normals[v];
     }
@@ -68,24 +70,29 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
             mesh.vertex_count(), 8192,
             [&](int first, int last) {
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-                for (int v = first; v < last; ++v) errors.run([&] {
-                    MDN_FAULT_POINT();
-                    const int k = thread_index();
-                    walkers[k].vertex_rings(v, 2, rings[k]);
-                    descriptor.describe(point(current, v), frames[v], current, rings[k], heights[k].data());
-                    patches.store(v, heights[k].data());
-                    const double h = h_scale * edge_length_spread(moments[v], options.spread_floor * edge) / edge;
-                    inverse_h2[v] = 1.0 / (h * h);
-                });
+                for (int v = first; v < last; ++v)
+                    errors.run([&] {
+                        MDN_FAULT_POINT();
+                        const int k = thread_index();
+                        walkers[k].vertex_rings(v, 2, rings[k]);
+                        descriptor.describe(point(current, v), frames[v], current, rings[k],
+                                            heights[k].data());
+                        patches.store(v, heights[k].data());
+                        const double h =
+                            h_scale * edge_length_spread(moments[v], options.spread_floor * edge) /
+                            edge;
+                        inverse_h2[v] = 1.0 / (h * h);
+                    });
                 errors.rethrow();
             },
             [&](double done) { progress.report(done, "descriptors"); });
         progress.enter(begin + 0.4 * span, begin + span);
-        normal_offset_step(mesh, current, normals, fixed, options.support * sigma_d, threads, progress, "filter",
-                           [&](int v, int q, double distance2, double) {
-                               return std::exp(spatial * distance2 - patches.distance2(v, q) * inverse_h2[v]);
-                           },
-                           next);
+        normal_offset_step(
+            mesh, current, normals, fixed, options.support * sigma_d, threads, progress, "filter",
+            [&](int v, int q, double distance2, double) {
+                return std::exp(spatial * distance2 - patches.distance2(v, q) * inverse_h2[v]);
+            },
+            next);
         current.swap(next);
     }
     out.swap(current);

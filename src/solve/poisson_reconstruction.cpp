@@ -4,12 +4,9 @@
 
 namespace mdn {
 
-PoissonReconstruction::PoissonReconstruction(const Mesh &mesh,
-                                             const std::vector<std::uint8_t> &fixed,
-                                             const Points &fixed_positions,
-                                             double barycenter_weight,
-                                             PoissonFormulation formulation,
-                                             const SolverSettings &solver)
+PoissonReconstruction::PoissonReconstruction(
+    const Mesh &mesh, const std::vector<std::uint8_t> &fixed, const Points &fixed_positions,
+    double barycenter_weight, PoissonFormulation formulation, const SolverSettings &solver)
     : mesh_(mesh), free_index_(mesh.vertex_count(), -1), fixed_index_(mesh.vertex_count(), -1),
       weight_(barycenter_weight), formulation_(formulation), solver_(solver) {
     int free_count = 0, fixed_count = 0;
@@ -36,8 +33,10 @@ public:
         std::sort(entries.begin(), entries.end(),
                   [](const auto &a, const auto &b) { return a.first < b.first; });
         for (std::size_t e = 0; e < entries.size(); ++e) {
-            if (e > 0 && entries[e].first == entries[e - 1].first) values_.back() += entries[e].second;
-            else inner_.push_back(entries[e].first), values_.push_back(entries[e].second);
+            if (e > 0 && entries[e].first == entries[e - 1].first)
+                values_.back() += entries[e].second;
+            else
+                inner_.push_back(entries[e].first), values_.push_back(entries[e].second);
         }
         outer_.push_back(static_cast<int>(inner_.size()));
     }
@@ -73,8 +72,8 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
             const Triangle &tri = mesh_.triangles[t];
             const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
             for (int a = 0; a < 3; ++a)
-                k_column.emplace_back(tri[a], domain.areas[t] *
-                                                  domain.gradients[t][a].dot(domain.gradients[t][corner]));
+                k_column.emplace_back(tri[a], domain.areas[t] * domain.gradients[t][a].dot(
+                                                                    domain.gradients[t][corner]));
             c_column.emplace_back(t, weight_ / 3.0);
         }
         (free_index_[v] >= 0 ? kf : kb).add_column(k_column);
@@ -96,7 +95,8 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     if (free_count == 0) return;
     SparseMatrix normal = left_ * KF + CFt_ * CF;
     anchor_weight_ = 1e-10 * normal.diagonal().mean();
-    if (!(anchor_weight_ > 0.0)) anchor_weight_ = 1e-10; // K and C both vanish: all corners coincide
+    if (!(anchor_weight_ > 0.0))
+        anchor_weight_ = 1e-10; // K and C both vanish: all corners coincide
     normal.diagonal().array() += anchor_weight_;
     solver_.set_matrix(std::move(normal));
 }
@@ -109,7 +109,8 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
         if (fixed_index_[v] >= 0) out.row(v) = fixed_positions_.row(fixed_index_[v]);
     if (left_.rows() == 0) return;
     Eigen::MatrixXd c(m, 3);
-    for (int t = 0; t < m; ++t) c.row(t) = weight_ * targets[t].transpose();
+    for (int t = 0; t < m; ++t)
+        c.row(t) = weight_ * targets[t].transpose();
     Eigen::MatrixXd rhs = left_ * (Eigen::MatrixXd(divergence) - KB_ * fixed_positions_);
     rhs += CFt_ * (c - CB_ * fixed_positions_);
     for (int v = 0; v < n; ++v)

@@ -50,10 +50,11 @@ public:
 private:
     const Mesh &mesh_;
     std::vector<int> free_index_, fixed_index_; // per vertex: its unknown / fixed number, or -1
-    Eigen::MatrixXd fixed_positions_;            // x_B, one row per fixed vertex
+    Eigen::MatrixXd fixed_positions_;           // x_B, one row per fixed vertex
     double weight_;
     PoissonFormulation formulation_;
-    SparseMatrix left_, CFt_, KB_, CB_; // K_F^T (or the free-row selection), beta C_F^T, K_B, beta C_B
+    SparseMatrix left_, CFt_, KB_,
+        CB_; // K_F^T (or the free-row selection), beta C_F^T, K_B, beta C_B
     double anchor_weight_ = 0.0;
     SpdSolver solver_;
 };

@@ -8,7 +8,7 @@
 namespace mdn {
 namespace {
 
-using Block = Eigen::MatrixXd; // n x k, one column per right-hand side
+using Block = Eigen::MatrixXd;        // n x k, one column per right-hand side
 constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
 constexpr int kMaxIterations = 5000;
 
@@ -35,8 +35,8 @@ SpdSolver::SpdSolver(const SolverSettings &settings)
 
 void SpdSolver::set_matrix(SparseMatrix M) {
     kind_ = requested_ != SolverKind::Auto ? requested_
-            : M.rows() <= kDirectLimit    ? SolverKind::Direct
-                                          : SolverKind::ConjugateGradient;
+            : M.rows() <= kDirectLimit     ? SolverKind::Direct
+                                           : SolverKind::ConjugateGradient;
     if (kind_ == SolverKind::Direct) {
         cholesky_.factorize(M);
         return;
@@ -51,17 +51,20 @@ Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd
     return kind_ == SolverKind::Direct ? cholesky_.solve(B) : conjugate_gradient(B, guess);
 }
 
-Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const {
+Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
+                                              const Eigen::MatrixXd &guess) const {
     const Eigen::Index n = B.rows(), k = B.cols();
     auto product = [&](const Block &x, Block &out) {
         out.resize(n, k);
 #pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row) out.row(row) = matrix_.row(row) * x;
+        for (Eigen::Index row = 0; row < n; ++row)
+            out.row(row) = matrix_.row(row) * x;
     };
     auto precondition = [&](const Block &r, Block &z) {
         z.resize(n, k);
 #pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row) z.row(row) = inverse_diagonal_[row] * r.row(row);
+        for (Eigen::Index row = 0; row < n; ++row)
+            z.row(row) = inverse_diagonal_[row] * r.row(row);
     };
 
     Block x = guess, r, z, p, q;
@@ -90,7 +93,8 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, const Ei
         product(p, q);
         const Eigen::VectorXd pq = column_dots(p, q, threads_);
         Eigen::VectorXd alpha(k), beta(k);
-        for (Eigen::Index c = 0; c < k; ++c) alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
+        for (Eigen::Index c = 0; c < k; ++c)
+            alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
 #pragma omp parallel for schedule(static) num_threads(threads_)
         for (Eigen::Index row = 0; row < n; ++row) {
             x.row(row) += p.row(row).cwiseProduct(alpha.transpose());
@@ -98,7 +102,8 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, const Ei
         }
         precondition(r, z);
         const Eigen::VectorXd rz_next = column_dots(r, z, threads_);
-        for (Eigen::Index c = 0; c < k; ++c) beta[c] = rz[c] > 0 ? rz_next[c] / rz[c] : 0.0;
+        for (Eigen::Index c = 0; c < k; ++c)
+            beta[c] = rz[c] > 0 ? rz_next[c] / rz[c] : 0.0;
         rz = rz_next;
 #pragma omp parallel for schedule(static) num_threads(threads_)
         for (Eigen::Index row = 0; row < n; ++row)

@@ -37,9 +37,9 @@ public:
     // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
     Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
 
-
 private:
-    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
+    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B,
+                                       const Eigen::MatrixXd &guess) const;
 
     SolverKind requested_, kind_;
     double tolerance_;

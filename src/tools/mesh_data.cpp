@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 #include <map>
-#include <unordered_map>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 
 namespace mdn::tools {
 
@@ -76,15 +76,18 @@ MeshData icosphere(int level, double radius) {
     const double base[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                 {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
                                 {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    for (const auto &v : base) add_vertex(data, v[0], v[1], v[2]);
-    data.triangles = {0, 11, 5, 0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
-                      4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4, 2, 3, 2, 6, 3,
-                      6, 8,  3, 8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8, 6, 7, 9, 8, 1};
-    for (int l = 0; l < level; ++l) subdivide_midpoints(data);
+    for (const auto &v : base)
+        add_vertex(data, v[0], v[1], v[2]);
+    data.triangles = {0, 11, 5,  0, 5,  1, 0, 1, 7, 0, 7,  10, 0, 10, 11, 1, 5, 9, 5, 11,
+                      4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3,  9,  4, 3,  4,  2, 3, 2, 6, 3,
+                      6, 8,  3,  8, 9,  4, 9, 5, 2, 4, 11, 6,  2, 10, 8,  6, 7, 9, 8, 1};
+    for (int l = 0; l < level; ++l)
+        subdivide_midpoints(data);
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         double *p = &data.xyz[3 * v];
         const double scale = radius / std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-        for (int k = 0; k < 3; ++k) p[k] *= scale;
+        for (int k = 0; k < 3; ++k)
+            p[k] *= scale;
     }
     return data;
 }
@@ -116,7 +119,8 @@ MeshData box(int n, double size) {
         const auto key = std::make_tuple(i, j, k);
         auto found = index.find(key);
         if (found != index.end()) return found->second;
-        const std::uint32_t v = add_vertex(data, -h + size * i / n, -h + size * j / n, -h + size * k / n);
+        const std::uint32_t v =
+            add_vertex(data, -h + size * i / n, -h + size * j / n, -h + size * k / n);
         index.emplace(key, v);
         return v;
     };
@@ -149,7 +153,8 @@ MeshData box(int n, double size) {
 MeshData grid_patch(int n, double size) {
     MeshData data;
     for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= n; ++j) add_vertex(data, size * i / n, size * j / n, 0.0);
+        for (int j = 0; j <= n; ++j)
+            add_vertex(data, size * i / n, size * j / n, 0.0);
     auto id = [&](int i, int j) { return static_cast<std::uint32_t>(i * (n + 1) + j); };
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) {
@@ -161,7 +166,8 @@ MeshData grid_patch(int n, double size) {
 
 std::vector<bool> used_vertices(const MeshData &data) {
     std::vector<bool> used(data.vertex_count());
-    for (std::uint32_t v : data.triangles) used[v] = true;
+    for (std::uint32_t v : data.triangles)
+        used[v] = true;
     return used;
 }
 
@@ -176,7 +182,8 @@ double mean_edge_length(const MeshData &data) {
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
     double sum = 0.0;
-    for (std::uint64_t e : edges) sum += distance(at(data, e >> 32), at(data, e & 0xffffffffu));
+    for (std::uint64_t e : edges)
+        sum += distance(at(data, e >> 32), at(data, e & 0xffffffffu));
     return edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
 }
 
@@ -220,14 +227,16 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed) {
 
 Comparison compare(const MeshData &reference, const MeshData &result) {
     auto counts = [](const MeshData &m) {
-        return std::to_string(m.vertex_count()) + " vertices, " + std::to_string(m.triangle_count()) + " triangles";
+        return std::to_string(m.vertex_count()) + " vertices, " +
+               std::to_string(m.triangle_count()) + " triangles";
     };
-    if (reference.vertex_count() != result.vertex_count() || reference.triangle_count() != result.triangle_count())
-        throw std::runtime_error("the meshes do not share their connectivity: " + counts(reference) +
-                                 " against " + counts(result));
+    if (reference.vertex_count() != result.vertex_count() ||
+        reference.triangle_count() != result.triangle_count())
+        throw std::runtime_error("the meshes do not share their connectivity: " +
+                                 counts(reference) + " against " + counts(result));
     if (reference.triangles != result.triangles)
-        throw std::runtime_error("the meshes do not share their connectivity: both have " + counts(reference) +
-                                 " but the triangles differ");
+        throw std::runtime_error("the meshes do not share their connectivity: both have " +
+                                 counts(reference) + " but the triangles differ");
     const std::vector<bool> used = used_vertices(reference);
     Comparison c{};
     c.volume_ratio = signed_volume(result) / signed_volume(reference);
@@ -246,7 +255,8 @@ Comparison compare(const MeshData &reference, const MeshData &result) {
     for (std::size_t f = 0; f < reference.triangles.size(); f += 3) {
         auto normal = [&](const MeshData &m) {
             const Point p0 = at(m, m.triangles[f]);
-            return cross(minus(at(m, m.triangles[f + 1]), p0), minus(at(m, m.triangles[f + 2]), p0));
+            return cross(minus(at(m, m.triangles[f + 1]), p0),
+                         minus(at(m, m.triangles[f + 2]), p0));
         };
         const Point a = normal(reference), b = normal(result);
         const Point axb = cross(a, b);

@@ -10,7 +10,7 @@
 namespace mdn::tools {
 
 struct MeshData {
-    std::vector<double> xyz;             // 3 per vertex
+    std::vector<double> xyz;              // 3 per vertex
     std::vector<std::uint32_t> triangles; // 3 per triangle
 
     std::size_t vertex_count() const { return xyz.size() / 3; }
@@ -50,10 +50,10 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed);
 
 // ---- metrics against a reference with the same connectivity ----
 struct Comparison {
-    double volume_ratio;        // volume(result) / volume(reference)
-    double mean_vertex_distance; // mean |r_i - p_i|
-    double max_vertex_distance; // max |r_i - p_i|
-    double bbox_diagonal;       // of the reference
+    double volume_ratio;          // volume(result) / volume(reference)
+    double mean_vertex_distance;  // mean |r_i - p_i|
+    double max_vertex_distance;   // max |r_i - p_i|
+    double bbox_diagonal;         // of the reference
     double mean_normal_error_deg; // mean angle between face normals, degrees
 };
 // Throws std::runtime_error when the two meshes do not share their triangles (then vertex i of

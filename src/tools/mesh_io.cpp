@@ -33,7 +33,8 @@ MeshData read_mesh(const std::string &path) {
     for (const auto f : file.faces()) {
         // Polygons become triangle fans around their first corner.
         std::vector<std::uint32_t> corners;
-        for (const auto v : file.fv_range(f)) corners.push_back(static_cast<std::uint32_t>(v.idx()));
+        for (const auto v : file.fv_range(f))
+            corners.push_back(static_cast<std::uint32_t>(v.idx()));
         for (std::size_t k = 1; k + 1 < corners.size(); ++k)
             data.triangles.insert(data.triangles.end(), {corners[0], corners[k], corners[k + 1]});
     }
@@ -46,16 +47,19 @@ void write_mesh(const std::string &path, const MeshData &data) {
     std::vector<FileMesh::VertexHandle> handles;
     handles.reserve(data.vertex_count());
     for (std::size_t v = 0; v < data.vertex_count(); ++v)
-        handles.push_back(file.add_vertex({data.xyz[3 * v], data.xyz[3 * v + 1], data.xyz[3 * v + 2]}));
+        handles.push_back(
+            file.add_vertex({data.xyz[3 * v], data.xyz[3 * v + 1], data.xyz[3 * v + 2]}));
     std::size_t skipped = 0;
     for (std::size_t t = 0; t < data.triangle_count(); ++t) {
-        const auto face = file.add_face(handles[data.triangles[3 * t]], handles[data.triangles[3 * t + 1]],
-                                        handles[data.triangles[3 * t + 2]]);
+        const auto face =
+            file.add_face(handles[data.triangles[3 * t]], handles[data.triangles[3 * t + 1]],
+                          handles[data.triangles[3 * t + 2]]);
         skipped += !face.is_valid();
     }
     if (skipped > 0)
-        throw std::runtime_error("cannot write '" + path + "': " + std::to_string(skipped) +
-                                 " non-manifold triangles do not fit OpenMesh's half-edge structure");
+        throw std::runtime_error(
+            "cannot write '" + path + "': " + std::to_string(skipped) +
+            " non-manifold triangles do not fit OpenMesh's half-edge structure");
     OpenMesh::IO::Options options;
     const bool stl = path.size() >= 4 && path.compare(path.size() - 4, 4, ".stl") == 0;
     if (stl) options += OpenMesh::IO::Options::Binary;

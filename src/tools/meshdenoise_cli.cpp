@@ -93,7 +93,8 @@ void print_help() {
         "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
         "  --seed S              seed of --add-noise (default 1)\n"
         "  --noisy-output FILE   also write the noisy mesh\n"
-        "  --clean-output FILE   also write the mesh before noise (the reference for meshdenoise-eval)\n"
+        "  --clean-output FILE   also write the mesh before noise (the reference for "
+        "meshdenoise-eval)\n"
         "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
         "  -q, --quiet           no progress bar\n"
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
@@ -106,26 +107,30 @@ void print_help() {
             std::printf("    --%-20s %-6s ", p.name, type_name(p.type));
             if (p.type == MDN_PARAM_CHOICE) {
                 std::printf("default %s, one of", p.options[static_cast<size_t>(p.default_value)]);
-                for (const char *option : p.options) std::printf(" %s", option);
+                for (const char *option : p.options)
+                    std::printf(" %s", option);
             } else {
                 std::printf("default %g, in [%g, %g]", p.default_value, p.lo, p.hi);
             }
             std::printf("\n        %s\n", p.description);
         }
-        for (const char *preset : method.presets) std::printf("    preset: %s\n", preset);
+        for (const char *preset : method.presets)
+            std::printf("    preset: %s\n", preset);
     });
 }
 
 // The parameter table as Markdown, for README (tests/check_readme.sh keeps the two equal).
 void print_markdown() {
     for_each_method([](const MethodInfo &method) {
-        std::printf("\n**%s**\n\n| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n",
-                    method.name);
+        std::printf(
+            "\n**%s**\n\n| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n",
+            method.name);
         for (const ParamInfo &p : method.params) {
             std::printf("| `%s` | %s | ", p.name, type_name(p.type));
             if (p.type == MDN_PARAM_CHOICE) {
                 std::printf("%s |", p.options[static_cast<size_t>(p.default_value)]);
-                for (size_t c = 0; c < p.options.size(); ++c) std::printf("%s%s", c ? ", " : " ", p.options[c]);
+                for (size_t c = 0; c < p.options.size(); ++c)
+                    std::printf("%s%s", c ? ", " : " ", p.options[c]);
             } else {
                 std::printf("%g | %g .. %g", p.default_value, p.lo, p.hi);
             }
@@ -194,8 +199,10 @@ int on_progress(void *user, double fraction, const char *stage) {
     state->last = now;
     auto found = std::find_if(state->stage_seconds.begin(), state->stage_seconds.end(),
                               [&](const auto &entry) { return entry.first == stage; });
-    if (found == state->stage_seconds.end()) state->stage_seconds.emplace_back(stage, elapsed);
-    else found->second += elapsed;
+    if (found == state->stage_seconds.end())
+        state->stage_seconds.emplace_back(stage, elapsed);
+    else
+        found->second += elapsed;
     if (state->bar) {
         const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
         std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-12s", filled, "##############################",
@@ -238,22 +245,37 @@ Request parse(int argc, char **argv) {
         } else if (arg == "--parameters-markdown") {
             print_markdown();
             std::exit(0);
-        } else if (arg == "-o" || arg == "--output") r.output = value();
-        else if (arg == "--method") r.method_name = value();
-        else if (arg == "--preset") r.preset = value();
-        else if (arg == "--add-noise") r.noise_level = parse_real(flag, value());
-        else if (arg == "--subdivide") r.subdivisions = static_cast<int>(parse_integer(flag, value(), 0, 8));
-        else if (arg == "--seed") r.seed = static_cast<unsigned long long>(parse_integer(flag, value(), 0, LLONG_MAX));
-        else if (arg == "--noisy-output") r.noisy_output = value();
-        else if (arg == "--clean-output") r.clean_output = value();
-        else if (arg == "--generate") r.shape = value();
-        else if (arg == "-q" || arg == "--quiet") r.quiet = true;
-        else if (arg == "--tsv") r.tsv = true;
-        else if (arg.rfind("--", 0) == 0) r.settings.emplace_back(flag, value());
-        else if (r.input.empty()) r.input = arg;
-        else fail("unexpected argument '" + arg + "' (see --help)");
+        } else if (arg == "-o" || arg == "--output")
+            r.output = value();
+        else if (arg == "--method")
+            r.method_name = value();
+        else if (arg == "--preset")
+            r.preset = value();
+        else if (arg == "--add-noise")
+            r.noise_level = parse_real(flag, value());
+        else if (arg == "--subdivide")
+            r.subdivisions = static_cast<int>(parse_integer(flag, value(), 0, 8));
+        else if (arg == "--seed")
+            r.seed = static_cast<unsigned long long>(parse_integer(flag, value(), 0, LLONG_MAX));
+        else if (arg == "--noisy-output")
+            r.noisy_output = value();
+        else if (arg == "--clean-output")
+            r.clean_output = value();
+        else if (arg == "--generate")
+            r.shape = value();
+        else if (arg == "-q" || arg == "--quiet")
+            r.quiet = true;
+        else if (arg == "--tsv")
+            r.tsv = true;
+        else if (arg.rfind("--", 0) == 0)
+            r.settings.emplace_back(flag, value());
+        else if (r.input.empty())
+            r.input = arg;
+        else
+            fail("unexpected argument '" + arg + "' (see --help)");
     }
-    if (r.input.empty() == r.shape.empty()) fail("give one input file or --generate SHAPE (see --help)");
+    if (r.input.empty() == r.shape.empty())
+        fail("give one input file or --generate SHAPE (see --help)");
     if (!(r.noise_level >= 0.0)) fail("--add-noise expects a level >= 0");
     return r;
 }
@@ -271,12 +293,14 @@ Outcome run(const Request &r) {
     ParamsHandle params;
     check(mdn_params_create(method, &params.params));
     if (!r.preset.empty()) check(mdn_params_apply_preset(params.params, r.preset.c_str()));
-    for (const auto &[name, value] : r.settings) set_parameter(params.params, name, value.c_str());
+    for (const auto &[name, value] : r.settings)
+        set_parameter(params.params, name, value.c_str());
 
     Outcome o;
     try {
         o.clean = r.shape.empty() ? mdn::tools::read_mesh(r.input) : generate(r.shape);
-        for (int k = 0; k < r.subdivisions; ++k) mdn::tools::subdivide_midpoints(o.clean);
+        for (int k = 0; k < r.subdivisions; ++k)
+            mdn::tools::subdivide_midpoints(o.clean);
         o.noisy = o.clean;
         if (!r.clean_output.empty()) mdn::tools::write_mesh(r.clean_output, o.clean);
         if (r.noise_level > 0) mdn::tools::add_gaussian_noise(o.noisy, r.noise_level, r.seed);
@@ -346,17 +370,19 @@ void print_summary(const Request &r, const Outcome &o) {
     if (std::isfinite(vs_input.volume_ratio))
         std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
     else
-        std::printf("volume ratio      n/a  (the input encloses no volume: an open or flat mesh)\n");
-    std::printf("method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
-                vs_input.mean_vertex_distance,
-                vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+        std::printf(
+            "volume ratio      n/a  (the input encloses no volume: an open or flat mesh)\n");
+    std::printf(
+        "method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
+        vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
     if (r.noise_level > 0) {
         const mdn::tools::Comparison n = mdn::tools::compare(o.clean, o.noisy);
         const mdn::tools::Comparison d = mdn::tools::compare(o.clean, o.result);
         std::printf("against the clean mesh       noisy      denoised\n");
         std::printf("  volume ratio           %9.5f     %9.5f\n", n.volume_ratio, d.volume_ratio);
         std::printf("  vertex distance / diag %9.3e     %9.3e\n",
-                    n.mean_vertex_distance / n.bbox_diagonal, d.mean_vertex_distance / d.bbox_diagonal);
+                    n.mean_vertex_distance / n.bbox_diagonal,
+                    d.mean_vertex_distance / d.bbox_diagonal);
         std::printf("  face normal error deg  %9.3f     %9.3f\n", n.mean_normal_error_deg,
                     d.mean_normal_error_deg);
     }
@@ -367,7 +393,9 @@ void print_summary(const Request &r, const Outcome &o) {
 int main(int argc, char **argv) {
     const Request request = parse(argc, argv);
     const Outcome outcome = run(request);
-    if (request.tsv) print_tsv(request, outcome);
-    else print_summary(request, outcome);
+    if (request.tsv)
+        print_tsv(request, outcome);
+    else
+        print_summary(request, outcome);
     return 0;
 }

@@ -43,11 +43,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     const std::size_t n = 1 + in.byte() % 48, m = 1 + in.byte() % 96;
 
     std::vector<double> xyz(3 * n);
-    for (double &x : xyz) x = (static_cast<std::int16_t>(in.word()) / 4096.0);
+    for (double &x : xyz)
+        x = (static_cast<std::int16_t>(in.word()) / 4096.0);
     if (flags & 1) xyz[in.byte() % xyz.size()] = (flags & 2) ? NAN : INFINITY;
-    if (flags & 4) for (double &x : xyz) x *= (flags & 8) ? 1e-30 : 1e30;
+    if (flags & 4)
+        for (double &x : xyz)
+            x *= (flags & 8) ? 1e-30 : 1e30;
     std::vector<std::uint32_t> triangles(3 * m);
-    for (std::uint32_t &i : triangles) i = in.byte() % (n + ((flags & 16) ? 2 : 0));
+    for (std::uint32_t &i : triangles)
+        i = in.byte() % (n + ((flags & 16) ? 2 : 0));
 
     mdn_mesh *mesh = nullptr;
     std::vector<float> narrow(xyz.begin(), xyz.end());
@@ -71,8 +75,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         const double value = lo + in.unit() * (hi - lo);
         mdn_param_type type;
         mdn_params_type(params, name, &type);
-        if (type == MDN_PARAM_DOUBLE) mdn_params_set_double(params, name, value);
-        else mdn_params_set_int(params, name, static_cast<long long>(value));
+        if (type == MDN_PARAM_DOUBLE)
+            mdn_params_set_double(params, name, value);
+        else
+            mdn_params_set_int(params, name, static_cast<long long>(value));
     }
 
     std::vector<double> before(3 * n), after(3 * n);
@@ -85,7 +91,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         for (double x : after)
             if (!std::isfinite(x)) __builtin_trap();
     } else {
-        if (std::memcmp(before.data(), after.data(), before.size() * sizeof(double)) != 0) __builtin_trap();
+        if (std::memcmp(before.data(), after.data(), before.size() * sizeof(double)) != 0)
+            __builtin_trap();
         if (status == MDN_ERROR_INTERNAL) __builtin_trap(); // every failure here has a reason
     }
     mdn_params_destroy(params);

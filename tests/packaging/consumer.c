@@ -23,15 +23,18 @@ int main(void) {
             xyz[3 * nv + 2] = bump * cos(theta);
             nv++;
         }
-#define V(r, s) (uint32_t)(2 + ((r) - 1) * SEGMENTS + ((s) % SEGMENTS))
+#define V(r, s) (uint32_t)(2 + ((r)-1) * SEGMENTS + ((s) % SEGMENTS))
     for (int s = 0; s < SEGMENTS; ++s) {
         tris[3 * nt] = 0, tris[3 * nt + 1] = V(1, s), tris[3 * nt + 2] = V(1, s + 1), nt++;
-        tris[3 * nt] = 1, tris[3 * nt + 1] = V(RINGS - 1, s + 1), tris[3 * nt + 2] = V(RINGS - 1, s), nt++;
+        tris[3 * nt] = 1, tris[3 * nt + 1] = V(RINGS - 1, s + 1),
+                 tris[3 * nt + 2] = V(RINGS - 1, s), nt++;
     }
     for (int r = 1; r < RINGS - 1; ++r)
         for (int s = 0; s < SEGMENTS; ++s) {
-            tris[3 * nt] = V(r, s), tris[3 * nt + 1] = V(r + 1, s), tris[3 * nt + 2] = V(r + 1, s + 1), nt++;
-            tris[3 * nt] = V(r, s), tris[3 * nt + 1] = V(r + 1, s + 1), tris[3 * nt + 2] = V(r, s + 1), nt++;
+            tris[3 * nt] = V(r, s), tris[3 * nt + 1] = V(r + 1, s),
+                     tris[3 * nt + 2] = V(r + 1, s + 1), nt++;
+            tris[3 * nt] = V(r, s), tris[3 * nt + 1] = V(r + 1, s + 1),
+                     tris[3 * nt + 2] = V(r, s + 1), nt++;
         }
     mdn_mesh *mesh = NULL;
     mdn_params *params = NULL;
@@ -45,10 +48,12 @@ int main(void) {
     double error = 0;
     for (size_t v = 2; v < nv; ++v)
         error += fabs(sqrt(xyz[3 * v] * xyz[3 * v] + xyz[3 * v + 1] * xyz[3 * v + 1] +
-                           xyz[3 * v + 2] * xyz[3 * v + 2]) - 1.0);
+                           xyz[3 * v + 2] * xyz[3 * v + 2]) -
+                      1.0);
     error /= (double)(nv - 2);
     mdn_params_destroy(params);
     mdn_mesh_destroy(mesh);
-    printf("consumer: %zu vertices, mean distance to the sphere %.5f (noise was ~0.024)\n", nv, error);
+    printf("consumer: %zu vertices, mean distance to the sphere %.5f (noise was ~0.024)\n", nv,
+           error);
     return error < 0.015 ? 0 : 2;
 }

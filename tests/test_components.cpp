@@ -1,0 +1,213 @@
+// Component tests of geometry/ and solve/ on analytic meshes (libigl style): identities that hold
+// exactly, or to rounding, whatever the triangulation.
+#include "support.hpp"
+
+#include "geometry/face_gradients.hpp"
+#include "geometry/laplacian.hpp"
+#include "geometry/neighbourhood.hpp"
+#include "geometry/patch_descriptor.hpp"
+#include "solve/spd_solver.hpp"
+
+#include <Eigen/Geometry>
+
+#include <random>
+
+using test::MeshData;
+
+namespace {
+
+// An n x n grid over [-1, 1]^2 with every interior vertex moved in the plane by up to 0.3 of a
+// cell: irregular triangles, so no identity holds by symmetry alone.
+MeshData jittered_grid(int n, unsigned seed) {
+    MeshData m = mdn::tools::grid_patch(n, 2.0);
+    std::mt19937 engine(seed);
+    std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+    const double cell = 2.0 / n;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+            double *p = &m.xyz[3 * (i * (n + 1) + j)];
+            p[0] -= 1.0;
+            p[1] -= 1.0;
+            if (i == 0 || j == 0 || i == n || j == n) continue;
+            p[0] += jitter(engine) * cell;
+            p[1] += jitter(engine) * cell;
+        }
+    return m;
+}
+
+// The grid lifted onto z = f(x, y).
+template <class Height> MeshData lifted(MeshData m, Height &&f) {
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+        m.xyz[3 * v + 2] = f(m.xyz[3 * v], m.xyz[3 * v + 1]);
+    return m;
+}
+
+void test_gradient_of_linear_function_is_constant(void **) {
+    // On the plane z = 0.3 x - 0.2 y + 1, f(p) = a . p has the tangential part of a as its
+    // gradient on every face.
+    const MeshData plane =
+        lifted(jittered_grid(12, 1), [](double x, double y) { return 0.3 * x - 0.2 * y + 1; });
+    const mdn::Mesh mesh = test::to_mesh(plane);
+    mdn::FaceGradients g;
+    mdn::compute_face_gradients(mesh, mesh.positions, 1, g);
+    const mdn::Vec3 a(1.5, -2.0, 0.7);
+    const mdn::Vec3 n = mdn::Vec3(-0.3, 0.2, 1.0).normalized();
+    const mdn::Vec3 expected = a - a.dot(n) * n;
+    double worst = 0.0;
+    for (int t = 0; t < mesh.triangle_count(); ++t) {
+        mdn::Vec3 gradient = mdn::Vec3::Zero();
+        for (int k = 0; k < 3; ++k)
+            gradient += g.gradients[t][k] * a.dot(mdn::point(mesh.positions, mesh.triangles[t][k]));
+        worst = std::max(worst, (gradient - expected).norm());
+        // The gradient of the coordinates is the tangent projector.
+        const mdn::Mat3 G = mdn::position_gradient(mesh, g, mesh.positions, t);
+        worst = std::max(worst, (G - (mdn::Mat3::Identity() - n * n.transpose())).norm());
+    }
+    print_message("largest deviation from the constant gradient: %.3g\n", worst);
+    assert_true(worst < 1e-12);
+}
+
+void test_cotangent_laplacian_annihilates_linear_fields_on_a_plane(void **) {
+    const MeshData plane = jittered_grid(12, 2);
+    const mdn::Mesh mesh = test::to_mesh(plane);
+    std::vector<double> w;
+    mdn::edge_weights(mesh, mesh.positions, mdn::EdgeWeights::Cotangent, 1, w);
+    const mdn::Adjacency &nb = mesh.topology.vertex_neighbours;
+    auto f = [](const mdn::Vec3 &p) { return 2.0 * p.x() - 3.0 * p.y() + 0.5; };
+    double worst = 0.0, scale = 0.0;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.topology.is(v, mdn::kVertexBoundary)) continue;
+        double sum = 0.0;
+        for (int s = nb.begin(v); s < nb.end(v); ++s) {
+            sum += w[s] *
+                   (f(mdn::point(mesh.positions, nb.items[s])) - f(mdn::point(mesh.positions, v)));
+            scale = std::max(scale, std::abs(w[s]));
+        }
+        worst = std::max(worst, std::abs(sum));
+    }
+    print_message("largest |L f| at an interior vertex: %.3g (weights up to %.3g)\n", worst, scale);
+    assert_true(scale > 0.1);
+    assert_true(worst < 1e-12);
+    // Uniform weights do not: the jittered grid is irregular.
+    mdn::edge_weights(mesh, mesh.positions, mdn::EdgeWeights::Uniform, 1, w);
+    double uniform_worst = 0.0;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (mesh.topology.is(v, mdn::kVertexBoundary)) continue;
+        double sum = 0.0;
+        for (int s = nb.begin(v); s < nb.end(v); ++s)
+            sum += w[s] *
+                   (f(mdn::point(mesh.positions, nb.items[s])) - f(mdn::point(mesh.positions, v)));
+        uniform_worst = std::max(uniform_worst, std::abs(sum));
+    }
+    assert_true(uniform_worst > 1e-3);
+}
+
+// The descriptor of the vertex nearest the origin, its frame normal given.
+std::vector<double> describe_centre(const MeshData &m, const mdn::Vec3 &normal) {
+    const mdn::Mesh mesh = test::to_mesh(m);
+    int centre = 0;
+    for (int v = 1; v < mesh.vertex_count(); ++v)
+        if (mdn::point(mesh.positions, v).squaredNorm() <
+            mdn::point(mesh.positions, centre).squaredNorm())
+            centre = v;
+    mdn::NeighbourhoodWalker walker(mesh);
+    std::vector<int> ring;
+    walker.vertex_rings(centre, 3, ring);
+    const mdn::PatchDescriptor descriptor(7, 0.45);
+    std::vector<double> heights(descriptor.size());
+    descriptor.describe(mdn::point(mesh.positions, centre), normal, mesh.positions, ring,
+                        heights.data());
+    return heights;
+}
+
+void test_plane_patch_descriptor_is_zero(void **) {
+    const mdn::Vec3 n = mdn::Vec3(0.2, -0.1, 1.0).normalized();
+    MeshData plane = jittered_grid(16, 3);
+    // Tilt the plane to the normal n (the rotation taking z to n), centre at the origin.
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond::FromTwoVectors(mdn::Vec3::UnitZ(), n).toRotationMatrix();
+    for (std::size_t v = 0; v < plane.vertex_count(); ++v) {
+        Eigen::Map<Eigen::Vector3d> p(&plane.xyz[3 * v]);
+        p = R * Eigen::Vector3d(p);
+    }
+    double worst = 0.0;
+    for (double h : describe_centre(plane, n))
+        worst = std::max(worst, std::abs(h));
+    assert_true(worst < 1e-12);
+}
+
+void test_paraboloid_descriptor_is_rotation_invariant(void **) {
+    auto paraboloid = [](double x, double y) { return 0.6 * x * x + 0.15 * y * y + 0.2 * x * y; };
+    const MeshData surface = lifted(jittered_grid(16, 4), paraboloid);
+    const std::vector<double> reference = describe_centre(surface, mdn::Vec3::UnitZ());
+    double size = 0.0;
+    for (double h : reference)
+        size = std::max(size, std::abs(h));
+    print_message("paraboloid patch: largest height %.4f\n", size);
+    assert_true(size > 0.01); // a real shape, not zeros
+
+    // Turns about the normal (the case an arbitrary tangent basis gets wrong) and about others.
+    const Eigen::AngleAxisd turns[] = {{0.7, mdn::Vec3::UnitZ()},
+                                       {2.4, mdn::Vec3::UnitZ()},
+                                       {1.1, mdn::Vec3(1, 2, 3).normalized()},
+                                       {-2.0, mdn::Vec3(-1, 0.5, 0.2).normalized()}};
+    for (const Eigen::AngleAxisd &turn : turns) {
+        const Eigen::Matrix3d R = turn.toRotationMatrix();
+        MeshData rotated = surface;
+        for (std::size_t v = 0; v < rotated.vertex_count(); ++v) {
+            Eigen::Map<Eigen::Vector3d> p(&rotated.xyz[3 * v]);
+            p = R * Eigen::Vector3d(p);
+        }
+        const std::vector<double> heights = describe_centre(rotated, R * mdn::Vec3::UnitZ());
+        double worst = 0.0;
+        for (std::size_t k = 0; k < heights.size(); ++k)
+            worst = std::max(worst, std::abs(heights[k] - reference[k]));
+        print_message("rotation by %.2f rad: largest height difference %.3g\n", turn.angle(),
+                      worst);
+        assert_true(worst < 1e-8 * size);
+    }
+}
+
+void test_conjugate_gradient_equals_direct_solve(void **) {
+    // A 2D grid Laplacian plus a diagonal shift: sparse, SPD, and not diagonally trivial.
+    const int side = 30, n = side * side;
+    std::vector<Eigen::Triplet<double, int>> entries;
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j) {
+            const int r = i * side + j;
+            entries.emplace_back(r, r, 4.05 + 0.01 * (r % 7));
+            if (i > 0) entries.emplace_back(r, r - side, -1.0);
+            if (i + 1 < side) entries.emplace_back(r, r + side, -1.0);
+            if (j > 0) entries.emplace_back(r, r - 1, -1.0);
+            if (j + 1 < side) entries.emplace_back(r, r + 1, -1.0);
+        }
+    mdn::SparseMatrix M(n, n);
+    M.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3), guess = Eigen::MatrixXd::Zero(n, 3);
+
+    mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
+    direct.set_matrix(M);
+    const Eigen::MatrixXd x = direct.solve(B, guess);
+    assert_true((M * x - B).norm() < 1e-10 * B.norm());
+    for (int threads : {1, 2}) {
+        mdn::SpdSolver cg({mdn::SolverKind::ConjugateGradient, 1e-13, threads});
+        cg.set_matrix(M);
+        const Eigen::MatrixXd y = cg.solve(B, guess);
+        print_message("cg (%d threads) vs direct: %.3g relative\n", threads,
+                      (y - x).norm() / x.norm());
+        assert_true((y - x).norm() < 1e-10 * x.norm());
+    }
+}
+
+} // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(test_gradient_of_linear_function_is_constant),
+        cmocka_unit_test(test_cotangent_laplacian_annihilates_linear_fields_on_a_plane),
+        cmocka_unit_test(test_plane_patch_descriptor_is_zero),
+        cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
+        cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
