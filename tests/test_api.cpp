@@ -404,6 +404,47 @@ int log_progress(void *user, double fraction, const char *stage) {
     return fraction >= log->cancel_at;
 }
 
+// The noise estimate on shapes a quadric follows: within 10% of the known sigma, isotropic
+// noise and noise along the normals, on a closed sphere and an open plane; scale-equivariant,
+// 0 for a clean plane, errors for NULL.
+void test_noise_estimate(void **) {
+    struct Case {
+        MeshData clean;
+        double level;
+        mdn::tools::NoiseDirection direction;
+    };
+    const Case cases[] = {
+        {mdn::tools::icosphere(5, 1.0), 0.1, mdn::tools::NoiseDirection::Isotropic},
+        {mdn::tools::icosphere(5, 1.0), 0.4, mdn::tools::NoiseDirection::Normal},
+        {mdn::tools::grid_patch(80, 1.0), 0.2, mdn::tools::NoiseDirection::Isotropic},
+        {mdn::tools::torus(1.0, 0.4, 200, 80), 0.3, mdn::tools::NoiseDirection::Normal},
+    };
+    for (const Case &c : cases) {
+        MeshData noisy = c.clean;
+        mdn::tools::add_gaussian_noise(noisy, c.level, 7, c.direction);
+        const double truth = c.level * mdn::tools::mean_edge_length(c.clean);
+        for (double scale : {1.0, 1e-6, 1e9}) {
+            MeshData scaled = noisy;
+            for (double &x : scaled.xyz)
+                x *= scale;
+            mdn_mesh *mesh = test::create(scaled);
+            double sigma = -1.0;
+            assert_int_equal(mdn_mesh_estimate_noise(mesh, &sigma), MDN_OK);
+            print_message("level %.1f: estimate / truth %.3f (scale %g)\n", c.level,
+                          sigma / (truth * scale), scale);
+            assert_true(std::abs(sigma / (truth * scale) - 1.0) < 0.1);
+            mdn_mesh_destroy(mesh);
+        }
+    }
+    mdn_mesh *clean = test::create(mdn::tools::grid_patch(30, 1.0));
+    double sigma = -1.0;
+    assert_int_equal(mdn_mesh_estimate_noise(clean, &sigma), MDN_OK);
+    assert_true(sigma < 1e-12);
+    assert_int_equal(mdn_mesh_estimate_noise(clean, nullptr), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_estimate_noise(nullptr, &sigma), MDN_ERROR_INVALID_ARGUMENT);
+    mdn_mesh_destroy(clean);
+}
+
 void test_progress_and_cancellation(void **) {
     const MeshData m = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 2);
     for (std::size_t index = 0; index < mdn_method_count(); ++index) {
@@ -448,6 +489,7 @@ int main() {
         cmocka_unit_test(test_params_set_get),
         cmocka_unit_test(test_every_method_denoises),
         cmocka_unit_test(test_progress_and_cancellation),
+        cmocka_unit_test(test_noise_estimate),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -295,6 +295,15 @@ MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_pro
  * Bindings and tools read it instead of naming a method themselves. */
 MDN_API mdn_method mdn_default_method(void);
 
+/* Measures the mesh's noise: the standard deviation of the vertices' displacement along the
+ * surface normal, in the mesh's units (for isotropic Gaussian noise of sigma per coordinate it
+ * estimates sigma). A robust quadric-residual estimator (README, "Noise estimate"); shape the
+ * quadric cannot follow (sharp edges, fine detail) biases it upwards. The defaults of
+ * gradient-nlm adapt to it. *sigma is 0 for a mesh with fewer than 50 interior vertices, or
+ * whose used vertices coincide. Deterministic, independent of position, scale and threads.
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL arguments; MDN_ERROR_OUT_OF_MEMORY. */
+MDN_API mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma);
+
 #ifdef __cplusplus
 }
 #endif

@@ -5,6 +5,10 @@
 #include "core/buffers.hpp"
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
+#include "core/normalization.hpp"
+#include "core/parallel.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/noise_estimate.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -86,6 +90,20 @@ mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
 
 mdn_status mdn_mesh_get_vertices(const mdn_mesh *mesh, double *xyz, size_t vertex_capacity) {
     return mdn_mesh_get_vertices_strided(mesh, xyz, MDN_FLOAT64, 0, vertex_capacity);
+}
+
+mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma) {
+    return mdn::guarded([&] {
+        require_not_null(mesh, "mesh");
+        require_not_null(sigma, "sigma");
+        *sigma = 0.0;
+        const mdn::Mesh &m = mesh->mesh;
+        const double diagonal = mdn::bounding_box_diagonal(m, m.positions);
+        if (diagonal == 0.0) return;
+        const mdn::Normalization frame(m, diagonal);
+        *sigma = frame.scale() *
+                 mdn::estimate_noise_sigma(m, frame.apply(m.positions), mdn::resolve_threads(0));
+    });
 }
 
 /* ---- methods ---- */

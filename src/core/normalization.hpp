@@ -14,6 +14,8 @@ public:
     Normalization(const Mesh &mesh, double diagonal);
 
     Points apply(const Points &positions) const;
+    // Normalised lengths times scale() are the mesh's lengths.
+    double scale() const { return scale_; }
     // Maps a method's result back as displacements: original + (result - normalized_input) x
     // scale, so a vertex the method did not move keeps its coordinates bit for bit, and a
     // fixed one (core/denoise.hpp decides) always does.

@@ -11,6 +11,10 @@ double mean_edge_length(const Mesh &mesh, const Points &positions);
 // Diagonal of the axis-aligned bounding box of the vertices that triangles use.
 double bounding_box_diagonal(const Mesh &mesh, const Points &positions);
 
+// Area-weighted vertex normals, unit (zero for a vertex whose faces have no area). Parallel per
+// vertex, deterministic.
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
+
 // Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for
 // closed, consistently oriented meshes.
 double signed_volume(const Mesh &mesh, const Points &positions);

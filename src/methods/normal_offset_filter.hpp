@@ -8,15 +8,13 @@
 #include "core/mesh.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
+#include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
 
 #include <cstdint>
 #include <vector>
 
 namespace mdn {
-
-// Area-weighted vertex normals (zero-area stars keep a zero normal, so they do not move).
-void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
 
 // One step. weight(v, q, distance2, offset) returns the weight of neighbour q; q = v (offset 0)
 // comes first, so a method decides whether the vertex's own position damps the move. Fixed vertices

@@ -208,14 +208,33 @@ double signed_volume(const MeshData &data) {
     return volume / 6.0;
 }
 
-void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed) {
+void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed,
+                        NoiseDirection direction) {
     const std::vector<bool> used = used_vertices(data);
     const double sigma = level * mean_edge_length(data);
+    std::vector<Point> normals(data.vertex_count(), Point{0, 0, 0});
+    if (direction == NoiseDirection::Normal)
+        for (std::size_t f = 0; f < data.triangles.size(); f += 3) {
+            const Point p0 = at(data, data.triangles[f]);
+            const Point area = cross(minus(at(data, data.triangles[f + 1]), p0),
+                                     minus(at(data, data.triangles[f + 2]), p0));
+            for (int k = 0; k < 3; ++k)
+                for (int c = 0; c < 3; ++c)
+                    normals[data.triangles[f + k]][c] += area[c];
+        }
     std::mt19937_64 engine(seed);
     const double pi = std::acos(-1.0);
     auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         if (!used[v]) continue;
+        if (direction == NoiseDirection::Normal) {
+            const double length = std::sqrt(dot(normals[v], normals[v]));
+            const double r = std::sqrt(-2.0 * std::log(uniform())), angle = 2 * pi * uniform();
+            const double offset = length > 0 ? sigma * r * std::cos(angle) / length : 0.0;
+            for (int c = 0; c < 3; ++c)
+                data.xyz[3 * v + c] += offset * normals[v][c];
+            continue;
+        }
         for (int k = 0; k < 3; k += 2) {
             // Box-Muller: two independent normals per pair of uniforms.
             const double r = std::sqrt(-2.0 * std::log(uniform())), angle = 2 * pi * uniform();

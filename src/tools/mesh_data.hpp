@@ -44,9 +44,13 @@ MeshData grid_patch(int n, double size);
 // 4x the triangles, about 4x the vertices, the same surface.
 void subdivide_midpoints(MeshData &data);
 
-// ---- noise: isotropic Gaussian, sigma = level x mean edge length, on vertices that triangles
-// use; deterministic for a seed (own Box-Muller over mt19937_64, portable across libstdc++).
-void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed);
+// ---- noise: Gaussian, sigma = level x mean edge length, on vertices that triangles use;
+// deterministic for a seed (own Box-Muller over mt19937_64, portable across libstdc++).
+// Isotropic: sigma per coordinate. Normal: one N(0, sigma^2) offset along each vertex's
+// area-weighted normal (the scanner-like kind: depth noise).
+enum class NoiseDirection { Isotropic, Normal };
+void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed,
+                        NoiseDirection direction = NoiseDirection::Isotropic);
 
 // ---- metrics against a reference with the same connectivity ----
 struct Comparison {

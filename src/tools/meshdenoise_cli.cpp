@@ -91,6 +91,8 @@ void print_help() {
         "  --preset NAME         start from a named preset of the method (e.g. paper)\n"
         "  --subdivide K         first split every triangle into 4, K times (scaling tests)\n"
         "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
+        "  --noise-direction D   isotropic (default: sigma per coordinate) or normal (along the\n"
+        "                        vertex normals, like a scanner's depth noise)\n"
         "  --seed S              seed of --add-noise (default 1)\n"
         "  --noisy-output FILE   also write the noisy mesh\n"
         "  --clean-output FILE   also write the mesh before noise (the reference for "
@@ -222,6 +224,7 @@ MeshData generate(const std::string &shape) {
 struct Request {
     std::string input, output, noisy_output, clean_output, method_name, preset, shape;
     double noise_level = 0.0;
+    mdn::tools::NoiseDirection noise_direction = mdn::tools::NoiseDirection::Isotropic;
     int subdivisions = 0;
     unsigned long long seed = 1;
     bool quiet = false, tsv = false;
@@ -253,7 +256,15 @@ Request parse(int argc, char **argv) {
             r.preset = value();
         else if (arg == "--add-noise")
             r.noise_level = parse_real(flag, value());
-        else if (arg == "--subdivide")
+        else if (arg == "--noise-direction") {
+            const std::string d = value();
+            if (d == "isotropic")
+                r.noise_direction = mdn::tools::NoiseDirection::Isotropic;
+            else if (d == "normal")
+                r.noise_direction = mdn::tools::NoiseDirection::Normal;
+            else
+                fail("--noise-direction expects isotropic or normal, got '" + d + "'");
+        } else if (arg == "--subdivide")
             r.subdivisions = static_cast<int>(parse_integer(flag, value(), 0, 8));
         else if (arg == "--seed")
             r.seed = static_cast<unsigned long long>(parse_integer(flag, value(), 0, LLONG_MAX));
@@ -284,6 +295,7 @@ Request parse(int argc, char **argv) {
 struct Outcome {
     MeshData clean, noisy, result;
     double seconds = 0.0;
+    double noise_sigma = 0.0; // the library's estimate on the input (mdn_mesh_estimate_noise)
     ProgressState progress;
 };
 
@@ -303,7 +315,8 @@ Outcome run(const Request &r) {
             mdn::tools::subdivide_midpoints(o.clean);
         o.noisy = o.clean;
         if (!r.clean_output.empty()) mdn::tools::write_mesh(r.clean_output, o.clean);
-        if (r.noise_level > 0) mdn::tools::add_gaussian_noise(o.noisy, r.noise_level, r.seed);
+        if (r.noise_level > 0)
+            mdn::tools::add_gaussian_noise(o.noisy, r.noise_level, r.seed, r.noise_direction);
         if (!r.noisy_output.empty()) mdn::tools::write_mesh(r.noisy_output, o.noisy);
     } catch (const std::bad_alloc &) {
         fail("out of memory while preparing the mesh");
@@ -314,6 +327,7 @@ Outcome run(const Request &r) {
     MeshHandle mesh;
     check(mdn_mesh_create(o.noisy.xyz.data(), o.noisy.vertex_count(), o.noisy.triangles.data(),
                           o.noisy.triangle_count(), &mesh.mesh));
+    check(mdn_mesh_estimate_noise(mesh.mesh, &o.noise_sigma));
     o.progress.bar = !r.quiet && isatty(STDERR_FILENO);
     const auto start = o.progress.last = std::chrono::steady_clock::now();
     const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &o.progress);
@@ -342,6 +356,8 @@ void print_tsv(const Request &r, const Outcome &o) {
                 vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
     for (const auto &[stage, stage_seconds] : o.progress.stage_seconds)
         std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
+    std::printf("\tnoise_sigma=%.6g\tnoise_sigma_edges=%.4f", o.noise_sigma,
+                o.noise_sigma / mdn::tools::mean_edge_length(o.noisy));
     if (r.noise_level > 0) {
         const mdn::tools::Comparison n = mdn::tools::compare(o.clean, o.noisy);
         const mdn::tools::Comparison d = mdn::tools::compare(o.clean, o.result);
@@ -367,6 +383,8 @@ void print_summary(const Request &r, const Outcome &o) {
         std::printf("%s%s %.3f", i ? ", " : "", o.progress.stage_seconds[i].first.c_str(),
                     o.progress.stage_seconds[i].second);
     std::printf(")\n");
+    std::printf("noise estimate    %.6g  (%.3f mean edge lengths of the input)\n", o.noise_sigma,
+                o.noise_sigma / mdn::tools::mean_edge_length(o.noisy));
     if (std::isfinite(vs_input.volume_ratio))
         std::printf("volume ratio      %.5f  (denoised / input)\n", vs_input.volume_ratio);
     else

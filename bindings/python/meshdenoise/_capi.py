@@ -90,6 +90,7 @@ PROTOTYPES = {
     "mdn_params_apply_preset": (c_status, [params_p, ctypes.c_char_p]),
     "mdn_denoise": (c_status, [mesh_p, params_p, PROGRESS_FN, ctypes.c_void_p]),
     "mdn_default_method": (c_enum, []),
+    "mdn_mesh_estimate_noise": (c_status, [mesh_p, _c_double_p]),
 }
 
 _lock = threading.Lock()

@@ -462,6 +462,14 @@ class Mesh(_Owned):
         with self._lock:
             return _capi.lib().mdn_mesh_vertex_count(self._live())
 
+    def estimate_noise(self):
+        """The library's estimate of the noise (mdn_mesh_estimate_noise): the standard deviation
+        of the vertices' offsets along the normal, in the mesh's units (0 for a tiny mesh)."""
+        sigma = ctypes.c_double()
+        with self._lock:
+            _capi.check(_capi.lib().mdn_mesh_estimate_noise(self._live(), ctypes.byref(sigma)))
+        return sigma.value
+
     @property
     def triangle_count(self):
         with self._lock:

@@ -265,6 +265,14 @@ class MethodTest(unittest.TestCase):
         self.assertTrue(all(isinstance(s, str) and s for _, s in seen))
 
 
+class NoiseEstimateTest(unittest.TestCase):
+    def test_estimate_of_a_noisy_sphere(self):
+        with meshdenoise.Mesh(add_noise(SPHERE, sigma=0.02), SPHERE_TRIANGLES) as mesh:
+            self.assertAlmostEqual(mesh.estimate_noise() / 0.02, 1.0, delta=0.2)
+        with meshdenoise.Mesh(SPHERE, SPHERE_TRIANGLES) as mesh:
+            self.assertLess(mesh.estimate_noise(), 0.002)
+
+
 class ErrorTest(unittest.TestCase):
     def test_nan_vertex(self):
         vertices = [list(v) for v in TETRA]

@@ -131,6 +131,7 @@ extern "C" {
     pub fn mdn_method_name(method: mdn_method) -> *const c_char;
     pub fn mdn_method_from_name(name: *const c_char, method: *mut mdn_method) -> mdn_status;
     pub fn mdn_default_method() -> mdn_method;
+    pub fn mdn_mesh_estimate_noise(mesh: *const mdn_mesh, sigma: *mut c_double) -> mdn_status;
 
     pub fn mdn_params_create(method: mdn_method, out: *mut *mut mdn_params) -> mdn_status;
     pub fn mdn_params_destroy(params: *mut mdn_params);

@@ -626,6 +626,15 @@ impl Mesh {
         unsafe { sys::mdn_mesh_vertex_count(self.raw.as_ptr()) }
     }
 
+    /// The library's estimate of the noise (`mdn_mesh_estimate_noise`): the standard deviation
+    /// of the vertices' offsets along the normal, in the mesh's units (0 for a tiny mesh).
+    pub fn estimate_noise(&self) -> Result<f64, Error> {
+        let mut sigma = 0.0;
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::mdn_mesh_estimate_noise(self.raw.as_ptr(), &mut sigma) })?;
+        Ok(sigma)
+    }
+
     pub fn triangle_count(&self) -> usize {
         // SAFETY: live handle.
         unsafe { sys::mdn_mesh_triangle_count(self.raw.as_ptr()) }

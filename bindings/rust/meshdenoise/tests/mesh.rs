@@ -84,6 +84,15 @@ fn noisy_sphere() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
 }
 
 #[test]
+fn noise_estimate_of_a_noisy_sphere() {
+    let (noisy, triangles) = noisy_sphere();
+    let sigma = Mesh::new(&noisy, &triangles).unwrap().estimate_noise().unwrap();
+    assert!((sigma / 0.02 - 1.0).abs() < 0.2, "estimate {sigma} for sigma 0.02");
+    let (clean, _) = icosphere(3);
+    assert!(Mesh::new(&clean, &triangles).unwrap().estimate_noise().unwrap() < 0.002);
+}
+
+#[test]
 fn version_and_methods() {
     let (major, minor, _) = meshdenoise::version();
     assert_eq!(major, meshdenoise::sys::MDN_VERSION_MAJOR);

@@ -1,0 +1,132 @@
+#include "geometry/noise_estimate.hpp"
+
+#include "core/parallel.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/neighbourhood.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace mdn {
+namespace {
+
+constexpr double kQuantile = 0.25;
+constexpr double kHalfNormalQuantile = 0.31863936396437514; // Q_0.25 of |N(0, 1)|
+constexpr int kLeastVertices = 50;
+constexpr int kMostSamples = 100000; // a quantile needs no more; bounds time and memory
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// The quadric residual of one vertex as a linear combination of the vertices' normal offsets:
+// r_v = h_v - sum_j a_j h_j over its 2-ring (the intercept row of the fit's hat matrix).
+struct Residual {
+    double value = 0.0;
+    std::vector<std::pair<int, double>> terms; // (vertex, coefficient), v itself included
+};
+
+bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
+                      const std::vector<int> &ring, Residual &out) {
+    if (ring.size() < 10) return false; // v and at least 9 neighbours for 6 unknowns
+    const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1), pv = point(positions, v);
+    // Coordinates in units of the ring's mean distance, so the system is well scaled.
+    double radius = 0.0;
+    for (std::size_t k = 1; k < ring.size(); ++k)
+        radius += (point(positions, ring[k]) - pv).norm();
+    radius /= static_cast<double>(ring.size() - 1);
+    if (!(radius > 0.0)) return false;
+    Matrix6 A = Matrix6::Zero();
+    std::vector<Vector6> rows(ring.size());
+    for (std::size_t k = 1; k < ring.size(); ++k) {
+        const Vec3 d = (point(positions, ring[k]) - pv) / radius;
+        const double u = d.dot(e1), w = d.dot(e2);
+        rows[k] << 1.0, u, w, u * u, u * w, w * w;
+        A.noalias() += rows[k] * rows[k].transpose();
+    }
+    const Eigen::LDLT<Matrix6> ldlt(A);
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
+    const Vector6 intercept = ldlt.solve(Vector6::Unit(0)); // a_j = intercept . x_j
+    out.terms.assign(1, {v, 1.0});
+    out.value = 0.0;
+    for (std::size_t k = 1; k < ring.size(); ++k) {
+        const double a = intercept.dot(rows[k]);
+        out.terms.emplace_back(ring[k], -a);
+        out.value -= a * (point(positions, ring[k]) - pv).dot(normal);
+    }
+    return std::isfinite(out.value);
+}
+
+} // namespace
+
+double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads) {
+    const int n = mesh.vertex_count();
+    std::vector<Vec3> normals;
+    vertex_normals(mesh, positions, threads, normals);
+    const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic).
+    const int stride = std::max(1, (n + kMostSamples - 1) / kMostSamples);
+    const int count = (n + stride - 1) / stride;
+    std::vector<double> samples(count, -1.0); // -1: no sample
+    struct Scratch {
+        explicit Scratch(const Mesh &m) : walker(m) {}
+        NeighbourhoodWalker walker;
+        std::vector<int> ring;
+        Residual own, other;
+        std::vector<std::pair<int, double>> terms;
+    };
+    std::vector<Scratch> scratch(threads, Scratch(mesh));
+    ExceptionCollector errors;
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
+    for (int i = 0; i < count; ++i)
+        errors.run([&] {
+            const int v = i * stride;
+            Scratch &s = scratch[thread_index()];
+            auto residual = [&](int u, Residual &out) {
+                if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0)
+                    return false;
+                s.walker.vertex_rings(u, 2, s.ring);
+                return quadric_residual(positions, u, normals[u], s.ring, out);
+            };
+            if (!residual(v, s.own)) return;
+            // Shape the quadric misses varies smoothly from vertex to vertex, the noise does
+            // not: the sample is v's residual less the mean of its 1-ring's, divided by its
+            // standard deviation under pure noise, sqrt(sum of squared coefficients) x sigma.
+            s.terms.clear();
+            double neighbour_sum = 0.0;
+            int neighbours = 0;
+            for (int k = nb.begin(v); k < nb.end(v); ++k) {
+                if (!residual(nb.items[k], s.other)) continue;
+                ++neighbours;
+                neighbour_sum += s.other.value;
+                s.terms.insert(s.terms.end(), s.other.terms.begin(), s.other.terms.end());
+            }
+            if (neighbours < 3) return;
+            const double w = -1.0 / neighbours;
+            for (auto &term : s.terms)
+                term.second *= w;
+            s.terms.insert(s.terms.end(), s.own.terms.begin(), s.own.terms.end());
+            const double value = s.own.value + w * neighbour_sum;
+            std::sort(s.terms.begin(), s.terms.end());
+            double variance = 0.0;
+            for (std::size_t k = 0; k < s.terms.size();) {
+                double sum = 0.0;
+                const int vertex = s.terms[k].first;
+                for (; k < s.terms.size() && s.terms[k].first == vertex; ++k)
+                    sum += s.terms[k].second;
+                variance += sum * sum;
+            }
+            if (variance > 0.0) samples[i] = std::abs(value) / std::sqrt(variance);
+        });
+    errors.rethrow();
+    samples.erase(std::remove(samples.begin(), samples.end(), -1.0), samples.end());
+    if (samples.size() < static_cast<std::size_t>(kLeastVertices)) return 0.0;
+    const auto at = samples.begin() + static_cast<std::ptrdiff_t>(kQuantile * (samples.size() - 1));
+    std::nth_element(samples.begin(), at, samples.end());
+    return *at / kHalfNormalQuantile;
+}
+
+} // namespace mdn
