@@ -99,13 +99,31 @@ void test_box_keeps_sharp_edges(void **) {
     mdn_params_destroy(taubin);
 }
 
-// (d) Boundary vertices keep their positions; the interior is denoised.
+// (d) Open boundaries: by default boundary vertices are denoised too, sliding along the normal
+// and the boundary but not across it; with fix_boundary 1 they keep their positions.
 void test_boundary_vertices_fixed(void **) {
     const MeshData clean = mdn::tools::grid_patch(24, 1.0);
     const MeshData noisy = test::noisy(clean, 0.25, 5);
-    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
-    const MeshData out = test::denoise(noisy, p);
     const mdn::Mesh mesh = test::to_mesh(clean);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const MeshData free_rim = test::denoise(noisy, p);
+    double rim_before = 0, rim_after = 0, across = 0, cell = 1.0 / 24;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        if (!mesh.topology.is(v, mdn::kVertexBoundary)) continue;
+        rim_before += std::abs(noisy.xyz[3 * v + 2]);
+        rim_after += std::abs(free_rim.xyz[3 * v + 2]);
+        // On the sides x = 0 and x = 1 (corners aside), across the boundary is along x.
+        const double x = clean.xyz[3 * v], y = clean.xyz[3 * v + 1];
+        if ((x == 0.0 || x == 1.0) && y > 0.0 && y < 1.0)
+            across = std::max(across, std::abs(free_rim.xyz[3 * v] - noisy.xyz[3 * v]));
+    }
+    print_message("rim |z|: noisy %.4f, denoised %.4f; largest move across %.2g cells\n",
+                  rim_before, rim_after, across / cell);
+    assert_true(rim_after < 0.5 * rim_before);
+    assert_true(across < 0.05 * cell);
+
+    assert_int_equal(mdn_params_set_int(p, "fix_boundary", 1), MDN_OK);
+    const MeshData out = test::denoise(noisy, p);
     double interior_before = 0, interior_after = 0;
     for (int v = 0; v < mesh.vertex_count(); ++v) {
         if (mesh.topology.is(v, mdn::kVertexBoundary)) {
@@ -162,6 +180,7 @@ int cancel_at(void *user, double, const char *stage) {
 void test_cancellation_at_every_stage(void **) {
     const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 48, 24), 0.2, 7);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(p, "patch_similarity", 1), MDN_OK); // every stage
     mdn_mesh *mesh = test::create(noisy);
     CancelAt count;
     assert_int_equal(mdn_denoise(mesh, p, cancel_at, &count), MDN_OK);

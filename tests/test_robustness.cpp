@@ -28,7 +28,8 @@ MeshData translated(MeshData m, double dx) {
 }
 
 // Runs every method; each must succeed with finite output and keep the vertices the topology
-// says are fixed (isolated and non-manifold ones always, boundary ones by default).
+// says are fixed (isolated and non-manifold ones always, boundary ones when the method's
+// fix_boundary default is 1).
 void expect_all_methods_cope(const char *what, const MeshData &m) {
     const mdn::Mesh mesh = test::to_mesh(m);
     for (std::size_t method = 0; method < mdn_method_count(); ++method) {
@@ -41,8 +42,12 @@ void expect_all_methods_cope(const char *what, const MeshData &m) {
         const MeshData out = test::fetch(handle, m);
         for (double x : out.xyz)
             assert_true(std::isfinite(x));
+        long long fix_boundary = 0;
+        assert_int_equal(mdn_params_get_int(p, "fix_boundary", &fix_boundary), MDN_OK);
+        const std::uint8_t fixed_flags = mdn::kVertexNonManifold | mdn::kVertexIsolated |
+                                         (fix_boundary ? mdn::kVertexBoundary : 0);
         for (int v = 0; v < mesh.vertex_count(); ++v)
-            if (mesh.topology.vertex_flags[v] != 0)
+            if (mesh.topology.vertex_flags[v] & fixed_flags)
                 for (int k = 0; k < 3; ++k)
                     assert_true(out.xyz[3 * v + k] == m.xyz[3 * v + k]);
         mdn_mesh_destroy(handle);

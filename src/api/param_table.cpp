@@ -108,8 +108,17 @@ template <class O> void umbrella_weights(Rows<O> &rows) {
 MethodSpec gradient_nlm_row() {
     using O = gradient_nlm::Options;
     Rows<O> rows;
-    iterations(rows, "number of filter + reconstruction rounds (paper: 2-3)");
-    rows.integer("patch_samples", &O::patch_samples, 3, 15,
+    rows.integer("iterations", &O::iterations, 0, 10000,
+                 "number of filter + reconstruction rounds (paper: 2-3); 0 = adapt: stop after "
+                 "the round that no longer lowers the measured noise below stop_ratio of what "
+                 "it was, at most 10")
+        .real("stop_ratio", &O::stop_ratio, 0.05, 1,
+              "adaptive rounds: the least fraction of the measured noise a round must remove "
+              "to be followed by another (noise estimate: mdn_mesh_estimate_noise)")
+        .flag("patch_similarity", &O::patch_similarity,
+              "1 = weight the non-local means by the similarity of B-spline height patches (the "
+              "paper); 0 = skip the descriptor stage, only the range term and the window weigh")
+        .integer("patch_samples", &O::patch_samples, 3, 15,
                  "s: the similarity patch is sampled on an s x s grid (paper: 7)")
         .real("patch_radius", &O::patch_radius, 0.5, 20,
               "half-width of the similarity patch, in mean edge lengths")
@@ -153,10 +162,17 @@ MethodSpec gradient_nlm_row() {
               "on the update)")
         .real("barycenter_weight", &O::barycenter_weight, 1e-3, 1e3,
               "weight of the face barycenter constraints against the gradient term (paper: 1)")
+        .flag("preserve_volume", &O::preserve_volume,
+              "closed meshes: after each round one common offset along the vertex normals "
+              "restores the input's enclosed volume (0 = the paper)")
         .common();
     return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &gradient_nlm::run, rows,
                   {{"paper",
-                    {{"search_radius", 6.0},
+                    {{"iterations", 3},
+                     {"patch_similarity", 1},
+                     {"preserve_volume", 0},
+                     {"fix_boundary", 1},
+                     {"search_radius", 6.0},
                      {"h_scale", 10.0},
                      {"normal_sigma", 0.0},
                      {"reproject", 0},

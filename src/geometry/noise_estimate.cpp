@@ -16,7 +16,7 @@ namespace {
 constexpr double kQuantile = 0.25;
 constexpr double kHalfNormalQuantile = 0.31863936396437514; // Q_0.25 of |N(0, 1)|
 constexpr int kLeastVertices = 50;
-constexpr int kMostSamples = 100000; // a quantile needs no more; bounds time and memory
+constexpr int kMostSamples = 20000; // a quartile to about 1%; bounds time and memory
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
@@ -67,56 +67,70 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     vertex_normals(mesh, positions, threads, normals);
     const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
     const Adjacency &nb = mesh.topology.vertex_neighbours;
-    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic).
+    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic); the
+    // quadric residuals of the samples and of their 1-rings are computed once each.
     const int stride = std::max(1, (n + kMostSamples - 1) / kMostSamples);
     const int count = (n + stride - 1) / stride;
-    std::vector<double> samples(count, -1.0); // -1: no sample
-    struct Scratch {
-        explicit Scratch(const Mesh &m) : walker(m) {}
-        NeighbourhoodWalker walker;
-        std::vector<int> ring;
-        Residual own, other;
-        std::vector<std::pair<int, double>> terms;
-    };
-    std::vector<Scratch> scratch(threads, Scratch(mesh));
+    std::vector<int> slot(n, -1), needed;
+    for (int i = 0; i < count; ++i) {
+        const int v = i * stride;
+        if (slot[v] < 0) slot[v] = static_cast<int>(needed.size()), needed.push_back(v);
+        for (int k = nb.begin(v); k < nb.end(v); ++k)
+            if (slot[nb.items[k]] < 0)
+                slot[nb.items[k]] = static_cast<int>(needed.size()), needed.push_back(nb.items[k]);
+    }
+    std::vector<Residual> residuals(needed.size());
+    std::vector<std::uint8_t> valid(needed.size(), 0);
+    std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
+    std::vector<std::vector<int>> rings(threads);
     ExceptionCollector errors;
+    const int needed_count = static_cast<int>(needed.size());
+#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
+    for (int i = 0; i < needed_count; ++i)
+        errors.run([&] {
+            const int u = needed[i];
+            if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0) return;
+            std::vector<int> &ring = rings[thread_index()];
+            walkers[thread_index()].vertex_rings(u, 2, ring);
+            valid[i] = quadric_residual(positions, u, normals[u], ring, residuals[i]);
+        });
+    errors.rethrow();
+
+    // Shape the quadric misses varies smoothly from vertex to vertex, the noise does not: the
+    // sample is v's residual less the mean of its 1-ring's, divided by its standard deviation
+    // under pure noise, sqrt(sum of squared coefficients) x sigma.
+    std::vector<double> samples(count, -1.0); // -1: no sample
+    std::vector<std::vector<std::pair<int, double>>> scratch(threads);
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
     for (int i = 0; i < count; ++i)
         errors.run([&] {
             const int v = i * stride;
-            Scratch &s = scratch[thread_index()];
-            auto residual = [&](int u, Residual &out) {
-                if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0)
-                    return false;
-                s.walker.vertex_rings(u, 2, s.ring);
-                return quadric_residual(positions, u, normals[u], s.ring, out);
-            };
-            if (!residual(v, s.own)) return;
-            // Shape the quadric misses varies smoothly from vertex to vertex, the noise does
-            // not: the sample is v's residual less the mean of its 1-ring's, divided by its
-            // standard deviation under pure noise, sqrt(sum of squared coefficients) x sigma.
-            s.terms.clear();
+            if (!valid[slot[v]]) return;
+            std::vector<std::pair<int, double>> &terms = scratch[thread_index()];
+            terms.clear();
             double neighbour_sum = 0.0;
             int neighbours = 0;
             for (int k = nb.begin(v); k < nb.end(v); ++k) {
-                if (!residual(nb.items[k], s.other)) continue;
+                const int j = slot[nb.items[k]];
+                if (!valid[j]) continue;
                 ++neighbours;
-                neighbour_sum += s.other.value;
-                s.terms.insert(s.terms.end(), s.other.terms.begin(), s.other.terms.end());
+                neighbour_sum += residuals[j].value;
+                terms.insert(terms.end(), residuals[j].terms.begin(), residuals[j].terms.end());
             }
             if (neighbours < 3) return;
             const double w = -1.0 / neighbours;
-            for (auto &term : s.terms)
+            for (auto &term : terms)
                 term.second *= w;
-            s.terms.insert(s.terms.end(), s.own.terms.begin(), s.own.terms.end());
-            const double value = s.own.value + w * neighbour_sum;
-            std::sort(s.terms.begin(), s.terms.end());
+            const Residual &own = residuals[slot[v]];
+            terms.insert(terms.end(), own.terms.begin(), own.terms.end());
+            const double value = own.value + w * neighbour_sum;
+            std::sort(terms.begin(), terms.end());
             double variance = 0.0;
-            for (std::size_t k = 0; k < s.terms.size();) {
+            for (std::size_t k = 0; k < terms.size();) {
                 double sum = 0.0;
-                const int vertex = s.terms[k].first;
-                for (; k < s.terms.size() && s.terms[k].first == vertex; ++k)
-                    sum += s.terms[k].second;
+                const int vertex = terms[k].first;
+                for (; k < terms.size() && terms[k].first == vertex; ++k)
+                    sum += terms[k].second;
                 variance += sum * sum;
             }
             if (variance > 0.0) samples[i] = std::abs(value) / std::sqrt(variance);

@@ -44,6 +44,7 @@
 #include "geometry/laplacian.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
+#include "geometry/noise_estimate.hpp"
 #include "geometry/patch_descriptor.hpp"
 #include <Eigen/Eigenvalues>
 
@@ -54,6 +55,7 @@ namespace mdn::gradient_nlm {
 namespace {
 
 constexpr int kChunk = 4096;                 // faces between two progress reports
+constexpr int kMostAdaptiveRounds = 10;      // iterations 0: at most this many rounds
 constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 
 // Per-thread scratch, created once per run.
@@ -87,22 +89,118 @@ public:
           progress_(progress), fixed_(fixed),
           poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
                    {s_.solver, s_.solver_tolerance, threads_}),
-          patches_(s_.patch_samples, s_.patch_sigma, mesh.triangle_count()) {
+          patches_(s_.patch_samples, s_.patch_sigma,
+                   s_.patch_similarity ? mesh.triangle_count() : 0) {
         for (int i = 0; i < threads_; ++i)
             scratch_.emplace_back(mesh);
+        if (!s_.fix_boundary) find_boundary();
     }
 
     void run(Points &out) {
         Points current = input_;
-        for (int it = 0; it < s_.iterations; ++it) {
-            const double begin = static_cast<double>(it) / s_.iterations,
-                         span = 1.0 / s_.iterations;
+        const bool adaptive = s_.iterations == 0;
+        const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
+        const double volume = preserves_volume() ? signed_volume(mesh_, input_) : 0.0;
+        double noise = adaptive ? estimate_noise_sigma(mesh_, current, threads_) : 0.0;
+        for (int it = 0; it < rounds; ++it) {
+            // Adaptive: round k covers [1 - 2^-k, 1 - 2^-(k+1)) of the progress (the count is
+            // not known in advance), the last one the rest.
+            double begin = static_cast<double>(it) / rounds, span = 1.0 / rounds;
+            if (adaptive) {
+                begin = 1.0 - std::ldexp(1.0, -it);
+                span = it + 1 < rounds ? std::ldexp(1.0, -it - 1) : 1.0 - begin;
+            }
             iterate(it, current, begin, span);
+            if (!boundary_.empty()) slide_boundary(current);
+            if (volume != 0.0) restore_volume(volume, current);
+            if (!adaptive) continue;
+            // Stop once a round no longer lowers the measured noise by the factor stop_ratio:
+            // what further rounds remove is shape (organic detail erodes round by round), not
+            // noise (geometry/noise_estimate.hpp).
+            const double left = estimate_noise_sigma(mesh_, current, threads_);
+            if (!(left < s_.stop_ratio * noise)) break;
+            noise = left;
         }
         out.swap(current);
     }
 
 private:
+    // A closed mesh (no boundary, nothing non-manifold) has a volume worth keeping.
+    bool preserves_volume() const {
+        if (!s_.preserve_volume) return false;
+        for (std::uint8_t flags : mesh_.topology.vertex_flags)
+            if (flags & (kVertexBoundary | kVertexNonManifold)) return false;
+        return true;
+    }
+
+    // One common offset delta along the vertex normals restores the enclosed volume:
+    // V(delta) = V + delta x (area of the free vertices' stars) to first order. The
+    // reconstruction's shrinkage concentrates at sharp edges, which a uniform offset cannot
+    // undo exactly, but the total is kept.
+    void restore_volume(double target, Points &current) const {
+        std::vector<Vec3> normals;
+        vertex_normals(mesh_, current, threads_, normals);
+        double free_area = 0.0;
+        for (int t = 0; t < mesh_.triangle_count(); ++t) {
+            const Triangle &tri = mesh_.triangles[t];
+            const double area = 0.5 * (point(current, tri[1]) - point(current, tri[0]))
+                                          .cross(point(current, tri[2]) - point(current, tri[0]))
+                                          .norm();
+            for (int v : tri)
+                if (!fixed_[v]) free_area += area / 3.0;
+        }
+        const double volume = signed_volume(mesh_, current);
+        if (!(free_area > 0.0) || !std::isfinite(volume)) return;
+        const double delta = (target - volume) / free_area;
+        for (int v = 0; v < mesh_.vertex_count(); ++v)
+            if (!fixed_[v]) current.row(v) += delta * normals[v].transpose();
+    }
+
+    // The free boundary vertices with their two neighbours along the boundary (a vertex where
+    // several boundary loops meet has more and is left as the solve puts it).
+    void find_boundary() {
+        const Adjacency &vf = mesh_.topology.vertex_faces, &nb = mesh_.topology.vertex_neighbours;
+        rim_ = fixed_;
+        for (int v = 0; v < mesh_.vertex_count(); ++v) {
+            if (fixed_[v] || !mesh_.topology.is(v, kVertexBoundary)) continue;
+            rim_[v] = 1;
+            int ends[2], found = 0;
+            for (int s = nb.begin(v); s < nb.end(v); ++s) {
+                const int u = nb.items[s];
+                int shared = 0;
+                for (int f = vf.begin(v); f < vf.end(v); ++f) {
+                    const Triangle &t = mesh_.triangles[vf.items[f]];
+                    shared += t[0] == u || t[1] == u || t[2] == u;
+                }
+                if (shared == 1 && found < 2)
+                    ends[found++] = u;
+                else if (shared == 1)
+                    found = 3;
+            }
+            if (found == 2) boundary_.push_back({v, ends[0], ends[1]});
+        }
+    }
+
+    // Boundary vertices move along the surface normal and the boundary curve, not across the
+    // curve: the reconstruction, free at the rim, would otherwise pull it inwards.
+    void slide_boundary(Points &current) const {
+        for (const BoundaryVertex &b : boundary_) {
+            const Vec3 tangent = point(current, b.next) - point(current, b.previous);
+            Vec3 normal = Vec3::Zero();
+            const Adjacency &vf = mesh_.topology.vertex_faces;
+            for (int s = vf.begin(b.vertex); s < vf.end(b.vertex); ++s) {
+                const Triangle &t = mesh_.triangles[vf.items[s]];
+                normal += (point(current, t[1]) - point(current, t[0]))
+                              .cross(point(current, t[2]) - point(current, t[0]));
+            }
+            const Vec3 across = normal.cross(tangent);
+            if (!(across.squaredNorm() > 0.0)) continue;
+            const Vec3 unit = across.normalized();
+            const Vec3 move = point(current, b.vertex) - point(input_, b.vertex);
+            current.row(b.vertex) -= (move.dot(unit) * unit).transpose();
+        }
+    }
+
     void stage(double begin, double span, double from, double to) {
         progress_.enter(begin + span * from, begin + span * to);
     }
@@ -157,7 +255,10 @@ private:
 
         filtered_ = gradient_;
         if (s_.search_radius > 0.0) {
-            describe(g, current, mean_edge);
+            if (s_.patch_similarity)
+                describe(g, current, mean_edge);
+            else
+                frame_normals(mesh_, g, threads_, frames_);
             stage(begin, span, 0.35, 0.8);
             filter(g, mean_edge);
         }
@@ -177,7 +278,8 @@ private:
         std::vector<double> uniform;
         edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
         for (int k = 0; k < s_.domain_smoothing; ++k) {
-            umbrella_step(mesh_, smoothed, uniform, s_.domain_step, fixed_, threads_, next);
+            umbrella_step(mesh_, smoothed, uniform, s_.domain_step, rim_.empty() ? fixed_ : rim_,
+                          threads_, next);
             smoothed.swap(next);
         }
         FaceGradients domain;
@@ -213,7 +315,7 @@ private:
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
-            const double h = s_.h_scale * spread_[t] / mean_edge;
+            const double h = s_.patch_similarity ? s_.h_scale * spread_[t] / mean_edge : 1.0;
             const double inverse_h2 = 1.0 / (h * h);
             Mat3 sum = Mat3::Zero();
             double total = 0.0;
@@ -222,8 +324,10 @@ private:
                 // The range term compares frame normals (see the top of this file).
                 double exponent = (frames_[t] - frames_[f]).squaredNorm() * inverse_normal2;
                 if (exponent > kNegligibleExponent) continue;
-                exponent += patches_.distance2(t, f) * inverse_h2;
-                if (exponent > kNegligibleExponent) continue;
+                if (s_.patch_similarity) {
+                    exponent += patches_.distance2(t, f) * inverse_h2;
+                    if (exponent > kNegligibleExponent) continue;
+                }
                 const double c = std::exp(-exponent);
                 sum += c * gradient_[f];
                 total += c;
@@ -245,6 +349,11 @@ private:
     const int threads_;
     Progress &progress_;
     const VertexMask &fixed_;
+    VertexMask rim_; // fixed_ plus the open boundary, which the domain smoothing holds
+    struct BoundaryVertex {
+        int vertex, previous, next;
+    };
+    std::vector<BoundaryVertex> boundary_;
     PoissonReconstruction poisson_;
     std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;

@@ -13,9 +13,14 @@ namespace mdn::gradient_nlm {
 // Lengths are in mean edge lengths of the mesh entering each iteration; each "0 = the paper"
 // switch names the paper's own behaviour.
 struct Options {
-    int iterations = 3;         // filter + reconstruction rounds (paper: 2-3)
-    int patch_samples = 7;      // s: the similarity patch is sampled on an s x s grid (paper: 7)
-    double patch_radius = 2.0;  // half-width of the similarity patch, mean edge lengths
+    int iterations = 0;            // rounds; 0 = adaptive, up to 10 (see stop_ratio)
+    double stop_ratio = 0.7;       // adaptive: stop after a round that leaves more than this
+                                   // fraction of the noise measured before it         // filter +
+                                   // reconstruction rounds (paper: 2-3)
+    bool patch_similarity = false; // weigh by B-spline patch similarity (the paper); false skips
+                                   // the descriptor stage: the range term alone weighs
+    int patch_samples = 7;         // s: the similarity patch is sampled on an s x s grid (paper: 7)
+    double patch_radius = 2.0;     // half-width of the similarity patch, mean edge lengths
     double patch_sigma = 2.0;   // a: std. deviation of the patch samples' Gaussian weights, samples
     double search_radius = 3.0; // radius of the search window, mean edge lengths; 0 = no filter
     double h_scale = 10.0;      // h = h_scale x the local edge-length spread (paper: 10-15)
@@ -29,7 +34,10 @@ struct Options {
     SolverKind solver = SolverKind::Auto;
     double solver_tolerance = 1e-6; // cg: residual reduction relative to its start
     double barycenter_weight = 1.0; // beta of the barycenter constraints (paper: 1)
-    bool fix_boundary = true;       // open-boundary vertices stay (core/denoise.hpp)
+    bool preserve_volume = true;    // closed meshes: one common normal offset per round keeps
+                                    // the enclosed volume of the input; false = the paper
+    bool fix_boundary = false;      // open-boundary vertices stay (core/denoise.hpp); false:
+                                    // they slide along the surface normal and the boundary
     int threads = 0;                // most threads inside the call; 0 = what the runtime offers
 };
 
