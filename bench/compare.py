@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The paper's experiment (Wu et al. 2011, Table 1) on real meshes, every method side by side.
 
-For each mesh: Gaussian noise with sigma = 0.2 x mean edge length (seed 1), then every method at
+For each mesh: Gaussian noise with sigma = 0.2 x mean edge length (seed 1; --levels and --kinds
+add other levels and noise along the normals), then every method at
 its defaults and, where the library has one, at its "paper" preset. The meshes go through the
 meshdenoise CLI (which times the denoising alone); meshdenoise-eval measures each result against
 the clean mesh (volume ratio, method noise, vertex and point-to-surface distances, normal error).
@@ -15,6 +16,8 @@ extraction needs numpy (Debian's /usr/bin/python3 has it; the runner then calls 
 
 usage: bench/compare.py [--cli build/src/tools/meshdenoise] [--eval build/src/tools/meshdenoise-eval]
                         [--meshes DIR] [--only fandisk,ChineseDragon-10kv,armadillo,bunny00]
+                        [--levels 0.2] [--kinds isotropic] (e.g. --levels 0.1,0.2,0.3,0.5
+                        --kinds isotropic,normal: a case per level and kind)
                         [--generated SHAPE] [--volume .cache/data/images/liver.inr.gz | --no-volume]
                         [--repeat 3] [--out bench/results/table] [--work bench/results/work]
 """
@@ -79,14 +82,15 @@ def evaluate(eval_tool, clean, result, noisy=None):
     return json.loads(subprocess.run(command, check=True, capture_output=True, text=True).stdout)
 
 
-def run_mesh(args, name, source, noisy_input):
+def run_mesh(args, name, source, noisy_input, level=0.2, kind="isotropic"):
     """Every config on one mesh. source: the CLI's input arguments; noisy_input: whether the CLI
-    adds the paper's noise (then the clean mesh is the reference) or the input is the noisy one."""
+    adds noise of sigma = level x mean edge (kind: isotropic or along the normals; then the
+    clean mesh is the reference) or the input is the noisy one."""
     work = os.path.join(args.work, name)
     os.makedirs(work, exist_ok=True)
     clean, noisy = os.path.join(work, "clean.off"), os.path.join(work, "noisy.off")
     if noisy_input:
-        source = source + ["--add-noise", "0.2", "--seed", "1"]
+        source = source + ["--add-noise", str(level), "--noise-direction", kind, "--seed", "1"]
         files = ["--clean-output", clean, "--noisy-output", noisy]
     else:
         clean = noisy = source[0]
@@ -137,6 +141,9 @@ def main():
     parser.add_argument("--volume", default=os.path.join(ROOT, ".cache/data/images/liver.inr.gz"),
                         help="the CT segmentation of the medical case (label 127 of liver.inr)")
     parser.add_argument("--no-volume", action="store_true", help="skip the medical case")
+    parser.add_argument("--levels", default="0.2",
+                        help="noise sigmas in mean edge lengths (the paper's: 0.2)")
+    parser.add_argument("--kinds", default="isotropic", help="isotropic and/or normal")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--out", default=os.path.join(ROOT, "bench/results/table"))
     parser.add_argument("--work", default=os.path.join(ROOT, "bench/results/work"))
@@ -150,7 +157,10 @@ def main():
         path = os.path.join(args.meshes, name + ".off")
         if not os.path.exists(path):
             sys.exit(f"missing {path}: run scripts/fetch_data.sh first")
-        rows += run_mesh(args, name, [path], noisy_input=True)
+        for kind in args.kinds.split(","):
+            for level in (float(x) for x in args.levels.split(",")):
+                case = name if (level, kind) == (0.2, "isotropic") else f"{name} {kind} {level}"
+                rows += run_mesh(args, case, [path], True, level, kind)
     if args.generated:
         rows += run_mesh(args, args.generated, ["--generate", args.generated], noisy_input=True)
     if not args.no_volume:

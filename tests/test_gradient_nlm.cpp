@@ -220,6 +220,74 @@ void test_volume_preserved(void **) {
     mdn_params_destroy(p);
 }
 
+// Sharp edges: the reconstruction alone rounds them and loses volume there; the default's
+// volume correction keeps a box's volume within 0.3%, without it the box shrinks more.
+void test_box_volume_kept(void **) {
+    const MeshData clean = mdn::tools::box(16, 1.0);
+    const MeshData noisy = test::noisy(clean, 0.2, 15);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const double kept = volume(test::denoise(noisy, p)) / volume(clean);
+    assert_int_equal(mdn_params_set_int(p, "preserve_volume", 0), MDN_OK);
+    const double uncorrected = volume(test::denoise(noisy, p)) / volume(clean);
+    print_message("box volume ratio %.5f (uncorrected %.5f)\n", kept, uncorrected);
+    assert_true(std::abs(kept - 1.0) < 0.003);
+    assert_true(std::abs(uncorrected - 1.0) > std::abs(kept - 1.0));
+    mdn_params_destroy(p);
+}
+
+struct RoundCount {
+    int solves = 0;
+};
+
+int count_rounds(void *user, double fraction, const char *stage) {
+    (void)fraction;
+    if (std::string(stage) == "solve") ++static_cast<RoundCount *>(user)->solves;
+    return 0;
+}
+
+int rounds_of(const MeshData &m, const mdn_params *p) {
+    mdn_mesh *mesh = test::create(m);
+    RoundCount count;
+    assert_int_equal(mdn_denoise(mesh, p, count_rounds, &count), MDN_OK);
+    mdn_mesh_destroy(mesh);
+    return count.solves / 2; // "solve" is reported at the start and the end of a round
+}
+
+// Adaptive rounds go on while they remove noise: one for a clean sphere, more for a noisy one,
+// and on a box under heavy noise they beat three fixed rounds.
+void test_rounds_adapt_to_the_noise(void **) {
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    const MeshData sphere = mdn::tools::icosphere(4, 1.0);
+    const int clean_rounds = rounds_of(sphere, p),
+              noisy_rounds = rounds_of(test::noisy(sphere, 0.3, 16), p);
+    const MeshData box = mdn::tools::box(16, 1.0), heavy = test::noisy(box, 0.5, 16);
+    const double adaptive = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
+    assert_int_equal(mdn_params_set_int(p, "iterations", 3), MDN_OK);
+    const double fixed = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
+    print_message("sphere: %d round(s) clean, %d noisy; box at 0.5: %.2f deg (3 rounds %.2f)\n",
+                  clean_rounds, noisy_rounds, adaptive, fixed);
+    assert_int_equal(clean_rounds, 1);
+    assert_true(noisy_rounds >= 3 && noisy_rounds <= 10);
+    assert_true(adaptive < 0.9 * fixed);
+    mdn_params_destroy(p);
+}
+
+// The domain smoothing stops once no face is folded: noise along the normals of a plane folds
+// nothing, so the default equals domain_smoothing 0 bit for bit; isotropic heavy noise folds
+// faces, and the default then smooths the domain.
+void test_domain_smoothing_only_unfolds(void **) {
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM),
+               *none = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(none, "domain_smoothing", 0), MDN_OK);
+    MeshData along = mdn::tools::grid_patch(20, 1.0);
+    mdn::tools::add_gaussian_noise(along, 0.1, 17, mdn::tools::NoiseDirection::Normal);
+    assert_true(test::bit_identical(test::denoise(along, p), test::denoise(along, none)));
+    const MeshData folded = test::noisy(mdn::tools::grid_patch(20, 1.0), 0.5, 17);
+    assert_false(test::bit_identical(test::denoise(folded, p), test::denoise(folded, none)));
+    mdn_params_destroy(none);
+    mdn_params_destroy(p);
+}
+
 void test_threads_bit_identical(void **) {
     MDN_REQUIRE_THREADS();
     const MeshData noisy = test::noisy(mdn::tools::box(12, 1.0), 0.2, 9);
@@ -344,6 +412,9 @@ int main() {
         cmocka_unit_test(test_solvers_agree),
         cmocka_unit_test(test_identity_both_formulations),
         cmocka_unit_test(test_patch_similarity_takes_effect),
+        cmocka_unit_test(test_box_volume_kept),
+        cmocka_unit_test(test_rounds_adapt_to_the_noise),
+        cmocka_unit_test(test_domain_smoothing_only_unfolds),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

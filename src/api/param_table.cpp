@@ -13,6 +13,10 @@
 namespace mdn {
 namespace {
 
+const char *const kFixBoundaryDoc =
+    "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
+    "(vertices on non-manifold edges and bow-tie vertices are always fixed)";
+
 // The rows of one method's parameters, each bound to a member of its options struct O. The
 // default of a row is the member's initialiser.
 template <class O> class Rows {
@@ -54,10 +58,8 @@ public:
             });
     }
     // The parameters every method has.
-    Rows &common() {
-        flag("fix_boundary", &O::fix_boundary,
-             "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
-             "(vertices on non-manifold edges and bow-tie vertices are always fixed)");
+    Rows &common(const char *fix_boundary_doc = kFixBoundaryDoc) {
+        flag("fix_boundary", &O::fix_boundary, fix_boundary_doc);
         return integer("threads", &O::threads, 0, 1024,
                        "maximum number of threads inside a call; 0 = all the runtime offers");
     }
@@ -128,17 +130,29 @@ MethodSpec gradient_nlm_row() {
               "radius of the search window, in mean edge lengths (0 = no filtering)")
         .real("h_scale", &O::h_scale, 1e-3, 1000,
               "h = h_scale x spread of the local edge lengths (paper: 10-15)")
+        .choice("h_rule", &O::h_rule,
+                {{"edge-spread", gradient_nlm::HRule::EdgeSpread},
+                 {"noise", gradient_nlm::HRule::Noise}},
+                "h of the patch similarity: h_scale x the spread of the local edge lengths "
+                "(edge-spread, our reading of the paper) or h_scale x the measured noise of the "
+                "mesh entering the round (noise, the image-NLM rule)")
         .real("spread_floor", &O::spread_floor, 1e-6, 10,
               "least edge-length spread in h, in mean edge lengths (keeps h > 0 on regular "
               "meshes)")
         .real("normal_sigma", &O::normal_sigma, 0, 4,
               "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' "
               "smoothed normals (0 = off, the paper)")
+        .flag("range_follows_noise", &O::range_follows_noise,
+              "1 = normal_sigma holds for noise of 0.2 mean edges or more; below, it narrows in "
+              "proportion to the input's measured noise (not below 0.1)")
         .flag("reproject", &O::reproject,
               "1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)")
         .integer("domain_smoothing", &O::domain_smoothing, 0, 100,
                  "uniform-Laplacian steps on the copy the first iteration's operators are built on "
                  "(0 = the paper)")
+        .flag("domain_until_unfolded", &O::domain_until_unfolded,
+              "1 = stop the domain smoothing as soon as no face is folded over (its normal "
+              "against its neighbourhood's), so unfolded input gets none")
         .real("domain_step", &O::domain_step, 1e-3, 1,
               "step size of those steps, a fraction of the umbrella vector")
         .flag("reuse_domain", &O::reuse_domain,
@@ -165,13 +179,16 @@ MethodSpec gradient_nlm_row() {
         .flag("preserve_volume", &O::preserve_volume,
               "closed meshes: after each round one common offset along the vertex normals "
               "restores the input's enclosed volume (0 = the paper)")
-        .common();
+        .common("1 = vertices on open boundaries keep their positions; 0 = they are denoised "
+                "too, sliding along the surface normal and the boundary curve, never across it "
+                "(vertices on non-manifold edges and bow-tie vertices are always fixed)");
     return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &gradient_nlm::run, rows,
                   {{"paper",
                     {{"iterations", 3},
                      {"patch_similarity", 1},
                      {"preserve_volume", 0},
                      {"fix_boundary", 1},
+                     {"domain_until_unfolded", 0},
                      {"search_radius", 6.0},
                      {"h_scale", 10.0},
                      {"normal_sigma", 0.0},

@@ -48,14 +48,17 @@
 #include "geometry/patch_descriptor.hpp"
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
 namespace mdn::gradient_nlm {
 namespace {
 
-constexpr int kChunk = 4096;                 // faces between two progress reports
-constexpr int kMostAdaptiveRounds = 10;      // iterations 0: at most this many rounds
+constexpr int kChunk = 4096;            // faces between two progress reports
+constexpr int kMostAdaptiveRounds = 10; // iterations 0: at most this many rounds
+constexpr double kRangeReference = 0.2; // range_follows_noise: normal_sigma is for this noise
+constexpr double kLeastRange = 0.1;
 constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 
 // Per-thread scratch, created once per run.
@@ -101,7 +104,11 @@ public:
         const bool adaptive = s_.iterations == 0;
         const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
         const double volume = preserves_volume() ? signed_volume(mesh_, input_) : 0.0;
-        double noise = adaptive ? estimate_noise_sigma(mesh_, current, threads_) : 0.0;
+        const double input_noise = adaptive || s_.range_follows_noise
+                                       ? estimate_noise_sigma(mesh_, current, threads_)
+                                       : 0.0;
+        const double input_edge = mean_edge_length(mesh_, current);
+        double noise = input_noise;
         for (int it = 0; it < rounds; ++it) {
             // Adaptive: round k covers [1 - 2^-k, 1 - 2^-(k+1)) of the progress (the count is
             // not known in advance), the last one the rest.
@@ -110,6 +117,13 @@ public:
                 begin = 1.0 - std::ldexp(1.0, -it);
                 span = it + 1 < rounds ? std::ldexp(1.0, -it - 1) : 1.0 - begin;
             }
+            range_ = s_.normal_sigma;
+            if (s_.range_follows_noise)
+                range_ = std::clamp(s_.normal_sigma * input_noise / (kRangeReference * input_edge),
+                                    kLeastRange, s_.normal_sigma);
+            round_noise_ = noise;
+            if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)
+                round_noise_ = estimate_noise_sigma(mesh_, current, threads_);
             iterate(it, current, begin, span);
             if (!boundary_.empty()) slide_boundary(current);
             if (volume != 0.0) restore_volume(volume, current);
@@ -272,12 +286,26 @@ private:
         progress_.report(1.0, "solve");
     }
 
+    // Faces folded over: their normal points away from the area-weighted normal of the faces
+    // sharing a vertex with them (what tangential noise does to small triangles).
+    int folded_faces(const Points &positions) const {
+        FaceGradients g;
+        compute_face_gradients(mesh_, positions, threads_, g);
+        std::vector<Vec3> frames;
+        frame_normals(mesh_, g, threads_, frames);
+        int folded = 0;
+        for (int t = 0; t < mesh_.triangle_count(); ++t)
+            folded += g.normals[t].dot(frames[t]) < 0.0;
+        return folded;
+    }
+
     // The face gradients of the mesh smoothed by domain_smoothing umbrella steps.
     FaceGradients smoothed_copy(const Points &current) const {
         Points smoothed = current, next;
         std::vector<double> uniform;
         edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
         for (int k = 0; k < s_.domain_smoothing; ++k) {
+            if (s_.domain_until_unfolded && folded_faces(smoothed) == 0) break;
             umbrella_step(mesh_, smoothed, uniform, s_.domain_step, rim_.empty() ? fixed_ : rim_,
                           threads_, next);
             smoothed.swap(next);
@@ -310,12 +338,13 @@ private:
 
     void filter(const FaceGradients &g, double mean_edge) {
         const double radius = s_.search_radius * mean_edge;
-        const double inverse_normal2 =
-            s_.normal_sigma > 0 ? 1.0 / (s_.normal_sigma * s_.normal_sigma) : 0.0;
+        const double inverse_normal2 = range_ > 0 ? 1.0 / (range_ * range_) : 0.0;
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
-            const double h = s_.patch_similarity ? s_.h_scale * spread_[t] / mean_edge : 1.0;
+            const double h = !s_.patch_similarity        ? 1.0
+                             : s_.h_rule == HRule::Noise ? s_.h_scale * round_noise_ / mean_edge
+                                                         : s_.h_scale * spread_[t] / mean_edge;
             const double inverse_h2 = 1.0 / (h * h);
             Mat3 sum = Mat3::Zero();
             double total = 0.0;
@@ -349,7 +378,9 @@ private:
     const int threads_;
     Progress &progress_;
     const VertexMask &fixed_;
-    VertexMask rim_; // fixed_ plus the open boundary, which the domain smoothing holds
+    double range_ = 0.0;       // the normal_sigma of this round
+    double round_noise_ = 0.0; // the noise measured on the mesh entering this round
+    VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds
     struct BoundaryVertex {
         int vertex, previous, next;
     };

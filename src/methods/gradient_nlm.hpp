@@ -12,33 +12,48 @@ namespace mdn::gradient_nlm {
 
 // Lengths are in mean edge lengths of the mesh entering each iteration; each "0 = the paper"
 // switch names the paper's own behaviour.
+// How the patch similarity's h is set: from the spread of the edge lengths around the face (our
+// reading of the paper), or from the measured noise of the mesh entering the round (the
+// image-NLM rule: h proportional to the noise's sigma).
+enum class HRule { EdgeSpread = 0, Noise = 1 };
+
 struct Options {
-    int iterations = 0;            // rounds; 0 = adaptive, up to 10 (see stop_ratio)
-    double stop_ratio = 0.7;       // adaptive: stop after a round that leaves more than this
-                                   // fraction of the noise measured before it         // filter +
-                                   // reconstruction rounds (paper: 2-3)
-    bool patch_similarity = false; // weigh by B-spline patch similarity (the paper); false skips
-                                   // the descriptor stage: the range term alone weighs
-    int patch_samples = 7;         // s: the similarity patch is sampled on an s x s grid (paper: 7)
-    double patch_radius = 2.0;     // half-width of the similarity patch, mean edge lengths
+    // Rounds of filter + reconstruction (paper: 2-3); 0 = adaptive: after each round the noise
+    // is measured again (geometry/noise_estimate.hpp), and the round that leaves more than
+    // stop_ratio of the noise measured before it is the last (at most 10 rounds).
+    int iterations = 0;
+    double stop_ratio = 0.7;
+    // Weigh the non-local means by B-spline patch similarity (the paper); false skips the
+    // descriptor stage: the range term and the window alone weigh (the ablation: the same
+    // quality, 30% less time).
+    bool patch_similarity = false;
+    int patch_samples = 7;      // s: the similarity patch is sampled on an s x s grid (paper: 7)
+    double patch_radius = 2.0;  // half-width of the similarity patch, mean edge lengths
     double patch_sigma = 2.0;   // a: std. deviation of the patch samples' Gaussian weights, samples
     double search_radius = 3.0; // radius of the search window, mean edge lengths; 0 = no filter
     double h_scale = 10.0;      // h = h_scale x the local edge-length spread (paper: 10-15)
+    HRule h_rule = HRule::EdgeSpread;
     double spread_floor = 0.02; // least edge-length spread, mean edge lengths (keeps h > 0)
     double normal_sigma = 0.35; // range term on the faces' frame normals; 0 = off (the paper)
-    bool reproject = true;      // nearest tangent projector after filtering; false = the paper
-    int domain_smoothing = 2;   // umbrella steps on the first domain mesh; 0 = the paper
-    double domain_step = 0.5;   // step size of those umbrella steps (fraction of the umbrella)
-    bool reuse_domain = false;  // keep the first domain (one factorisation); false = the paper
+    // normal_sigma holds for measured input noise of 0.2 mean edges or more; below, it narrows
+    // in proportion (not below 0.1), so light noise keeps fine detail.
+    bool range_follows_noise = false;
+    bool reproject = true;    // nearest tangent projector after filtering; false = the paper
+    int domain_smoothing = 2; // most umbrella steps on the first domain mesh; 0 = the paper
+    bool domain_until_unfolded = true; // stop those steps once no face is folded over
+    double domain_step = 0.5;          // step size of those steps (fraction of the umbrella vector)
+    bool reuse_domain = false; // keep the first domain (one factorisation); false = the paper
     PoissonFormulation formulation = PoissonFormulation::Galerkin; // LeastSquares = the paper
     SolverKind solver = SolverKind::Auto;
     double solver_tolerance = 1e-6; // cg: residual reduction relative to its start
     double barycenter_weight = 1.0; // beta of the barycenter constraints (paper: 1)
-    bool preserve_volume = true;    // closed meshes: one common normal offset per round keeps
-                                    // the enclosed volume of the input; false = the paper
-    bool fix_boundary = false;      // open-boundary vertices stay (core/denoise.hpp); false:
-                                    // they slide along the surface normal and the boundary
-    int threads = 0;                // most threads inside the call; 0 = what the runtime offers
+    // Closed meshes: after each round one common offset along the vertex normals restores the
+    // input's enclosed volume; false = the paper.
+    bool preserve_volume = true;
+    // Open-boundary vertices stay (core/denoise.hpp); false: they slide along the surface
+    // normal and the boundary curve, never across it.
+    bool fix_boundary = false;
+    int threads = 0; // most threads inside the call; 0 = what the runtime offers
 };
 
 // input: n x 3 positions (normalised, core/normalization.hpp); fixed: the vertices that stay;
