@@ -115,7 +115,8 @@ def write(out, rows, names):
     cases = sorted({(r["mesh"], r["kind"], r["sigma"]) for r in rows},
                    key=lambda c: (c[0], c[1], c[2]))
     by = {(r["mesh"], r["kind"], r["sigma"], r["variant"]): r for r in rows}
-    lines = ["# Ablation of the default (bench/ablation.py)", "",
+    command = " ".join(["bench/ablation.py"] + [f"'{a}'" if " " in a else a for a in sys.argv[1:]])
+    lines = ["# Ablation of the default", "", f"Command: `{command}`", "",
              f"{len(cases)} cases: " + ", ".join(sorted({c[0] for c in cases})) +
              "; sigma " + ", ".join(str(s) for s in sorted({c[2] for c in cases})) +
              " x mean edge; " + " and ".join(sorted({c[1] for c in cases})) + " noise, seed 1.",

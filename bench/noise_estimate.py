@@ -29,7 +29,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "bench/results/noise_estimate"))
     args = ap.parse_args()
     meshes = args.only.split(",") if args.only else HELD_OUT if args.held_out else BENCHMARK
-    lines = ["# Noise estimate / true sigma (bench/noise_estimate.py)", "",
+    command = " ".join(["bench/noise_estimate.py"] + sys.argv[1:])
+    lines = ["# Noise estimate / true sigma", "", f"Command: `{command}`", "",
              "| mesh | " + " | ".join(f"iso {l}" for l in LEVELS) + " | " +
              " | ".join(f"normal {l}" for l in LEVELS) + " |", "|---|" + "---|" * 8]
     worst = {l: 0.0 for l in LEVELS}
