@@ -134,6 +134,9 @@ mdn_status mdn_method_from_name(const char *name, mdn_method *method) {
 
 /* ---- parameters ---- */
 
+} // extern "C"
+
+// C++ helpers of the entry points below (C++ linkage).
 namespace {
 
 const mdn::MethodSpec &method_spec(mdn_method method) {
@@ -150,6 +153,8 @@ const mdn::ParamSpec *find_param(const mdn_params *params, const char *name) {
 }
 
 } // namespace
+
+extern "C" {
 
 mdn_status mdn_params_create(mdn_method method, mdn_params **out) {
     return guarded([&] {

@@ -5,7 +5,7 @@
 
 namespace mdn {
 
-void compute_face_gradients(const Mesh &mesh, const Points &positions, int threads,
+void compute_face_gradients(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
                             FaceGradients &out) {
     const int m = mesh.triangle_count();
     out.normals.resize(m);
@@ -52,7 +52,7 @@ Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &p
 }
 
 void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
-                int threads, Points &out) {
+                [[maybe_unused]] int threads, Points &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
     out.resize(n, 3);

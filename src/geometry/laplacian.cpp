@@ -38,7 +38,8 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
 }
 
 void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const VertexMask &fixed, int threads, Points &out) {
+                   double step, const VertexMask &fixed, [[maybe_unused]] int threads,
+                   Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
     out.resize(n, 3);

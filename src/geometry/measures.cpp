@@ -46,7 +46,7 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
+void edge_length_moments(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
                          std::vector<Eigen::Vector3d> &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(mesh.vertex_count());
@@ -67,7 +67,7 @@ double edge_length_spread(const Eigen::Vector3d &moments, double floor) {
     return std::max(std::sqrt(std::max(moments[2] / moments[0] - mean * mean, 0.0)), floor);
 }
 
-void vertex_normals(const Mesh &mesh, const Points &positions, int threads,
+void vertex_normals(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
                     std::vector<Vec3> &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     out.resize(mesh.vertex_count());

@@ -70,7 +70,8 @@ struct Scratch {
 };
 
 // Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
-void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::vector<Vec3> &out) {
+void frame_normals(const Mesh &mesh, const FaceGradients &g, [[maybe_unused]] int threads,
+                   std::vector<Vec3> &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     out.resize(mesh.triangle_count());
 #pragma omp parallel for schedule(static) num_threads(threads)

@@ -25,7 +25,7 @@ namespace {
 
 // The patch frame: the mean of the vertex normals over the 1-ring, less noisy than the vertex's
 // own (a tilted frame adds a height ramp to the patch larger than the noise).
-void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threads,
+void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, [[maybe_unused]] int threads,
                    std::vector<Vec3> &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(normals.size());

@@ -13,7 +13,7 @@ constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
 constexpr int kMaxIterations = 5000;
 
 // Column-wise dot products a_j . b_j, summed block by block in a fixed order.
-Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
+Eigen::VectorXd column_dots(const Block &a, const Block &b, [[maybe_unused]] int threads) {
     const Eigen::Index n = a.rows(), blocks = (n + kBlock - 1) / kBlock;
     Eigen::MatrixXd partial(a.cols(), blocks);
 #pragma omp parallel for schedule(static) num_threads(threads)
