@@ -67,18 +67,23 @@ double edge_length_spread(const Eigen::Vector3d &moments, double floor) {
     return std::max(std::sqrt(std::max(moments[2] / moments[0] - mean * mean, 0.0)), floor);
 }
 
+Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    Vec3 sum = Vec3::Zero();
+    for (int s = vf.begin(v); s < vf.end(v); ++s) {
+        const Triangle &t = mesh.triangles[vf.items[s]];
+        sum += (point(positions, t[1]) - point(positions, t[0]))
+                   .cross(point(positions, t[2]) - point(positions, t[0]));
+    }
+    return sum;
+}
+
 void vertex_normals(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
                     std::vector<Vec3> &out) {
-    const Adjacency &vf = mesh.topology.vertex_faces;
     out.resize(mesh.vertex_count());
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int v = 0; v < mesh.vertex_count(); ++v) {
-        Vec3 sum = Vec3::Zero();
-        for (int s = vf.begin(v); s < vf.end(v); ++s) {
-            const Triangle &t = mesh.triangles[vf.items[s]];
-            sum += (point(positions, t[1]) - point(positions, t[0]))
-                       .cross(point(positions, t[2]) - point(positions, t[0]));
-        }
+        const Vec3 sum = fan_area_vector(mesh, positions, v);
         const double norm = sum.norm();
         out[v] = norm > 0.0 ? Vec3(sum / norm) : Vec3::Zero();
     }

@@ -11,6 +11,10 @@ double mean_edge_length(const Mesh &mesh, const Points &positions);
 // Diagonal of the axis-aligned bounding box of the vertices that triangles use.
 double bounding_box_diagonal(const Mesh &mesh, const Points &positions);
 
+// Twice the area-weighted normal of the faces around vertex v, unnormalised (sum of the faces'
+// cross products): the direction of its area-weighted normal.
+Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v);
+
 // Area-weighted vertex normals, unit (zero for a vertex whose faces have no area). Parallel per
 // vertex, deterministic.
 void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);

@@ -28,8 +28,9 @@ struct Residual {
     std::vector<std::pair<int, double>> terms; // (vertex, coefficient), v itself included
 };
 
+// rows: scratch for the fit's design rows (reused across calls, no allocation once grown).
 bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
-                      const std::vector<int> &ring, Residual &out) {
+                      const std::vector<int> &ring, std::vector<Vector6> &rows, Residual &out) {
     if (ring.size() < 10) return false; // v and at least 9 neighbours for 6 unknowns
     const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1), pv = point(positions, v);
     // Coordinates in units of the ring's mean distance, so the system is well scaled.
@@ -39,7 +40,7 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
     radius /= static_cast<double>(ring.size() - 1);
     if (!(radius > 0.0)) return false;
     Matrix6 A = Matrix6::Zero();
-    std::vector<Vector6> rows(ring.size());
+    rows.resize(ring.size());
     for (std::size_t k = 1; k < ring.size(); ++k) {
         const Vec3 d = (point(positions, ring[k]) - pv) / radius;
         const double u = d.dot(e1), w = d.dot(e2);
@@ -83,6 +84,7 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     std::vector<std::uint8_t> valid(needed.size(), 0);
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> rings(threads);
+    std::vector<std::vector<Vector6>> rows(threads);
     ExceptionCollector errors;
     const int needed_count = static_cast<int>(needed.size());
 #pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
@@ -92,7 +94,8 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
             if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0) return;
             std::vector<int> &ring = rings[thread_index()];
             walkers[thread_index()].vertex_rings(u, 2, ring);
-            valid[i] = quadric_residual(positions, u, normals[u], ring, residuals[i]);
+            valid[i] = quadric_residual(positions, u, normals[u], ring, rows[thread_index()],
+                                        residuals[i]);
         });
     errors.rethrow();
 

@@ -108,7 +108,12 @@ public:
         const double input_noise = adaptive || s_.range_follows_noise
                                        ? estimate_noise_sigma(mesh_, current, threads_)
                                        : 0.0;
-        const double input_edge = mean_edge_length(mesh_, current);
+        // The range of every round (range_follows_noise: from the input's noise).
+        range_ = s_.normal_sigma;
+        if (s_.range_follows_noise)
+            range_ = std::clamp(s_.normal_sigma * input_noise /
+                                    (kRangeReference * mean_edge_length(mesh_, current)),
+                                kLeastRange, s_.normal_sigma);
         double noise = input_noise;
         for (int it = 0; it < rounds; ++it) {
             // Adaptive: round k covers [1 - 2^-k, 1 - 2^-(k+1)) of the progress (the count is
@@ -118,17 +123,13 @@ public:
                 begin = 1.0 - std::ldexp(1.0, -it);
                 span = it + 1 < rounds ? std::ldexp(1.0, -it - 1) : 1.0 - begin;
             }
-            range_ = s_.normal_sigma;
-            if (s_.range_follows_noise)
-                range_ = std::clamp(s_.normal_sigma * input_noise / (kRangeReference * input_edge),
-                                    kLeastRange, s_.normal_sigma);
             round_noise_ = noise;
             if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)
                 round_noise_ = estimate_noise_sigma(mesh_, current, threads_);
             iterate(it, current, begin, span);
             if (!boundary_.empty()) slide_boundary(current);
             if (volume != 0.0) restore_volume(volume, current);
-            if (!adaptive) continue;
+            if (!adaptive || it + 1 == rounds) continue;
             // Stop once a round no longer lowers the measured noise by the factor stop_ratio:
             // what further rounds remove is shape (organic detail erodes round by round), not
             // noise (geometry/noise_estimate.hpp).
@@ -201,14 +202,7 @@ private:
     void slide_boundary(Points &current) const {
         for (const BoundaryVertex &b : boundary_) {
             const Vec3 tangent = point(current, b.next) - point(current, b.previous);
-            Vec3 normal = Vec3::Zero();
-            const Adjacency &vf = mesh_.topology.vertex_faces;
-            for (int s = vf.begin(b.vertex); s < vf.end(b.vertex); ++s) {
-                const Triangle &t = mesh_.triangles[vf.items[s]];
-                normal += (point(current, t[1]) - point(current, t[0]))
-                              .cross(point(current, t[2]) - point(current, t[0]));
-            }
-            const Vec3 across = normal.cross(tangent);
+            const Vec3 across = fan_area_vector(mesh_, current, b.vertex).cross(tangent);
             if (!(across.squaredNorm() > 0.0)) continue;
             const Vec3 unit = across.normalized();
             const Vec3 move = point(current, b.vertex) - point(input_, b.vertex);
@@ -289,9 +283,7 @@ private:
 
     // Faces folded over: their normal points away from the area-weighted normal of the faces
     // sharing a vertex with them (what tangential noise does to small triangles).
-    int folded_faces(const Points &positions) const {
-        FaceGradients g;
-        compute_face_gradients(mesh_, positions, threads_, g);
+    int folded_faces(const FaceGradients &g) const {
         std::vector<Vec3> frames;
         frame_normals(mesh_, g, threads_, frames);
         int folded = 0;
@@ -305,13 +297,16 @@ private:
         Points smoothed = current, next;
         std::vector<double> uniform;
         edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
+        FaceGradients domain;
         for (int k = 0; k < s_.domain_smoothing; ++k) {
-            if (s_.domain_until_unfolded && folded_faces(smoothed) == 0) break;
+            if (s_.domain_until_unfolded) {
+                compute_face_gradients(mesh_, smoothed, threads_, domain);
+                if (folded_faces(domain) == 0) return domain;
+            }
             umbrella_step(mesh_, smoothed, uniform, s_.domain_step, rim_.empty() ? fixed_ : rim_,
                           threads_, next);
             smoothed.swap(next);
         }
-        FaceGradients domain;
         compute_face_gradients(mesh_, smoothed, threads_, domain);
         return domain;
     }
@@ -379,7 +374,7 @@ private:
     const int threads_;
     Progress &progress_;
     const VertexMask &fixed_;
-    double range_ = 0.0;       // the normal_sigma of this round
+    double range_ = 0.0;       // the normal_sigma of every round
     double round_noise_ = 0.0; // the noise measured on the mesh entering this round
     VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds
     struct BoundaryVertex {
