@@ -5,10 +5,6 @@
 #include "core/buffers.hpp"
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
-#include "core/normalization.hpp"
-#include "core/parallel.hpp"
-#include "geometry/measures.hpp"
-#include "geometry/noise_estimate.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -96,13 +92,7 @@ mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma) {
     return mdn::guarded([&] {
         require_not_null(mesh, "mesh");
         require_not_null(sigma, "sigma");
-        *sigma = 0.0;
-        const mdn::Mesh &m = mesh->mesh;
-        const double diagonal = mdn::bounding_box_diagonal(m, m.positions);
-        if (diagonal == 0.0) return;
-        const mdn::Normalization frame(m, diagonal);
-        *sigma = frame.scale() *
-                 mdn::estimate_noise_sigma(m, frame.apply(m.positions), mdn::resolve_threads(0));
+        *sigma = mdn::measure_noise(mesh->mesh);
     });
 }
 

@@ -2,7 +2,9 @@
 
 #include "core/error.hpp"
 #include "core/normalization.hpp"
+#include "core/parallel.hpp"
 #include "geometry/measures.hpp"
+#include "geometry/noise_estimate.hpp"
 
 #include <string>
 
@@ -28,6 +30,14 @@ void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
     progress.enter(1.0, 1.0);
     progress.report(1.0, "done");
     mesh.positions.swap(denoised); // the only lasting write to the mesh: all or nothing
+}
+
+double measure_noise(const Mesh &mesh) {
+    const double diagonal = bounding_box_diagonal(mesh, mesh.positions);
+    if (diagonal == 0.0) return 0.0;
+    const Normalization frame(mesh, diagonal);
+    return frame.scale() *
+           estimate_noise_sigma(mesh, frame.apply(mesh.positions), resolve_threads(0));
 }
 
 } // namespace mdn

@@ -26,4 +26,9 @@ struct MethodCall {
 // included) the positions are unchanged.
 void denoise(Mesh &mesh, const MethodCall &method, Progress &progress);
 
+// The noise of mesh.positions in the mesh's units (geometry/noise_estimate.hpp), measured in
+// normalised coordinates like a denoise, so any finite scale works; 0 when the used vertices
+// coincide.
+double measure_noise(const Mesh &mesh);
+
 } // namespace mdn
