@@ -8,7 +8,6 @@ include(CMakePackageConfigHelpers)
 option(MDN_BUILD_TOOLS "Build the meshdenoise command-line tools" ON)
 option(MDN_BUILD_TESTS "Build the test suite" ON)
 option(MDN_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for the factorisation (GPL parts: off by default)" OFF)
-option(MDN_WITH_OPENMP "Parallelise with OpenMP" ON)
 option(MDN_BUILD_FUZZER "Build the libFuzzer target (clang; scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -25,15 +24,14 @@ set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-if(MDN_WITH_OPENMP)
-  find_package(OpenMP REQUIRED COMPONENTS CXX)
-endif()
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 if(MDN_WITH_CHOLMOD)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CHOLMOD REQUIRED IMPORTED_TARGET cholmod)
 endif()
 
-set(MDN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
+set(MDN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 # ---- the library: one object library, packaged as shared and static --------------------------
 file(GLOB_RECURSE MDN_CORE_SOURCES CONFIGURE_DEPENDS
@@ -49,9 +47,7 @@ target_include_directories(mdn_objects
 target_compile_definitions(mdn_objects PRIVATE MDN_BUILDING_LIBRARY)
 target_compile_options(mdn_objects PRIVATE ${MDN_WARNINGS})
 target_link_libraries(mdn_objects PUBLIC Eigen3::Eigen)
-if(MDN_WITH_OPENMP)
-  target_link_libraries(mdn_objects PUBLIC OpenMP::OpenMP_CXX)
-endif()
+target_link_libraries(mdn_objects PUBLIC Threads::Threads)
 if(MDN_WITH_CHOLMOD)
   target_compile_definitions(mdn_objects PUBLIC MDN_WITH_CHOLMOD)
   target_link_libraries(mdn_objects PUBLIC PkgConfig::CHOLMOD)
@@ -59,8 +55,7 @@ endif()
 
 # Both packagings take the objects; neither links mdn_objects itself (that would add the
 # objects a second time).
-set(MDN_PRIVATE_DEPS $<$<BOOL:${MDN_WITH_OPENMP}>:OpenMP::OpenMP_CXX>
-                     $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
+set(MDN_PRIVATE_DEPS Threads::Threads $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
 add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
 set_target_properties(meshdenoise PROPERTIES

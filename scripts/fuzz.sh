@@ -7,7 +7,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${FUZZ_SECONDS:-60}
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1"
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DMDN_WITH_OPENMP=OFF -DMDN_BUILD_TOOLS=OFF -DMDN_BUILD_TESTS=OFF -DMDN_BUILD_FUZZER=ON \
+    -DMDN_BUILD_TOOLS=OFF -DMDN_BUILD_TESTS=OFF -DMDN_BUILD_FUZZER=ON \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" >/dev/null
 cmake --build "$root/build-fuzz" -j"$(nproc)" --target fuzz_denoise
 work=$root/build-fuzz/corpus

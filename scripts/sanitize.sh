@@ -18,8 +18,7 @@ pattern="^($(IFS='|'; echo "${tests[*]}"))\$"
 ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)" -R "$pattern"
 
 if [ -x "$root/build/tests/test_api" ]; then
-  # One OpenMP thread: libgomp's pool is not a leak but keeps memcheck's report noisy.
-  OMP_NUM_THREADS=1 valgrind --quiet --error-exitcode=1 --leak-check=full \
+  valgrind --quiet --error-exitcode=1 --leak-check=full \
       --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect \
       "$root/build/tests/test_api"
   echo "valgrind memcheck: test_api clean"

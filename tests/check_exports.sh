@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The shared object exports only the C API (mdn_*) and carries SONAME libmeshdenoise.so.0.
+# The shared object exports only the C API (mdn_*), carries SONAME libmeshdenoise.so.0 and needs
+# no OpenMP runtime (libgomp reads OMP_* variables and prints; the library does neither).
 set -euo pipefail
 lib=$1
 symbols=$(nm -D --defined-only "$lib" | awk '{print $3}')
@@ -15,4 +16,6 @@ if [ "$declared" != "$exported" ]; then
 fi
 soname=$(objdump -p "$lib" | awk '/SONAME/ {print $2}')
 [ "$soname" = "libmeshdenoise.so.0" ] || { echo "SONAME is '$soname'"; exit 1; }
+needed=$(objdump -p "$lib" | awk '/NEEDED/ {print $2}')
+if grep -qE 'gomp|libomp|iomp' <<<"$needed"; then echo "links an OpenMP runtime:"; echo "$needed"; exit 1; fi
 echo "exports ok: $(wc -l <<<"$exported") mdn_* functions, SONAME $soname"

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/buffers.hpp"
+#include "core/parallel.hpp"
 #include "tools/mesh_data.hpp"
 
 #include <meshdenoise/meshdenoise.h>
@@ -30,17 +31,15 @@ using mdn::tools::MeshData;
 
 // The library's internal mesh of the data, in the caller's order (validated like
 // mdn_mesh_create; throws mdn::Error), for tests of internal components.
-// Thread-count determinism cannot be shown by a build without OpenMP (every call runs on one
-// thread): such a test skips and says so.
-#ifdef _OPENMP
-#define MDN_REQUIRE_THREADS() ((void)0)
-#else
+// Thread-count determinism cannot be shown on one processor (the library never runs more
+// threads than the machine offers, core/parallel.hpp): such a test skips and says so.
 #define MDN_REQUIRE_THREADS()                                                                      \
     do {                                                                                           \
-        print_message("built without OpenMP: one thread only, determinism not testable\n");        \
-        skip();                                                                                    \
+        if (mdn::resolve_threads(0) < 2) {                                                         \
+            print_message("one processor: one thread only, determinism not testable\n");           \
+            skip();                                                                                \
+        }                                                                                          \
     } while (0)
-#endif
 
 // The path of a real mesh from scripts/fetch_data.sh. Absent, the test skips locally, but
 // fails in CI (CI set in the environment), where the test command fetches the data first.

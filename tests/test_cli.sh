@@ -27,6 +27,7 @@ for method in gradient-nlm bilateral vertex-nlm taubin laplacian; do
   check "help lists $method" grep -q "^  $method\$" "$work/help"
   check "$method runs" "$cli" --generate sphere --add-noise 0.2 --method "$method" -q
 done
+check "OMP_NUM_THREADS is not read: nothing printed for a bad value" bash -c "OMP_NUM_THREADS=abc '$cli' --generate sphere --add-noise 0.2 -q 2>'$work/omp' && [ ! -s '$work/omp' ]"
 check "paper preset" "$cli" --generate box --add-noise 0.2 --method gradient-nlm --preset paper -q
 check "help shows bounds" grep -q 'default 0.5, in \[1e-06, 1\]' "$work/help"
 

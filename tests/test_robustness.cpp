@@ -6,6 +6,11 @@
 #include <atomic>
 #include <thread>
 
+#include <dirent.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 using test::MeshData;
 
 namespace {
@@ -178,8 +183,8 @@ void test_scale_invariance(void **) {
     }
 }
 
-// Four threads, each denoising its own mesh with OpenMP inside, give the sequential results;
-// a cancellation in one thread does not touch the others.
+// Four threads, each denoising its own mesh with the library's threads inside, give the sequential
+// results; a cancellation in one thread does not touch the others.
 void test_concurrent_handles(void **) {
     std::vector<MeshData> inputs;
     for (int i = 0; i < 4; ++i)
@@ -222,6 +227,87 @@ void test_concurrent_handles(void **) {
     mdn_params_destroy(p);
 }
 
+// The threads of this process now (/proc/self/task).
+int process_threads() {
+    DIR *dir = opendir("/proc/self/task");
+    if (!dir) return -1;
+    int count = 0;
+    while (const dirent *entry = readdir(dir))
+        count += entry->d_name[0] != '.';
+    closedir(dir);
+    return count;
+}
+
+// threads = 1024 on a machine with fewer processors runs one thread per processor (no more
+// per-thread buffers than processors), and the team is gone when the call returns (issue #13).
+void test_threads_capped_at_processors(void **) {
+    const MeshData input = test::noisy(mdn::tools::torus(1.0, 0.4, 60, 30), 0.2, 5);
+    const int before = process_threads();
+    assert_true(before >= 1);
+    struct Seen {
+        int most = 0;
+    } seen;
+    auto count = [](void *user, double, const char *) {
+        Seen *s = static_cast<Seen *>(user);
+        s->most = std::max(s->most, process_threads());
+        return 0;
+    };
+    for (int method = 0; method < static_cast<int>(mdn_method_count()); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        assert_int_equal(mdn_params_set_int(p, "threads", 1024), MDN_OK);
+        mdn_mesh *mesh = test::create(input);
+        seen.most = 0;
+        assert_int_equal(mdn_denoise(mesh, p, +count, &seen), MDN_OK);
+        assert_true(seen.most >= before);
+        assert_true(seen.most <= before + mdn::resolve_threads(0) - 1);
+        assert_int_equal(process_threads(), before); // joined before the call returned
+        mdn_mesh_destroy(mesh);
+        mdn_params_destroy(p);
+    }
+}
+
+// A process that may not create threads (RLIMIT_NPROC reached; as root, after dropping to an
+// unprivileged user, since the limit does not bind root) still denoises: the call runs on the
+// calling thread and gives the same result. Before issue #13, libgomp killed the process.
+void test_thread_creation_failure_is_survived(void **) {
+    MDN_REQUIRE_THREADS();
+    const MeshData input = test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 9);
+    const pid_t child = fork();
+    assert_true(child >= 0);
+    if (child == 0) {
+        mdn_params *p = nullptr;
+        mdn_params_create(MDN_METHOD_GRADIENT_NLM, &p);
+        mdn_params_set_int(p, "threads", 1);
+        mdn_mesh *reference = nullptr, *limited = nullptr;
+        mdn_mesh_create(input.xyz.data(), input.vertex_count(), input.triangles.data(),
+                        input.triangle_count(), &reference);
+        mdn_mesh_create(input.xyz.data(), input.vertex_count(), input.triangles.data(),
+                        input.triangle_count(), &limited);
+        if (mdn_denoise(reference, p, nullptr, nullptr) != MDN_OK) _exit(10);
+        if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) _exit(11);
+        const rlimit none = {0, 0};
+        if (setrlimit(RLIMIT_NPROC, &none) != 0) _exit(12);
+        // The limit is in force: a thread cannot start.
+        bool started = false;
+        try {
+            std::thread([] {}).join();
+            started = true;
+        } catch (const std::system_error &) {
+        }
+        if (started) _exit(13);
+        mdn_params_set_int(p, "threads", 0);
+        if (mdn_denoise(limited, p, nullptr, nullptr) != MDN_OK) _exit(14);
+        std::vector<double> a(input.xyz.size()), b(input.xyz.size());
+        mdn_mesh_get_vertices(reference, a.data(), input.vertex_count());
+        mdn_mesh_get_vertices(limited, b.data(), input.vertex_count());
+        _exit(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0 ? 0 : 15);
+    }
+    int status = 0;
+    assert_int_equal(waitpid(child, &status, 0), child);
+    assert_true(WIFEXITED(status));
+    assert_int_equal(WEXITSTATUS(status), 0);
+}
+
 } // namespace
 
 int main() {
@@ -236,6 +322,8 @@ int main() {
         cmocka_unit_test(test_holes_and_many_components),
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_concurrent_handles),
+        cmocka_unit_test(test_threads_capped_at_processors),
+        cmocka_unit_test(test_thread_creation_failure_is_survived),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

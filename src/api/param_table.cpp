@@ -61,7 +61,8 @@ public:
     Rows &common(const char *fix_boundary_doc = kFixBoundaryDoc) {
         flag("fix_boundary", &O::fix_boundary, fix_boundary_doc);
         return integer("threads", &O::threads, 0, 1024,
-                       "maximum number of threads inside a call; 0 = all the runtime offers");
+                       "maximum number of threads inside a call, never more than the processors "
+                       "this process may run on; 0 = one per processor");
     }
 
     std::vector<ParamSpec> rows;
@@ -89,7 +90,7 @@ MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &
         id, name, std::move(rows.rows), std::move(presets), O{}, [name, run](const std::any &any) {
             const O options = std::any_cast<const O &>(any);
             return MethodCall{
-                name, options.fix_boundary,
+                name, options.fix_boundary, options.threads,
                 [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
                                Progress &progress,
                                Points &out) { run(mesh, input, fixed, options, progress, out); }};

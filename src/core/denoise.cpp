@@ -19,6 +19,7 @@ void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
         return;
     }
     const VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
+    const TeamScope team(resolve_threads(method.threads));
     const Normalization frame(mesh, diagonal);
     const Points normalized = frame.apply(mesh.positions);
     Points result;
@@ -36,8 +37,9 @@ double measure_noise(const Mesh &mesh) {
     const double diagonal = bounding_box_diagonal(mesh, mesh.positions);
     if (diagonal == 0.0) return 0.0;
     const Normalization frame(mesh, diagonal);
-    return frame.scale() *
-           estimate_noise_sigma(mesh, frame.apply(mesh.positions), resolve_threads(0));
+    const int team_size = resolve_threads(0);
+    const TeamScope team(team_size);
+    return frame.scale() * estimate_noise_sigma(mesh, frame.apply(mesh.positions), team_size);
 }
 
 } // namespace mdn

@@ -19,16 +19,18 @@ using MethodRun = std::function<void(const Mesh &mesh, const Points &input, cons
 struct MethodCall {
     const char *name;  // for messages
     bool fix_boundary; // open-boundary vertices stay
+    int threads;       // the method's "threads" parameter (0 = one per processor)
     MethodRun run;
 };
 
-// Denoises mesh.positions with the method. All or nothing: on any error (cancellation
-// included) the positions are unchanged.
+// Denoises mesh.positions with the method, its parallel loops on one thread team for the call
+// (core/parallel.hpp). All or nothing: on any error (cancellation included) the positions are
+// unchanged.
 void denoise(Mesh &mesh, const MethodCall &method, Progress &progress);
 
 // The noise of mesh.positions in the mesh's units (geometry/noise_estimate.hpp), measured in
 // normalised coordinates like a denoise, so any finite scale works; 0 when the used vertices
-// coincide.
+// coincide. Uses one thread per processor.
 double measure_noise(const Mesh &mesh);
 
 } // namespace mdn

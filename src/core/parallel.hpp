@@ -1,60 +1,62 @@
-// OpenMP helpers that also compile without OpenMP.
+// The library's own threads: parallel loops on std::thread, no OpenMP runtime. Why not OpenMP:
+// libgomp reads OMP_* variables and prints warnings at load time (the C contract says the
+// library reads no environment and never prints), and when it cannot create a thread it kills
+// the process (`libgomp: Thread creation failed`). Here a thread that cannot start is an
+// exception the call survives: the loop runs on the threads that did start.
 #pragma once
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-#include <exception>
-#include <mutex>
+#include <cstdint>
+#include <functional>
+#include <memory>
 
 namespace mdn {
 
-// The number of threads a parallel region of a call may use: the "threads" parameter, where
-// 0 means what the OpenMP runtime offers.
-inline int resolve_threads(int requested) {
-#ifdef _OPENMP
-    return requested > 0 ? requested : omp_get_max_threads();
-#else
-    (void)requested;
-    return 1;
-#endif
-}
+// The number of threads a call may use: requested, where 0 means one per processor this
+// process may run on; never more than that (more threads than processors only add per-thread
+// buffers, issue #13).
+int resolve_threads(int requested);
 
-// The index of the calling thread inside a parallel region (0 outside, or without OpenMP).
-inline int thread_index() {
-#ifdef _OPENMP
-    return omp_get_thread_num();
-#else
-    return 0;
-#endif
-}
+// The index of the calling thread inside a parallel loop, in [0, threads); 0 outside loops.
+int thread_index();
 
-// An exception must not leave an OpenMP region (that terminates the process). Loop bodies that
-// can throw (they allocate, or reach a fault point) run through run(); the first exception is
-// kept and rethrown on the calling thread by rethrow(), after the region.
-class ExceptionCollector {
+// A set of worker threads kept for one library call, so its many loops do not each start
+// threads. While a TeamScope is alive on a thread, parallel_for on that thread uses its team;
+// without one, each loop starts (and joins) its own workers.
+class ThreadTeam;
+
+class TeamScope {
 public:
-    template <class Body> void run(Body &&body) noexcept {
-        try {
-            body();
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (!first_) first_ = std::current_exception();
-        }
-    }
-    void rethrow() {
-        if (first_) std::rethrow_exception(first_);
-    }
+    explicit TeamScope(int threads);
+    ~TeamScope();
+    TeamScope(const TeamScope &) = delete;
+    TeamScope &operator=(const TeamScope &) = delete;
 
 private:
-    std::mutex mutex_;
-    std::exception_ptr first_;
+    std::unique_ptr<ThreadTeam> team_;
+    ThreadTeam *previous_;
 };
 
-// Runs body(begin, end) over [0, count) in chunks of about chunk_size items, with each chunk's
-// items split over threads by body's own "omp parallel for"; between chunks calls
-// between_chunks(done_fraction) on the calling thread (for progress and cancellation).
+// Runs block(first, last) over [0, count) split over at most threads threads (the caller is one
+// of them): chunk 0 gives each thread one contiguous block (static schedule); chunk > 0 hands out
+// blocks of chunk items in turn (dynamic schedule, for uneven work). The first exception thrown
+// by any block is rethrown on the caller after every thread has finished; the other blocks still
+// run or stop at their next check. A loop inside a loop runs on the calling thread.
+void parallel_blocks(int threads, std::int64_t count, std::int64_t chunk,
+                     const std::function<void(std::int64_t first, std::int64_t last)> &block);
+
+// parallel_blocks with body(i) for every item.
+template <class Index, class Body>
+void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0) {
+    parallel_blocks(threads, static_cast<std::int64_t>(count), chunk,
+                    [&body](std::int64_t first, std::int64_t last) {
+                        for (std::int64_t i = first; i < last; ++i)
+                            body(static_cast<Index>(i));
+                    });
+}
+
+// Runs body(begin, end) over [0, count) in chunks of about chunk_size items (body parallelises
+// each chunk itself); between chunks calls between_chunks(done_fraction) on the calling thread
+// (for progress and cancellation).
 template <class Body, class Between>
 void for_chunks(int count, int chunk_size, Body &&body, Between &&between_chunks) {
     for (int begin = 0; begin < count; begin += chunk_size) {

@@ -1,19 +1,20 @@
 #include "geometry/face_gradients.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace mdn {
 
-void compute_face_gradients(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
+void compute_face_gradients(const Mesh &mesh, const Points &positions, int threads,
                             FaceGradients &out) {
     const int m = mesh.triangle_count();
     out.normals.resize(m);
     out.areas.resize(m);
     out.barycenters.resize(m);
     out.gradients.resize(m);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int t = 0; t < m; ++t) {
+    parallel_for(threads, m, [&](int t) {
         const Triangle &tri = mesh.triangles[t];
         const Vec3 p[3] = {point(positions, tri[0]), point(positions, tri[1]),
                            point(positions, tri[2])};
@@ -41,7 +42,7 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, [[maybe_u
         for (int k = 0; k < 3; ++k)
             out.gradients[t][k] =
                 effective > 0.0 ? Vec3(n.cross(edge[k]) / (2.0 * effective)) : Vec3::Zero();
-    }
+    });
 }
 
 Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t) {
@@ -52,12 +53,11 @@ Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &p
 }
 
 void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
-                [[maybe_unused]] int threads, Points &out) {
+                int threads, Points &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
     out.resize(n, 3);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < n; ++v) {
+    parallel_for(threads, n, [&](int v) {
         Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
             const int t = vf.items[s];
@@ -66,7 +66,7 @@ void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3
             sum += g.areas[t] * g.gradients[t][k].transpose() * field[t];
         }
         out.row(v) = sum;
-    }
+    });
 }
 
 } // namespace mdn

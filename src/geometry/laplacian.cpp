@@ -1,5 +1,7 @@
 #include "geometry/laplacian.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 
 namespace mdn {
@@ -25,8 +27,7 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
     std::fill(weights.begin(), weights.end(), 0.0);
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < n; ++v)
+    parallel_for(threads, n, [&](int v) {
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
             const int t = vf.items[s];
             const Triangle &tri = mesh.triangles[t];
@@ -35,19 +36,18 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
                 weights[neighbour_slot(nb, v, tri[o])] -=
                     g.areas[t] * g.gradients[t][k].dot(g.gradients[t][o]);
         }
+    });
 }
 
 void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const VertexMask &fixed, [[maybe_unused]] int threads,
-                   Points &out) {
+                   double step, const VertexMask &fixed, int threads, Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
     out.resize(n, 3);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < n; ++v) {
+    parallel_for(threads, n, [&](int v) {
         if (fixed[v] || nb.size(v) == 0) {
             out.row(v) = p.row(v);
-            continue;
+            return;
         }
         Vec3 sum = Vec3::Zero();
         double total = 0.0;
@@ -63,7 +63,7 @@ void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> 
             total = nb.size(v);
         }
         out.row(v) = p.row(v) + step * (sum / total - point(p, v)).transpose();
-    }
+    });
 }
 
 } // namespace mdn

@@ -1,5 +1,7 @@
 #include "geometry/measures.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -46,19 +48,18 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-void edge_length_moments(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
+void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
                          std::vector<Eigen::Vector3d> &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(mesh.vertex_count());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
         Eigen::Vector3d m = Eigen::Vector3d::Zero();
         for (int s = nb.begin(v); s < nb.end(v); ++s) {
             const double l = (positions.row(v) - positions.row(nb.items[s])).norm();
             m += Eigen::Vector3d(1.0, l, l * l);
         }
         out[v] = m;
-    }
+    });
 }
 
 double edge_length_spread(const Eigen::Vector3d &moments, double floor) {
@@ -78,15 +79,14 @@ Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v) {
     return sum;
 }
 
-void vertex_normals(const Mesh &mesh, const Points &positions, [[maybe_unused]] int threads,
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads,
                     std::vector<Vec3> &out) {
     out.resize(mesh.vertex_count());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
         const Vec3 sum = fan_area_vector(mesh, positions, v);
         const double norm = sum.norm();
         out[v] = norm > 0.0 ? Vec3(sum / norm) : Vec3::Zero();
-    }
+    });
 }
 
 } // namespace mdn

@@ -85,28 +85,27 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<Vector6>> rows(threads);
-    ExceptionCollector errors;
     const int needed_count = static_cast<int>(needed.size());
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
-    for (int i = 0; i < needed_count; ++i)
-        errors.run([&] {
+    parallel_for(
+        threads, needed_count,
+        [&](int i) {
             const int u = needed[i];
             if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0) return;
             std::vector<int> &ring = rings[thread_index()];
             walkers[thread_index()].vertex_rings(u, 2, ring);
             valid[i] = quadric_residual(positions, u, normals[u], ring, rows[thread_index()],
                                         residuals[i]);
-        });
-    errors.rethrow();
+        },
+        64);
 
     // Shape the quadric misses varies smoothly from vertex to vertex, the noise does not: the
     // sample is v's residual less the mean of its 1-ring's, divided by its standard deviation
     // under pure noise, sqrt(sum of squared coefficients) x sigma.
     std::vector<double> samples(count, -1.0); // -1: no sample
     std::vector<std::vector<std::pair<int, double>>> scratch(threads);
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads)
-    for (int i = 0; i < count; ++i)
-        errors.run([&] {
+    parallel_for(
+        threads, count,
+        [&](int i) {
             const int v = i * stride;
             if (!valid[slot[v]]) return;
             std::vector<std::pair<int, double>> &terms = scratch[thread_index()];
@@ -137,8 +136,8 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
                 variance += sum * sum;
             }
             if (variance > 0.0) samples[i] = std::abs(value) / std::sqrt(variance);
-        });
-    errors.rethrow();
+        },
+        64);
     samples.erase(std::remove(samples.begin(), samples.end(), -1.0), samples.end());
     if (samples.size() < static_cast<std::size_t>(kLeastVertices)) return 0.0;
     const auto at = samples.begin() + static_cast<std::ptrdiff_t>(kQuantile * (samples.size() - 1));

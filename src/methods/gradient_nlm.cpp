@@ -70,19 +70,17 @@ struct Scratch {
 };
 
 // Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
-void frame_normals(const Mesh &mesh, const FaceGradients &g, [[maybe_unused]] int threads,
-                   std::vector<Vec3> &out) {
+void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::vector<Vec3> &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     out.resize(mesh.triangle_count());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int t = 0; t < mesh.triangle_count(); ++t) {
+    parallel_for(threads, mesh.triangle_count(), [&](int t) {
         Vec3 sum = Vec3::Zero();
         for (int v : mesh.triangles[t])
             for (int s = vf.begin(v); s < vf.end(v); ++s)
                 sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
         const double norm = sum.norm();
         out[t] = norm > 0.0 ? Vec3(sum / norm) : g.normals[t];
-    }
+    });
 }
 
 class GradientNlm {
@@ -216,18 +214,16 @@ private:
 
     // Runs body(t, scratch) for every face in parallel, reporting progress between chunks.
     template <class Body> void for_faces(const char *name, Body &&body) {
-        const int m = mesh_.triangle_count();
-        ExceptionCollector errors;
         for_chunks(
-            m, kChunk,
+            mesh_.triangle_count(), kChunk,
             [&](int first, int last) {
-#pragma omp parallel for schedule(dynamic, 64) num_threads(threads_)
-                for (int t = first; t < last; ++t)
-                    errors.run([&] {
+                parallel_for(
+                    threads_, last - first,
+                    [&](int i) {
                         MDN_FAULT_POINT();
-                        body(t, scratch_[thread_index()]);
-                    });
-                errors.rethrow();
+                        body(first + i, scratch_[thread_index()]);
+                    },
+                    64);
             },
             [&](double done) { progress_.report(done, name); });
     }
@@ -239,9 +235,8 @@ private:
         FaceGradients g;
         compute_face_gradients(mesh_, current, threads_, g);
         gradient_.resize(m);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (int t = 0; t < m; ++t)
-            gradient_[t] = position_gradient(mesh_, g, current, t);
+        parallel_for(threads_, m,
+                     [&](int t) { gradient_[t] = position_gradient(mesh_, g, current, t); });
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.

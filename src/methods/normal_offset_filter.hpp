@@ -28,13 +28,13 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
     out = p;
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> found(threads);
-    ExceptionCollector errors;
     for_chunks(
         n, 8192,
         [&](int first, int last) {
-#pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-            for (int v = first; v < last; ++v)
-                errors.run([&] {
+            parallel_for(
+                threads, last - first,
+                [&](int offset_in_chunk) {
+                    const int v = first + offset_in_chunk;
                     if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
                     MDN_FAULT_POINT();
                     std::vector<int> &near = found[thread_index()];
@@ -49,8 +49,8 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
                         total += w;
                     }
                     if (total > 0.0) out.row(v) = (pv + nv * (sum / total)).transpose();
-                });
-            errors.rethrow();
+                },
+                128);
         },
         [&](double done) { progress.report(done, stage); });
 }

@@ -14,6 +14,8 @@
 // mean edge length measured once on the input.
 #include "methods/vertex_nlm.hpp"
 
+#include "core/parallel.hpp"
+
 #include "geometry/measures.hpp"
 #include "geometry/patch_descriptor.hpp"
 #include "methods/normal_offset_filter.hpp"
@@ -25,18 +27,17 @@ namespace {
 
 // The patch frame: the mean of the vertex normals over the 1-ring, less noisy than the vertex's
 // own (a tilted frame adds a height ramp to the patch larger than the noise).
-void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, [[maybe_unused]] int threads,
+void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threads,
                    std::vector<Vec3> &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(normals.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
         Vec3 sum = normals[v];
         for (int s = nb.begin(v); s < nb.end(v); ++s)
             sum += normals[nb.items[s]];
         const double norm = sum.norm();
         out[v] = norm > 0.0 ? Vec3(sum / norm) : normals[v];
-    }
+    });
 }
 
 } // namespace
@@ -54,7 +55,6 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<double>> heights(threads, std::vector<double>(descriptor.size()));
-    ExceptionCollector errors;
 
     Points current = input, next;
     std::vector<Vec3> normals, frames;
@@ -69,9 +69,10 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
         for_chunks(
             mesh.vertex_count(), 8192,
             [&](int first, int last) {
-#pragma omp parallel for schedule(dynamic, 128) num_threads(threads)
-                for (int v = first; v < last; ++v)
-                    errors.run([&] {
+                parallel_for(
+                    threads, last - first,
+                    [&](int i) {
+                        const int v = first + i;
                         MDN_FAULT_POINT();
                         const int k = thread_index();
                         walkers[k].vertex_rings(v, 2, rings[k]);
@@ -82,8 +83,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
                             h_scale * edge_length_spread(moments[v], options.spread_floor * edge) /
                             edge;
                         inverse_h2[v] = 1.0 / (h * h);
-                    });
-                errors.rethrow();
+                    },
+                    128);
             },
             [&](double done) { progress.report(done, "descriptors"); });
         progress.enter(begin + 0.4 * span, begin + span);

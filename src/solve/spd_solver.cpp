@@ -1,5 +1,7 @@
 #include "solve/spd_solver.hpp"
 
+#include "core/parallel.hpp"
+
 #include "core/error.hpp"
 
 #include <cmath>
@@ -13,17 +15,16 @@ constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
 constexpr int kMaxIterations = 5000;
 
 // Column-wise dot products a_j . b_j, summed block by block in a fixed order.
-Eigen::VectorXd column_dots(const Block &a, const Block &b, [[maybe_unused]] int threads) {
+Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
     const Eigen::Index n = a.rows(), blocks = (n + kBlock - 1) / kBlock;
     Eigen::MatrixXd partial(a.cols(), blocks);
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (Eigen::Index k = 0; k < blocks; ++k) {
+    parallel_for(threads, blocks, [&](Eigen::Index k) {
         const Eigen::Index first = k * kBlock, count = std::min(kBlock, n - first);
         partial.col(k) = (a.middleRows(first, count).cwiseProduct(b.middleRows(first, count)))
                              .colwise()
                              .sum()
                              .transpose();
-    }
+    });
     return partial.rowwise().sum(); // sequential over blocks: same order for any thread count
 }
 
@@ -56,15 +57,12 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
     const Eigen::Index n = B.rows(), k = B.cols();
     auto product = [&](const Block &x, Block &out) {
         out.resize(n, k);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row)
-            out.row(row) = matrix_.row(row) * x;
+        parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = matrix_.row(row) * x; });
     };
     auto precondition = [&](const Block &r, Block &z) {
         z.resize(n, k);
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row)
-            z.row(row) = inverse_diagonal_[row] * r.row(row);
+        parallel_for(threads_, n,
+                     [&](Eigen::Index row) { z.row(row) = inverse_diagonal_[row] * r.row(row); });
     };
 
     Block x = guess, r, z, p, q;
@@ -95,19 +93,18 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
         Eigen::VectorXd alpha(k), beta(k);
         for (Eigen::Index c = 0; c < k; ++c)
             alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row) {
+        parallel_for(threads_, n, [&](Eigen::Index row) {
             x.row(row) += p.row(row).cwiseProduct(alpha.transpose());
             r.row(row) -= q.row(row).cwiseProduct(alpha.transpose());
-        }
+        });
         precondition(r, z);
         const Eigen::VectorXd rz_next = column_dots(r, z, threads_);
         for (Eigen::Index c = 0; c < k; ++c)
             beta[c] = rz[c] > 0 ? rz_next[c] / rz[c] : 0.0;
         rz = rz_next;
-#pragma omp parallel for schedule(static) num_threads(threads_)
-        for (Eigen::Index row = 0; row < n; ++row)
+        parallel_for(threads_, n, [&](Eigen::Index row) {
             p.row(row) = z.row(row) + p.row(row).cwiseProduct(beta.transpose());
+        });
     }
     throw Error(MDN_ERROR_NUMERICAL, "conjugate gradients did not converge in " +
                                          std::to_string(kMaxIterations) + " iterations");
