@@ -15,10 +15,7 @@ using test::MeshData;
 
 namespace {
 
-double bbox_diagonal(const MeshData &m) {
-    const mdn::Mesh mesh = test::to_mesh(m);
-    return mdn::bounding_box_diagonal(mesh, mesh.positions);
-}
+double bbox_diagonal(const MeshData &m) { return mdn::tools::bounding_box_diagonal(m); }
 
 double max_deviation(const MeshData &a, const MeshData &b) {
     double worst = 0;

@@ -19,6 +19,26 @@ int main(void) {
     if (mdn_mesh_get_vertices(mesh, out, 4) != MDN_OK) return 6;
     if (mdn_params_set_int(params, "no_such_name", 1) != MDN_ERROR_INVALID_ARGUMENT) return 7;
     if (strstr(mdn_last_error(), "no_such_name") == NULL) return 8;
+    /* Any int may reach an enum parameter from C; negative ones are refused, not undefined
+     * behaviour inside the library (UBSan checks this under scripts/sanitize.sh). */
+    {
+        mdn_mesh *other = NULL;
+        mdn_params *none = NULL;
+        if (mdn_mesh_create_strided(xyz, (mdn_scalar)-1, 0, 4, triangles, MDN_UINT32, 0, 4,
+                                    &other) != MDN_ERROR_INVALID_ARGUMENT)
+            return 9;
+        if (strstr(mdn_last_error(), "scalar type -1") == NULL) return 10;
+        if (mdn_mesh_create_strided(xyz, MDN_FLOAT64, 0, 4, triangles, (mdn_index)-5, 0, 4,
+                                    &other) != MDN_ERROR_INVALID_ARGUMENT)
+            return 11;
+        if (mdn_mesh_get_vertices_strided(mesh, out, (mdn_scalar)-1, 0, 4) !=
+            MDN_ERROR_INVALID_ARGUMENT)
+            return 12;
+        if (mdn_params_create((mdn_method)-1, &none) != MDN_ERROR_INVALID_ARGUMENT || none)
+            return 13;
+        if (mdn_method_name((mdn_method)-1) != NULL) return 14;
+        if (strcmp(mdn_status_string((mdn_status)-1), "unknown status") != 0) return 15;
+    }
     mdn_params_destroy(params);
     mdn_mesh_destroy(mesh);
     printf("C11 consumer ok: library %s\n", mdn_version_string());

@@ -12,6 +12,27 @@
 
 using mdn::Error;
 
+namespace {
+
+// A C caller may pass any int as an enum. A negative one lies outside the C++ enum's range of
+// values (the enumerators span 0 .. 2^31 - 1), so even reading it as the enum type is undefined
+// behaviour: the argument's bits are read as an int first, and negative values are refused.
+template <class E> bool representable(const E &value, int &raw) {
+    static_assert(sizeof(E) == sizeof(int), "the C enums are int-sized");
+    std::memcpy(&raw, &value, sizeof raw);
+    return raw >= 0;
+}
+
+template <class E> E from_caller(const E &value, const char *what) {
+    int raw = 0;
+    if (!representable(value, raw))
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("unknown ") + what + " " + std::to_string(raw));
+    return static_cast<E>(raw);
+}
+
+} // namespace
+
 using mdn::guarded;
 using mdn::require_not_null;
 
@@ -27,8 +48,10 @@ const char *mdn_version_string(void) {
 #undef MDN_STR2
 }
 
-const char *mdn_status_string(mdn_status status) {
-    switch (status) {
+const char *mdn_status_string(mdn_status status_argument) {
+    int raw = 0;
+    if (!representable(status_argument, raw)) return "unknown status";
+    switch (static_cast<mdn_status>(raw)) {
     case MDN_OK: return "ok";
     case MDN_ERROR_INVALID_ARGUMENT: return "invalid argument";
     case MDN_ERROR_INVALID_MESH: return "invalid mesh";
@@ -50,8 +73,9 @@ mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_ty
     return guarded([&] {
         require_not_null(out, "out");
         *out = nullptr;
-        mdn::Mesh mesh = mdn::copy_mesh({positions, position_type, position_stride, vertex_count},
-                                        {triangles, index_type, triangle_stride, triangle_count});
+        mdn::Mesh mesh = mdn::copy_mesh(
+            {positions, from_caller(position_type, "scalar type"), position_stride, vertex_count},
+            {triangles, from_caller(index_type, "index type"), triangle_stride, triangle_count});
         std::vector<int> original = mdn::reorder_for_locality(mesh);
         mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
         *out = new mdn_mesh{std::move(mesh), std::move(original)};
@@ -79,8 +103,9 @@ mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *positions,
                                          size_t vertex_capacity) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
-        mdn::export_positions(mesh->mesh.positions, mesh->original_vertex, positions, position_type,
-                              position_stride, vertex_capacity);
+        mdn::export_positions(mesh->mesh.positions, mesh->original_vertex, positions,
+                              from_caller(position_type, "scalar type"), position_stride,
+                              vertex_capacity);
     });
 }
 
@@ -101,7 +126,9 @@ mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma) {
 size_t mdn_method_count(void) { return mdn::method_table().size(); }
 
 const char *mdn_method_name(mdn_method method) {
-    const mdn::MethodSpec *spec = mdn::find_method(method);
+    int raw = 0;
+    if (!representable(method, raw)) return nullptr;
+    const mdn::MethodSpec *spec = mdn::find_method(static_cast<mdn_method>(raw));
     return spec ? spec->name : nullptr;
 }
 
@@ -150,7 +177,7 @@ mdn_status mdn_params_create(mdn_method method, mdn_params **out) {
     return guarded([&] {
         require_not_null(out, "out");
         *out = nullptr;
-        *out = new mdn_params{mdn::ParamSet(method_spec(method))};
+        *out = new mdn_params{mdn::ParamSet(method_spec(from_caller(method, "method")))};
     });
 }
 

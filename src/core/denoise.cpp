@@ -13,18 +13,17 @@ namespace mdn {
 void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
     // All used vertices at one point: no scale to measure, nothing to denoise; every method's
     // answer is the input.
-    const double diagonal = bounding_box_diagonal(mesh, mesh.positions);
-    if (diagonal == 0.0) {
+    const std::optional<Normalization> frame = Normalization::of(mesh);
+    if (!frame) {
         progress.report(1.0, "done");
         return;
     }
     const VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
     const TeamScope team(resolve_threads(method.threads));
-    const Normalization frame(mesh, diagonal);
-    const Points normalized = frame.apply(mesh.positions);
+    const Points normalized = frame->apply(mesh.positions);
     Points result;
     method.run(mesh, normalized, fixed, progress, result);
-    Points denoised = frame.undo(result, normalized, mesh.positions, fixed);
+    Points denoised = frame->undo(result, normalized, mesh.positions, fixed);
     if (!denoised.allFinite())
         throw Error(MDN_ERROR_NUMERICAL,
                     std::string("method ") + method.name + " produced non-finite coordinates");
@@ -34,12 +33,11 @@ void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
 }
 
 double measure_noise(const Mesh &mesh) {
-    const double diagonal = bounding_box_diagonal(mesh, mesh.positions);
-    if (diagonal == 0.0) return 0.0;
-    const Normalization frame(mesh, diagonal);
+    const std::optional<Normalization> frame = Normalization::of(mesh);
+    if (!frame) return 0.0;
     const int team_size = resolve_threads(0);
     const TeamScope team(team_size);
-    return frame.scale() * estimate_noise_sigma(mesh, frame.apply(mesh.positions), team_size);
+    return frame->scale() * estimate_noise_sigma(mesh, frame->apply(mesh.positions), team_size);
 }
 
 } // namespace mdn

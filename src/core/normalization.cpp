@@ -1,18 +1,30 @@
 #include "core/normalization.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mdn {
 
-Normalization::Normalization(const Mesh &mesh, double diagonal) {
+std::optional<Normalization> Normalization::of(const Mesh &mesh) {
     Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
     for (int v = 0; v < mesh.vertex_count(); ++v)
         if (!mesh.topology.is(v, kVertexIsolated)) {
             lo = lo.cwiseMin(point(mesh.positions, v));
             hi = hi.cwiseMax(point(mesh.positions, v));
         }
-    centre_ = 0.5 * lo + 0.5 * hi; // no overflow near the largest doubles
-    scale_ = std::ldexp(1.0, std::ilogb(diagonal));
+    const Vec3 half = 0.5 * hi - 0.5 * lo; // finite for finite coordinates
+    const double largest = half.maxCoeff();
+    if (!(largest > 0.0) || !std::isfinite(largest)) return std::nullopt;
+    // diagonal = 2 |half| = 2^(k + 1) x (f x r), largest = f x 2^k with f in [1, 2) and
+    // r = |half / largest| in [1, sqrt 3]: the exponent without forming the diagonal.
+    const int k = std::ilogb(largest);
+    const double f = std::scalbn(largest, -k), r = (half / largest).norm();
+    // A diagonal beyond the largest double (extent near 1e308) takes the largest power of two:
+    // the normalised diagonal is then in [2, 4).
+    const int exponent =
+        std::min(k + 1 + std::ilogb(f * r), std::numeric_limits<double>::max_exponent - 1);
+    return Normalization(0.5 * lo + 0.5 * hi, std::ldexp(1.0, exponent));
 }
 
 Points Normalization::apply(const Points &positions) const {

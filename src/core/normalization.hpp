@@ -1,17 +1,23 @@
 // Methods run in normalised coordinates: the used vertices' bounding-box centre at the origin
-// and the diagonal scaled into [1, 2) by a power of two (exact). Results then do not depend on
-// where or how large the mesh is: squared lengths of a 1e300 scan do not overflow, and a scan
-// georeferenced a million units from the origin keeps its sub-millimetre detail.
+// and the diagonal scaled into [1, 2) by a power of two (exact; [2, 4) for a diagonal beyond the
+// largest double). Results then do not depend on where or how large the mesh is: squared lengths
+// of a 1e300 scan do not overflow, and a scan georeferenced a million units from the origin keeps
+// its sub-millimetre detail.
 #pragma once
 
 #include "core/mesh.hpp"
+
+#include <optional>
 
 namespace mdn {
 
 class Normalization {
 public:
-    // diagonal: the bounding-box diagonal of the used vertices, > 0.
-    Normalization(const Mesh &mesh, double diagonal);
+    // The normalisation of mesh.positions; none when the used vertices all coincide (or there
+    // are none). Works over the whole finite double range: the extent is halved before it is
+    // measured and the diagonal's exponent is taken without squaring, so neither 1e-305 nor
+    // 1e308 overflows or underflows.
+    static std::optional<Normalization> of(const Mesh &mesh);
 
     Points apply(const Points &positions) const;
     // Normalised lengths times scale() are the mesh's lengths.
@@ -23,6 +29,7 @@ public:
                 const VertexMask &fixed) const;
 
 private:
+    Normalization(const Vec3 &centre, double scale) : centre_(centre), scale_(scale) {}
     Vec3 centre_;
     double scale_;
 };

@@ -20,16 +20,6 @@ double mean_edge_length(const Mesh &mesh, const Points &positions) {
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-double bounding_box_diagonal(const Mesh &mesh, const Points &positions) {
-    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
-        if (mesh.topology.is(v, kVertexIsolated)) continue;
-        lo = lo.cwiseMin(point(positions, v));
-        hi = hi.cwiseMax(point(positions, v));
-    }
-    return (hi - lo).allFinite() ? (hi - lo).norm() : 0.0;
-}
-
 double signed_volume(const Mesh &mesh, const Points &positions) {
     double volume = 0.0;
     for (const Triangle &t : mesh.triangles)

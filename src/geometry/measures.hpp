@@ -8,9 +8,6 @@ namespace mdn {
 // Mean length of the mesh's edges (each undirected edge once); 0 for a mesh without edges.
 double mean_edge_length(const Mesh &mesh, const Points &positions);
 
-// Diagonal of the axis-aligned bounding box of the vertices that triangles use.
-double bounding_box_diagonal(const Mesh &mesh, const Points &positions);
-
 // Twice the area-weighted normal of the faces around vertex v, unnormalised (sum of the faces'
 // cross products): the direction of its area-weighted normal.
 Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v);
