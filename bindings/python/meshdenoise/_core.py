@@ -6,6 +6,7 @@ import ctypes
 import keyword
 import math
 import numbers
+import signal
 import threading
 
 from . import _capi
@@ -257,8 +258,8 @@ class Params(_Owned):
                     raise TypeError("%s is a real number; got %r" % (what, value))
                 try:
                     value = float(value)
-                except OverflowError:  # a huge int: out of bounds anyway, let C say so
-                    value = math.copysign(math.inf, value)
+                except OverflowError:  # a huge int (10**400): out of bounds anyway, let C say so
+                    value = math.inf if value > 0 else -math.inf
                 _capi.check(lib.mdn_params_set_double(handle, cname, value))
 
     set = __setitem__
@@ -399,16 +400,21 @@ def _triangle_buffer(triangles):
 
 class _Progress:
     """The C callback around a Python progress(fraction, stage): a true result cancels; an
-    exception cancels and is kept to be re-raised once the C call has returned."""
+    exception cancels and is kept to be re-raised once the C call has returned. On the main
+    thread it also watches for Ctrl-C (see _CtrlC): an interrupt cancels at the next report."""
 
-    def __init__(self, callback):
+    def __init__(self, callback, ctrl_c):
         self.callback = callback
+        self.ctrl_c = ctrl_c
         self.exception = None
-        self.function = _capi.PROGRESS_FN(self) if callback is not None else _capi.PROGRESS_FN()
+        watched = callback is not None or ctrl_c.armed
+        self.function = _capi.PROGRESS_FN(self) if watched else _capi.PROGRESS_FN()
 
     def __call__(self, user, fraction, stage):
-        if self.exception is not None:
+        if self.exception is not None or self.ctrl_c.pressed:
             return 1
+        if self.callback is None:
+            return 0
         try:
             return 1 if self.callback(fraction, _text(stage) or "") else 0
         except BaseException as error:  # noqa: B036 - KeyboardInterrupt must not unwind into C
@@ -422,6 +428,40 @@ class _Progress:
                 raise error
             finally:
                 error = None
+
+
+class _CtrlC:
+    """Ctrl-C during a C call on the main thread. Python's own SIGINT handler would raise
+    KeyboardInterrupt inside a progress callback (where ctypes may only print "Exception
+    ignored"), so while the call runs a handler that only takes note replaces it; the call is
+    cancelled at its next progress report (the mesh stays as it was) and KeyboardInterrupt is
+    raised once the call has returned. A handler the program installed itself is left alone."""
+
+    def __init__(self):
+        self.pressed = False
+        self.armed = False
+        self._previous = None
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            try:
+                if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+                    self._previous = signal.signal(signal.SIGINT, self._note)
+                    self.armed = True
+            except (ValueError, TypeError, OSError):  # no signals here (embedded interpreter)
+                self.armed = False
+        return self
+
+    def _note(self, signum, frame):
+        self.pressed = True
+
+    def __exit__(self, *exc):
+        if self.armed:
+            signal.signal(signal.SIGINT, self._previous)
+            self.armed = False
+        if self.pressed and exc[0] is None:
+            raise KeyboardInterrupt
+        return False
 
 
 # ---- meshes --------------------------------------------------------------------------------
@@ -531,7 +571,11 @@ class Mesh(_Owned):
                 settings.close()
 
     def _run(self, settings, progress):
-        callback = _Progress(progress)
+        with _CtrlC() as ctrl_c:
+            self._run_watched(settings, progress, ctrl_c)
+
+    def _run_watched(self, settings, progress, ctrl_c):
+        callback = _Progress(progress, ctrl_c)
         with self._lock, settings._lock:
             handle = self._live()
             if self._busy:
@@ -548,6 +592,8 @@ class Mesh(_Owned):
                 self._busy = False
                 callback.function = None  # the C call is over: break the callback's cycle
         callback.reraise()
+        if ctrl_c.pressed:
+            return  # _CtrlC raises KeyboardInterrupt, not CancelledError
         if status != _errors.OK:
             raise _errors.error_class(status)(message, status)
 

@@ -10,10 +10,12 @@ import os
 import random
 import re
 import shutil
+import signal
 import struct
 import subprocess
 import sys
 import tempfile
+import textwrap
 import threading
 import unittest
 
@@ -335,6 +337,11 @@ class ErrorTest(unittest.TestCase):
             meshdenoise.denoise(TETRA, TETRA_TRIANGLES, "taubin", iterations=2 ** 80)
         with self.assertRaises(ValueError):
             meshdenoise.denoise(TETRA, TETRA_TRIANGLES, "taubin", mu=float("nan"))
+        for huge in (10 ** 400, -10 ** 400):  # beyond a double: the library's own error
+            with self.subTest(negative=huge < 0), meshdenoise.Params("taubin") as params:
+                with self.assertRaises(meshdenoise.InvalidArgumentError) as caught:
+                    params["lambda"] = huge
+                self.assertIn("lambda", str(caught.exception))
         with self.assertRaises(ValueError) as caught:
             meshdenoise.denoise(TETRA, TETRA_TRIANGLES, "taubin", weights="cubic")
         self.assertIn("cotangent", str(caught.exception))
@@ -396,6 +403,46 @@ class CancellationTest(unittest.TestCase):
 
         with self.assertRaises(KeyError):
             meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, progress=progress)
+
+    def test_ctrl_c_in_a_callback_raises_keyboard_interrupt(self):
+        # A real SIGINT during the call (issue #13: it used to surface as CancelledError and
+        # "Exception ignored"): the run is cancelled, the mesh stays, KeyboardInterrupt follows.
+        with meshdenoise.Mesh(NOISY, SPHERE_TRIANGLES) as mesh:
+            calls = []
+
+            def progress(fraction, stage):
+                calls.append(fraction)
+                if len(calls) == 1:
+                    os.kill(os.getpid(), signal.SIGINT)
+
+            with self.assertRaises(KeyboardInterrupt):
+                mesh.denoise("gradient-nlm", progress=progress)
+            self.check_unchanged(mesh)
+            self.assertIs(signal.getsignal(signal.SIGINT), signal.default_int_handler)
+            mesh.denoise("taubin")  # still usable
+
+    def test_ctrl_c_without_a_callback(self):
+        # A separate interpreter, so stderr can be checked: nothing printed, exit by
+        # KeyboardInterrupt, vertices unchanged.
+        script = textwrap.dedent("""
+            import os, signal, struct, sys, threading
+            sys.path[:0] = [%r, %r]
+            import meshdenoise
+            from test_meshdenoise import icosphere, add_noise, bits
+            vertices, triangles = icosphere(6)
+            noisy = add_noise(vertices)
+            mesh = meshdenoise.Mesh(noisy, triangles)
+            threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
+            try:
+                mesh.denoise("gradient-nlm")
+            except KeyboardInterrupt:
+                print("interrupted", bits(mesh.vertices) == bits(noisy))
+        """) % (os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                os.path.dirname(os.path.abspath(__file__)))
+        run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                             timeout=300)
+        self.assertEqual(run.stderr, "")
+        self.assertEqual(run.stdout.strip(), "interrupted True")
 
     def test_reentrant_use_from_callback(self):
         with meshdenoise.Mesh(NOISY, SPHERE_TRIANGLES) as mesh:
