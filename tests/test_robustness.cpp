@@ -3,7 +3,10 @@
 // give the sequential results.
 #include "support.hpp"
 
+#include "geometry/neighbourhood.hpp"
+
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include <dirent.h>
@@ -243,8 +246,7 @@ int process_threads() {
 // per-thread buffers than processors), and the team is gone when the call returns (issue #13).
 void test_threads_capped_at_processors(void **) {
     const MeshData input = test::noisy(mdn::tools::torus(1.0, 0.4, 60, 30), 0.2, 5);
-    const int before = process_threads();
-    assert_true(before >= 1);
+    const int before = 1; // cmocka runs the tests on the main thread alone
     struct Seen {
         int most = 0;
     } seen;
@@ -261,7 +263,13 @@ void test_threads_capped_at_processors(void **) {
         assert_int_equal(mdn_denoise(mesh, p, +count, &seen), MDN_OK);
         assert_true(seen.most >= before);
         assert_true(seen.most <= before + mdn::resolve_threads(0) - 1);
-        assert_int_equal(process_threads(), before); // joined before the call returned
+        // Joined before the call returned; the kernel may list an exited thread for a moment.
+        int after = process_threads();
+        for (int wait = 0; wait < 2000 && after > before; ++wait) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            after = process_threads();
+        }
+        assert_int_equal(after, before);
         mdn_mesh_destroy(mesh);
         mdn_params_destroy(p);
     }
@@ -309,6 +317,51 @@ void test_thread_creation_failure_is_survived(void **) {
     assert_int_equal(WEXITSTATUS(status), 0);
 }
 
+// Hostile shapes cannot make the work super-linear (issue #13: k triangles on one edge built
+// k^2 face-neighbour pairs; a hub vertex or a fan of slivers filled every window): the
+// topology stays linear in the triangles and every neighbourhood walk stays within its cap. Work
+// is counted, not timed (times are in bench/hostile.py).
+void test_hostile_shapes_stay_linear(void **) {
+    const int pages = 5000;
+    MeshData book; // `pages` triangles on the edge (0, 1)
+    book.xyz = {0, 0, 0, 1, 0, 0};
+    for (int p = 0; p < pages; ++p) {
+        const double a = 2.0 * M_PI * p / pages;
+        book.xyz.insert(book.xyz.end(), {0.5, std::cos(a), std::sin(a)});
+        book.triangles.insert(book.triangles.end(), {0, 1, static_cast<std::uint32_t>(p + 2)});
+    }
+    MeshData fan; // a hub of valence `pages` inside a disc of slivers
+    fan.xyz = {0, 0, 0};
+    for (int p = 0; p < pages; ++p) {
+        const double a = 2.0 * M_PI * p / pages;
+        fan.xyz.insert(fan.xyz.end(), {std::cos(a), std::sin(a), 0.01 * std::sin(7 * a)});
+        fan.triangles.insert(fan.triangles.end(),
+                             {0, static_cast<std::uint32_t>(p + 1),
+                              static_cast<std::uint32_t>((p + 1) % pages + 1)});
+    }
+    for (const MeshData *m : {&book, &fan}) {
+        const mdn::Mesh mesh = test::to_mesh(*m);
+        assert_true(mesh.topology.face_neighbours.items.size() <=
+                    6 * static_cast<std::size_t>(mesh.triangle_count()));
+        mdn::NeighbourhoodWalker walker(mesh);
+        std::vector<mdn::Vec3> centres(mesh.triangle_count());
+        for (int t = 0; t < mesh.triangle_count(); ++t)
+            centres[t] = (mdn::point(mesh.positions, mesh.triangles[t][0]) +
+                          mdn::point(mesh.positions, mesh.triangles[t][1]) +
+                          mdn::point(mesh.positions, mesh.triangles[t][2])) /
+                         3.0;
+        std::vector<int> found;
+        walker.faces_within(0, centres, 10.0, mdn::most_faces_within(3.0), found);
+        assert_int_equal(found.size(), mdn::most_faces_within(3.0)); // every face is near
+        walker.vertex_rings(0, 2, found);
+        assert_true(found.size() <= static_cast<std::size_t>(mdn::kMostRingVertices));
+        walker.vertices_within(0, mesh.positions, 10.0, mdn::most_vertices_within(2.0), found);
+        assert_int_equal(found.size(), mdn::most_vertices_within(2.0));
+    }
+    expect_all_methods_cope("book of 5000 pages", book);
+    expect_all_methods_cope("hub of valence 5000", fan);
+}
+
 } // namespace
 
 int main() {
@@ -323,6 +376,7 @@ int main() {
         cmocka_unit_test(test_holes_and_many_components),
         cmocka_unit_test(test_scale_invariance),
         cmocka_unit_test(test_concurrent_handles),
+        cmocka_unit_test(test_hostile_shapes_stay_linear),
         cmocka_unit_test(test_threads_capped_at_processors),
         cmocka_unit_test(test_thread_creation_failure_is_survived),
     };

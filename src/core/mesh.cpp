@@ -99,10 +99,22 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
             topology.vertex_flags[a] |= kVertexNonManifold;
             topology.vertex_flags[b] |= kVertexNonManifold;
         }
-        for (std::size_t x = r; x < s; ++x)
-            for (std::size_t y = r; y < s; ++y)
-                if (x != y && records[x].face != records[y].face)
-                    face_pairs.emplace_back(records[x].face, records[y].face);
+        // Two faces on an edge are neighbours; more (a non-manifold edge, a repeated triangle)
+        // are linked as a cycle, each to the next, so k faces on one edge cost O(k), not O(k^2)
+        // (issue #13), and a walk still reaches them all.
+        if (faces == 2) {
+            if (records[r].face != records[r + 1].face) {
+                face_pairs.emplace_back(records[r].face, records[r + 1].face);
+                face_pairs.emplace_back(records[r + 1].face, records[r].face);
+            }
+        } else if (faces > 2) {
+            for (std::size_t x = r; x < s; ++x) {
+                const std::size_t y = x + 1 < s ? x + 1 : r;
+                if (records[x].face == records[y].face) continue;
+                face_pairs.emplace_back(records[x].face, records[y].face);
+                face_pairs.emplace_back(records[y].face, records[x].face);
+            }
+        }
         r = s;
     }
     topology.vertex_neighbours = group_by_key(vertex_count, neighbour_pairs);

@@ -37,7 +37,9 @@ enum VertexFlag : std::uint8_t {
 struct Topology {
     Adjacency vertex_faces;      // triangles around each vertex
     Adjacency vertex_neighbours; // vertices sharing an edge with each vertex, sorted, unique
-    Adjacency face_neighbours;   // triangles sharing an edge with each triangle
+    // Triangles sharing an edge with each triangle; on an edge of more than two, the one before
+    // and the one after it in a cycle around the edge (linear size for any input).
+    Adjacency face_neighbours;
     std::vector<std::uint8_t> vertex_flags;
     std::size_t non_manifold_edge_count = 0;
 

@@ -1,8 +1,19 @@
 #include "geometry/neighbourhood.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace mdn {
+
+int most_faces_within(double radius_in_mean_edges) {
+    const double r2 = radius_in_mean_edges * radius_in_mean_edges;
+    return static_cast<int>(std::min(64.0 + 4.0 * 7.26 * r2, 1e9));
+}
+
+int most_vertices_within(double radius_in_mean_edges) {
+    const double r2 = radius_in_mean_edges * radius_in_mean_edges;
+    return static_cast<int>(std::min(32.0 + 4.0 * 3.63 * r2, 1e9));
+}
 
 NeighbourhoodWalker::NeighbourhoodWalker(const Mesh &mesh)
     : mesh_(mesh), vertex_stamp_(mesh.vertex_count(), 0), face_stamp_(mesh.triangle_count(), 0) {}
@@ -20,8 +31,10 @@ void NeighbourhoodWalker::grow_vertex_rings(std::size_t first, int rings, std::v
     for (int ring = 0; ring < rings; ++ring) {
         const std::size_t last = out.size();
         for (std::size_t i = first; i < last; ++i)
-            for (int s = nb.begin(out[i]); s < nb.end(out[i]); ++s)
+            for (int s = nb.begin(out[i]); s < nb.end(out[i]); ++s) {
+                if (out.size() >= static_cast<std::size_t>(kMostRingVertices)) return;
                 if (visit_vertex(nb.items[s])) out.push_back(nb.items[s]);
+            }
         first = last;
     }
 }
@@ -43,14 +56,16 @@ void NeighbourhoodWalker::vertex_rings(int v, int rings, std::vector<int> &out) 
 }
 
 template <class Visit, class Within>
-void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, int seed, Visit &&visit,
+void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, int seed, int most, Visit &&visit,
                                       Within &&within, std::vector<int> &out) {
     next_walk();
     out.clear();
     visit(seed);
     out.push_back(seed);
+    const std::size_t limit = static_cast<std::size_t>(std::max(most, 1));
     for (std::size_t i = 0; i < out.size(); ++i)
         for (int s = adjacency.begin(out[i]); s < adjacency.end(out[i]); ++s) {
+            if (out.size() >= limit) return;
             const int next = adjacency.items[s];
             // The test does not depend on the path, so an element is tested once, on first sight.
             if (visit(next) && within(next)) out.push_back(next);
@@ -58,18 +73,18 @@ void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, int seed, Visi
 }
 
 void NeighbourhoodWalker::faces_within(int t, const std::vector<Vec3> &centres, double radius,
-                                       std::vector<int> &out) {
+                                       int most, std::vector<int> &out) {
     const double r2 = radius * radius;
     grow_within(
-        mesh_.topology.face_neighbours, t, [this](int f) { return visit_face(f); },
+        mesh_.topology.face_neighbours, t, most, [this](int f) { return visit_face(f); },
         [&](int f) { return (centres[f] - centres[t]).squaredNorm() <= r2; }, out);
 }
 
-void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius,
+void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius, int most,
                                           std::vector<int> &out) {
     const double r2 = radius * radius;
     grow_within(
-        mesh_.topology.vertex_neighbours, v, [this](int w) { return visit_vertex(w); },
+        mesh_.topology.vertex_neighbours, v, most, [this](int w) { return visit_vertex(w); },
         [&](int w) { return (positions.row(w) - positions.row(v)).squaredNorm() <= r2; }, out);
 }
 

@@ -8,28 +8,42 @@
 
 namespace mdn {
 
+// Caps on a walk's size (issue #13), so a hub vertex, a fan of slivers on one edge or a dense
+// patch cannot make a neighbourhood, and the work per element, grow without bound: a walk stops
+// after this many elements, the first ones in breadth-first order (nearest through the mesh).
+// Metric walks hold at most four times what a regular mesh of the same mean edge length holds
+// within the radius (7.26 r^2 faces, 3.63 r^2 vertices for r mean edges), plus a margin;
+// rings hold at most kMostRingVertices (a regular 2-ring has 19).
+int most_faces_within(double radius_in_mean_edges);
+int most_vertices_within(double radius_in_mean_edges);
+constexpr int kMostRingVertices = 128;
+
 // Scratch of one thread: a visit stamp per vertex and per face, so a walk needs neither
 // clearing nor allocation once its output vectors have grown. Not shared between threads.
 class NeighbourhoodWalker {
 public:
     explicit NeighbourhoodWalker(const Mesh &mesh);
 
-    // Vertices within `rings` edge hops of the corners of face t (rings = 0: the corners).
+    // Vertices within `rings` edge hops of the corners of face t (rings = 0: the corners), at
+    // most kMostRingVertices.
     void face_vertex_rings(int t, int rings, std::vector<int> &out);
-    // Vertices within `rings` edge hops of vertex v, v first.
+    // Vertices within `rings` edge hops of vertex v, v first, at most kMostRingVertices.
     void vertex_rings(int v, int rings, std::vector<int> &out);
     // Faces connected to face t through shared edges whose centres lie within radius of t's,
-    // t first. centres: one point per face (e.g. barycenters).
-    void faces_within(int t, const std::vector<Vec3> &centres, double radius,
+    // t first, at most `most` (most_faces_within). centres: one point per face.
+    void faces_within(int t, const std::vector<Vec3> &centres, double radius, int most,
                       std::vector<int> &out);
-    // Vertices connected to v through edges that lie within radius of v, v first.
-    void vertices_within(int v, const Points &positions, double radius, std::vector<int> &out);
+    // Vertices connected to v through edges that lie within radius of v, v first, at most
+    // `most` (most_vertices_within).
+    void vertices_within(int v, const Points &positions, double radius, int most,
+                         std::vector<int> &out);
 
 private:
     void grow_vertex_rings(std::size_t first, int rings, std::vector<int> &out);
-    // Breadth-first from seed over adjacency, keeping the elements within(element) accepts.
+    // Breadth-first from seed over adjacency, keeping the elements within(element) accepts,
+    // until out holds most.
     template <class Visit, class Within>
-    void grow_within(const Adjacency &adjacency, int seed, Visit &&visit, Within &&within,
+    void grow_within(const Adjacency &adjacency, int seed, int most, Visit &&visit, Within &&within,
                      std::vector<int> &out);
     bool visit_vertex(int v) {
         return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true);

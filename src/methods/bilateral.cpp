@@ -7,6 +7,7 @@
 #include "methods/bilateral.hpp"
 
 #include "geometry/measures.hpp"
+#include "geometry/neighbourhood.hpp"
 #include "methods/normal_offset_filter.hpp"
 
 #include <cmath>
@@ -28,7 +29,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
                        static_cast<double>(it + 1) / iterations);
         vertex_normals(mesh, current, threads, normals);
         normal_offset_step(
-            mesh, current, normals, fixed, options.support * sigma_c, threads, progress, "filter",
+            mesh, current, normals, fixed, options.support * sigma_c,
+            most_vertices_within(options.support * options.sigma_c), threads, progress, "filter",
             [&](int v, int q, double distance2, double offset) {
                 // The neighbourhood of Fleishman et al. excludes the vertex.
                 return q == v ? 0.0

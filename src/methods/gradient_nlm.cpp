@@ -70,14 +70,21 @@ struct Scratch {
 };
 
 // Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
+// Summed per vertex first (a face sharing an edge with t counts twice, t three times), so a hub
+// of valence k costs O(k), not O(k^2).
 void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::vector<Vec3> &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
+    std::vector<Vec3> fans(mesh.vertex_count());
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        Vec3 sum = Vec3::Zero();
+        for (int s = vf.begin(v); s < vf.end(v); ++s)
+            sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
+        fans[v] = sum;
+    });
     out.resize(mesh.triangle_count());
     parallel_for(threads, mesh.triangle_count(), [&](int t) {
-        Vec3 sum = Vec3::Zero();
-        for (int v : mesh.triangles[t])
-            for (int s = vf.begin(v); s < vf.end(v); ++s)
-                sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
+        const Triangle &tri = mesh.triangles[t];
+        const Vec3 sum = fans[tri[0]] + fans[tri[1]] + fans[tri[2]];
         const double norm = sum.norm();
         out[t] = norm > 0.0 ? Vec3(sum / norm) : g.normals[t];
     });
@@ -329,9 +336,10 @@ private:
 
     void filter(const FaceGradients &g, double mean_edge) {
         const double radius = s_.search_radius * mean_edge;
+        const int most = most_faces_within(s_.search_radius);
         const double inverse_normal2 = range_ > 0 ? 1.0 / (range_ * range_) : 0.0;
         for_faces("filter", [&](int t, Scratch &scratch) {
-            scratch.walker.faces_within(t, g.barycenters, radius, scratch.items);
+            scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.items);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
             const double h = !s_.patch_similarity        ? 1.0
                              : s_.h_rule == HRule::Noise ? s_.h_scale * round_noise_ / mean_edge

@@ -22,8 +22,8 @@ namespace mdn {
 // with progress reports between them; deterministic.
 template <class Weight>
 void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec3> &normals,
-                        const VertexMask &fixed, double radius, int threads, Progress &progress,
-                        const char *stage, Weight &&weight, Points &out) {
+                        const VertexMask &fixed, double radius, int most, int threads,
+                        Progress &progress, const char *stage, Weight &&weight, Points &out) {
     const int n = mesh.vertex_count();
     out = p;
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
@@ -38,7 +38,7 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
                     if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
                     MDN_FAULT_POINT();
                     std::vector<int> &near = found[thread_index()];
-                    walkers[thread_index()].vertices_within(v, p, radius, near);
+                    walkers[thread_index()].vertices_within(v, p, radius, most, near);
                     const Vec3 pv = point(p, v), nv = normals[v];
                     double sum = 0.0, total = 0.0;
                     for (std::size_t i = 0; i < near.size(); ++i) {

@@ -17,6 +17,7 @@
 #include "core/parallel.hpp"
 
 #include "geometry/measures.hpp"
+#include "geometry/neighbourhood.hpp"
 #include "geometry/patch_descriptor.hpp"
 #include "methods/normal_offset_filter.hpp"
 
@@ -89,7 +90,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
             [&](double done) { progress.report(done, "descriptors"); });
         progress.enter(begin + 0.4 * span, begin + span);
         normal_offset_step(
-            mesh, current, normals, fixed, options.support * sigma_d, threads, progress, "filter",
+            mesh, current, normals, fixed, options.support * sigma_d,
+            most_vertices_within(options.support * options.sigma_d), threads, progress, "filter",
             [&](int v, int q, double distance2, double) {
                 return std::exp(spatial * distance2 - patches.distance2(v, q) * inverse_h2[v]);
             },
