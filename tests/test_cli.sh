@@ -40,9 +40,39 @@ check "summary printed" bash -c "'$cli' '$work/a.off' --method taubin --weights 
 check "noise summary against clean mesh" bash -c "'$cli' --generate box --add-noise 0.2 --method taubin | grep -q 'face normal error deg'"
 check "seeded noise is reproducible" bash -c "'$cli' --generate torus --add-noise 0.3 --seed 5 --method taubin --noisy-output '$work/n1.off' -q >/dev/null && '$cli' --generate torus --add-noise 0.3 --seed 5 --method taubin --noisy-output '$work/n2.off' -q >/dev/null && cmp '$work/n1.off' '$work/n2.off'"
 
-must_fail "unreadable file" "cannot read mesh file" "$cli" "$work/missing.off" --method taubin
-printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n' >"$work/bad.off"
-must_fail "bad index in file" "has no faces" "$cli" "$work/bad.off" --method taubin
+must_fail "unreadable file" "cannot open mesh file" "$cli" "$work/missing.off" --method taubin
+
+# Hostile files (issue #13): each ends in bounded time with a non-zero exit, a message naming the
+# line or element, and no output; an existing output file is left as it was.
+tri='0 0 0\n1 0 0\n0 1 0\n'
+hostile() { # name, expected message, file contents (printf format)
+  printf "$3" >"$work/$1"
+  echo keep >"$work/out.off"
+  must_fail "hostile $1" "$2" timeout 20 "$cli" "$work/$1" --method taubin -o "$work/out.off"
+  check "hostile $1 leaves the output alone" grep -qx keep "$work/out.off"
+}
+hostile index-too-large.off "line 6: face 0: vertex index 3 is outside 0..2" "OFF\n3 1 0\n${tri}3 0 1 3\n"
+hostile index-minus-one.off "vertex index -1 is outside" "OFF\n3 1 0\n${tri}3 0 1 -1\n"
+hostile index-2-32.off "vertex index 4294967295 is outside" "OFF\n3 1 0\n${tri}3 0 1 4294967295\n"
+hostile repeated-corner.off "repeat" "OFF\n3 1 0\n${tri}3 0 1 1\n"
+hostile truncated-faces.off "the file ends after 1 of 4 faces" "OFF\n3 4 0\n${tri}3 0 1 2\n# a comment long enough to make room for the missing faces\n"
+hostile face-count-2-31.off "face count 2147483648 is more than the file holds" "OFF\n3 2147483648 0\n${tri}3 0 1 2\n"
+hostile face-count-1e12.off "face count 1000000000000 is more than the file holds" "OFF\n3 1000000000000 0\n${tri}3 0 1 2\n"
+hostile corners-2-31.off "face 0 declares 2147483647 corners" "OFF\n3 1 0\n${tri}2147483647 0 1 2\n"
+hostile corners-minus-3.off "face 0 declares -3 corners" "OFF\n3 1 0\n${tri}-3 0 1 2\n"
+hostile nan-coordinate.off "line 3: coordinate 'nan' is not finite" "OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"
+ply_head='ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n'
+hostile no-end-header.ply "no end_header" "${ply_head}${tri}3 0 1 2\n"
+hostile list-2-31.ply "face 0: list count 2147483647" "${ply_head}end_header\n${tri}2147483647 0 1 2\n"
+hostile list-minus-5.ply "face 0: list count -5" "${ply_head}end_header\n${tri}-5 0 1 2\n"
+hostile ply-bad-index.ply "face 0: vertex index 3 is outside" "${ply_head}end_header\n${tri}3 0 1 3\n"
+hostile nan.stl "line 4: coordinate 'nan' is not finite" "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n"
+hostile obj-index-zero.obj "vertex index 0" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"
+check "no temporary file is left behind" bash -c "! ls '$work' | grep -q 'out.off.'"
+printf "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n" >"$work/square.off"
+check "indices and order kept exactly (OFF round trip)" bash -c "'$cli' '$work/square.off' --method taubin --iterations 1 -o '$work/square2.off' -q && tail -n 2 '$work/square2.off' | cmp - <(printf '3 0 1 2\n3 1 3 2\n')"
+check "upper-case extension" "$cli" "$work/a.off" --method taubin --iterations 1 -o "$work/upper.STL" -q
+check "upper-case extension reads as binary STL" bash -c "[ \$(stat -c %s '$work/upper.STL') -eq \$((84 + 50 * \$(sed -n 2p '$work/a.off' | cut -d' ' -f2))) ]"
 must_fail "unknown method" "unknown method 'gauss'" "$cli" "$work/a.off" --method gauss
 must_fail "unknown parameter" "unknown option --sigma" "$cli" "$work/a.off" --method taubin --sigma 2
 must_fail "out of bounds" "must lie in" "$cli" "$work/a.off" --method taubin --lambda 3

@@ -26,7 +26,9 @@ double bounding_box_diagonal(const MeshData &data);
 // Signed enclosed volume, sum of p0 . (p1 x p2) / 6 (closed, consistently oriented meshes).
 double signed_volume(const MeshData &data);
 
-// ---- files (OpenMesh): OBJ, OFF, PLY, STL by extension; throws std::runtime_error ----
+// ---- files: OBJ, OFF, PLY, STL by extension (case-insensitive) with strict readers of our
+// own, other formats through OpenMesh (mesh_io.cpp); throws std::runtime_error naming the file
+// and line or element. Writing replaces the target only once the new file is complete. ----
 MeshData read_mesh(const std::string &path);
 void write_mesh(const std::string &path, const MeshData &data);
 
