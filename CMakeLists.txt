@@ -120,6 +120,13 @@ if(MDN_BUILD_FUZZER)
   add_executable(fuzz_denoise tests/fuzz/fuzz_denoise.cpp)
   target_link_libraries(fuzz_denoise PRIVATE meshdenoise_static)
   target_link_options(fuzz_denoise PRIVATE -fsanitize=fuzzer,address,undefined)
+  # One reader target per file format: the parsers alone (no OpenMesh, no library).
+  foreach(format off obj ply stl)
+    add_executable(fuzz_read_${format} tests/fuzz/fuzz_read.cpp src/tools/mesh_formats.cpp)
+    target_include_directories(fuzz_read_${format} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_compile_definitions(fuzz_read_${format} PRIVATE MDN_FUZZ_FORMAT="${format}")
+    target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
 endif()
 
 # ---- tests --------------------------------------------------------------------------------------

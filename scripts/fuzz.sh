@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in
-# build-fuzz/ and runs it for FUZZ_SECONDS (default 60) from the committed seed corpus.
+# Builds the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in
+# build-fuzz/ and runs each from its committed seed corpus: the C API (fuzz_denoise) for
+# FUZZ_SECONDS (default 60), each file reader (fuzz_read_off/obj/ply/stl) for
+# FUZZ_READER_SECONDS (default 15).
 # A crash leaves its input in build-fuzz/crashes/; turn it into a regression test.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -9,11 +11,18 @@ flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefin
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DMDN_BUILD_TOOLS=OFF -DMDN_BUILD_TESTS=OFF -DMDN_BUILD_FUZZER=ON \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" >/dev/null
-cmake --build "$root/build-fuzz" -j"$(nproc)" --target fuzz_denoise
-work=$root/build-fuzz/corpus
-mkdir -p "$work" "$root/build-fuzz/crashes"
-cp -n "$root"/tests/fuzz/corpus/* "$work/" 2>/dev/null || true
-UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 "$root/build-fuzz/fuzz_denoise" "$work" \
-    -max_total_time="$seconds" -max_len=2048 -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$root/build-fuzz/crashes/" 2>&1 | tail -n 25
-echo "fuzzing: ${seconds}s without a crash"
+readers=(off obj ply stl)
+cmake --build "$root/build-fuzz" -j"$(nproc)" --target fuzz_denoise "${readers[@]/#/fuzz_read_}"
+run() { # target, corpus directory, seconds, max input length
+  local work=$root/build-fuzz/corpus-$1
+  mkdir -p "$work" "$root/build-fuzz/crashes"
+  cp -n "$2"/* "$work/" 2>/dev/null || true
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 "$root/build-fuzz/$1" "$work" \
+      -max_total_time="$3" -max_len="$4" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$root/build-fuzz/crashes/$1-" 2>&1 | tail -n 12
+  echo "fuzzing $1: $3 s without a crash"
+}
+run fuzz_denoise "$root/tests/fuzz/corpus" "$seconds" 2048
+for format in "${readers[@]}"; do
+  run "fuzz_read_$format" "$root/tests/fuzz/corpus_$format" "${FUZZ_READER_SECONDS:-15}" 4096
+done

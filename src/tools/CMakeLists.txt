@@ -2,7 +2,7 @@ find_package(OpenMesh REQUIRED)
 
 # Mesh files, shapes, noise and metrics: shared by the CLI, the tests and the benchmarks. The
 # tools see the library as any caller does: the public header and the shared object only.
-add_library(mdn_tools STATIC mesh_data.cpp mesh_io.cpp)
+add_library(mdn_tools STATIC mesh_data.cpp mesh_formats.cpp mesh_io.cpp)
 target_include_directories(mdn_tools PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mdn_tools PRIVATE ${MDN_WARNINGS})
 target_link_libraries(mdn_tools PUBLIC OpenMeshCore)

@@ -31,6 +31,11 @@ double signed_volume(const MeshData &data);
 // and line or element. Writing replaces the target only once the new file is complete. ----
 MeshData read_mesh(const std::string &path);
 void write_mesh(const std::string &path, const MeshData &data);
+// The formats with readers of our own (mesh_formats.cpp): "off", "obj", "ply", "stl".
+bool has_own_format(const std::string &extension);
+// A file's bytes as a mesh (name is used in messages), and a mesh as a file's bytes.
+MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name);
+std::string format_mesh(const MeshData &data, const std::string &extension);
 
 // ---- shapes generated in code ----
 // Subdivided icosahedron on a sphere: 10 * 4^level + 2 vertices.
