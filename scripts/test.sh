@@ -6,7 +6,8 @@
 #     and the Python, Rust and C bindings (log: build/ctest.log);
 #  3. the cmocka suites under AddressSanitizer + UndefinedBehaviorSanitizer, and valgrind
 #     memcheck on the C API tests (scripts/sanitize.sh);
-#  4. a bounded libFuzzer run, 60 s (scripts/fuzz.sh);
+#  4. ThreadSanitizer over the concurrency tests (scripts/tsan.sh);
+#  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
 # then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,6 +19,7 @@ status=0
 (cd "$root/build" && ctest --output-on-failure -j"$(nproc)") 2>&1 | tee "$root/build/ctest.log" || status=$?
 if [ "$status" -eq 0 ]; then
   "$root/scripts/sanitize.sh"
+  "$root/scripts/tsan.sh"
   "$root/scripts/fuzz.sh"
   echo "sanitizers, valgrind and fuzzing: clean"
 fi

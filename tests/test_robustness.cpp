@@ -231,6 +231,13 @@ void test_concurrent_handles(void **) {
     mdn_params_destroy(p);
 }
 
+// ThreadSanitizer starts a background thread of its own, at a time of its choosing.
+#ifdef __SANITIZE_THREAD__
+constexpr int kSanitizerThreads = 1;
+#else
+constexpr int kSanitizerThreads = 0;
+#endif
+
 // The threads of this process now (/proc/self/task).
 int process_threads() {
     DIR *dir = opendir("/proc/self/task");
@@ -246,7 +253,9 @@ int process_threads() {
 // per-thread buffers than processors), and the team is gone when the call returns (issue #13).
 void test_threads_capped_at_processors(void **) {
     const MeshData input = test::noisy(mdn::tools::torus(1.0, 0.4, 60, 30), 0.2, 5);
-    const int before = 1; // cmocka runs the tests on the main thread alone
+    // The main thread, plus any a sanitizer runs (ThreadSanitizer has one of its own).
+    const int before = process_threads();
+    assert_true(before >= 1);
     struct Seen {
         int most = 0;
     } seen;
@@ -262,14 +271,14 @@ void test_threads_capped_at_processors(void **) {
         seen.most = 0;
         assert_int_equal(mdn_denoise(mesh, p, +count, &seen), MDN_OK);
         assert_true(seen.most >= before);
-        assert_true(seen.most <= before + mdn::resolve_threads(0) - 1);
+        assert_true(seen.most <= before + mdn::resolve_threads(0) - 1 + kSanitizerThreads);
         // Joined before the call returned; the kernel may list an exited thread for a moment.
         int after = process_threads();
-        for (int wait = 0; wait < 2000 && after > before; ++wait) {
+        for (int wait = 0; wait < 2000 && after > before + kSanitizerThreads; ++wait) {
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
             after = process_threads();
         }
-        assert_int_equal(after, before);
+        assert_true(after <= before + kSanitizerThreads);
         mdn_mesh_destroy(mesh);
         mdn_params_destroy(p);
     }
@@ -380,5 +389,7 @@ int main() {
         cmocka_unit_test(test_threads_capped_at_processors),
         cmocka_unit_test(test_thread_creation_failure_is_survived),
     };
+    // scripts/tsan.sh runs one test at a time.
+    if (const char *filter = std::getenv("MDN_TEST_FILTER")) cmocka_set_test_filter(filter);
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

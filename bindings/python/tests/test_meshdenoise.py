@@ -437,10 +437,11 @@ class CancellationTest(unittest.TestCase):
                 mesh.denoise("gradient-nlm")
             except KeyboardInterrupt:
                 print("interrupted", bits(mesh.vertices) == bits(noisy))
-        """) % (os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+        """) % (os.path.dirname(os.path.dirname(os.path.abspath(meshdenoise.__file__))),
                 os.path.dirname(os.path.abspath(__file__)))
         run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                             timeout=300)
+                             timeout=300, env=dict(os.environ,
+                                                   MESHDENOISE_LIBRARY=meshdenoise.library_path()))
         self.assertEqual(run.stderr, "")
         self.assertEqual(run.stdout.strip(), "interrupted True")
 
