@@ -164,14 +164,15 @@ void test_holes_and_many_components(void **) {
     expect_all_methods_cope("300 tetrahedra", many);
 }
 
-// Denoising a mesh scaled by s gives the scaled result over the whole normal double range (issue
-// #13: below 1e-162 nothing moved, above 1e154 the squared diagonal overflowed).
+// Denoising a mesh scaled by s gives the scaled result over the whole finite double range, down
+// into the subnormals (issue #13: below 1e-162 nothing moved, above 1e154 the squared diagonal
+// overflowed).
 void test_scale_invariance(void **) {
     const MeshData base = test::noisy(mdn::tools::box(8, 1.0), 0.2, 32);
     for (std::size_t method = 0; method < mdn_method_count(); ++method) {
         mdn_params *p = test::params(static_cast<mdn_method>(method));
         const MeshData reference = test::denoise(base, p);
-        for (double scale : {1e6, 1e-30, 1e30, 1e-300, 1e300, 1e-305, 1.5e308}) {
+        for (double scale : {1e6, 1e-30, 1e30, 1e-300, 1e300, 1e-305, 1e-310, 1.5e308}) {
             MeshData scaled = base;
             for (double &x : scaled.xyz)
                 x *= scale;
