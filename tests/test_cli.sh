@@ -68,6 +68,7 @@ hostile list-minus-5.ply "face 0: list count -5" "${ply_head}end_header\n${tri}-
 hostile ply-bad-index.ply "face 0: vertex index 3 is outside" "${ply_head}end_header\n${tri}3 0 1 3\n"
 hostile nan.stl "line 4: coordinate 'nan' is not finite" "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n"
 hostile obj-index-zero.obj "vertex index 0" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"
+must_fail "subdivide out of memory is an error, not an abort" "out of memory" bash -c "ulimit -v 300000; exec '$cli' --generate sphere --subdivide 8 --method taubin -q"
 check "no temporary file is left behind" bash -c "! ls '$work' | grep -q 'out.off.'"
 printf "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n" >"$work/square.off"
 check "indices and order kept exactly (OFF round trip)" bash -c "'$cli' '$work/square.off' --method taubin --iterations 1 -o '$work/square2.off' -q && tail -n 2 '$work/square2.off' | cmp - <(printf '3 0 1 2\n3 1 3 2\n')"
