@@ -472,6 +472,65 @@ void test_progress_and_cancellation(void **) {
     }
 }
 
+// mdn_mesh_set_vertices (c-api.md, "Additions: embedding"): new positions for the same
+// triangles; a denoise afterwards is bit-identical to one on a freshly created mesh, even when
+// the new positions change the internal locality order; failures leave the mesh unchanged.
+void test_set_vertices(void **) {
+    const MeshData first = test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 3);
+    MeshData second = test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.3, 4);
+    for (std::size_t v = 0; v < second.vertex_count(); ++v) { // moved, mirrored, axes swapped
+        second.xyz[3 * v] = 5.0 - 2.0 * second.xyz[3 * v];
+        std::swap(second.xyz[3 * v + 1], second.xyz[3 * v + 2]);
+    }
+    for (int method = 0; method < static_cast<int>(mdn_method_count()); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        const MeshData fresh = test::denoise(second, p);
+        mdn_mesh *mesh = test::create(first);
+        assert_int_equal(mdn_denoise(mesh, p, nullptr, nullptr), MDN_OK); // used before
+        assert_int_equal(mdn_mesh_set_vertices(mesh, second.xyz.data(), second.vertex_count()),
+                         MDN_OK);
+        assert_true(test::bit_identical(test::fetch(mesh, second), second));
+        assert_int_equal(mdn_denoise(mesh, p, nullptr, nullptr), MDN_OK);
+        assert_true(test::bit_identical(test::fetch(mesh, second), fresh));
+        mdn_mesh_destroy(mesh);
+        mdn_params_destroy(p);
+    }
+
+    mdn_mesh *mesh = test::create(first);
+    // Strided float32, a padding float after each vertex.
+    std::vector<float> padded(4 * first.vertex_count());
+    for (std::size_t v = 0; v < first.vertex_count(); ++v)
+        for (int k = 0; k < 3; ++k)
+            padded[4 * v + k] = static_cast<float>(second.xyz[3 * v + k]);
+    assert_int_equal(mdn_mesh_set_vertices_strided(mesh, padded.data(), MDN_FLOAT32,
+                                                   4 * sizeof(float), first.vertex_count()),
+                     MDN_OK);
+    const MeshData now = test::fetch(mesh, first);
+    for (std::size_t v = 0; v < first.vertex_count(); ++v)
+        for (int k = 0; k < 3; ++k)
+            assert_true(now.xyz[3 * v + k] == static_cast<double>(padded[4 * v + k]));
+
+    // Failures: the mesh keeps what it had.
+    MeshData bad = first;
+    bad.xyz[3 * 17 + 1] = std::nan("");
+    assert_int_equal(mdn_mesh_set_vertices(mesh, bad.xyz.data(), bad.vertex_count()),
+                     MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "vertex 17"));
+    assert_true(test::bit_identical(test::fetch(mesh, first), now));
+    assert_int_equal(mdn_mesh_set_vertices(mesh, first.xyz.data(), first.vertex_count() - 1),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "vertices"));
+    assert_int_equal(mdn_mesh_set_vertices(mesh, nullptr, first.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(
+        mdn_mesh_set_vertices_strided(mesh, padded.data(), MDN_FLOAT32, 4, first.vertex_count()),
+        MDN_ERROR_INVALID_ARGUMENT); // stride smaller than a vertex
+    assert_true(test::bit_identical(test::fetch(mesh, first), now));
+    assert_int_equal(mdn_mesh_set_vertices(nullptr, first.xyz.data(), first.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    mdn_mesh_destroy(mesh);
+}
+
 } // namespace
 
 int main() {
@@ -490,6 +549,7 @@ int main() {
         cmocka_unit_test(test_every_method_denoises),
         cmocka_unit_test(test_progress_and_cancellation),
         cmocka_unit_test(test_noise_estimate),
+        cmocka_unit_test(test_set_vertices),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -304,6 +304,17 @@ MDN_API mdn_method mdn_default_method(void);
  * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL arguments; MDN_ERROR_OUT_OF_MEMORY. */
 MDN_API mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma);
 
+/* New positions for the same connectivity (a sequence of scans of one template): xyz holds
+ * vertex_count vertices in the caller's order, as for mdn_mesh_create(); same validation
+ * (MDN_ERROR_INVALID_MESH for a NaN or infinite coordinate, naming it). A denoise afterwards is
+ * bit-identical to one on a mesh freshly created from these positions and the original
+ * triangles. Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or xyz, vertex_count other than
+ * the mesh's, or a bad scalar type or stride; MDN_ERROR_OUT_OF_MEMORY. On failure the mesh is
+ * unchanged. */
+MDN_API mdn_status mdn_mesh_set_vertices(mdn_mesh *mesh, const double *xyz, size_t vertex_count);
+MDN_API mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_scalar scalar,
+                                                 size_t stride_bytes, size_t vertex_count);
+
 #ifdef __cplusplus
 }
 #endif

@@ -7,6 +7,7 @@
 #include "core/locality.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <new>
 
@@ -66,6 +67,23 @@ const char *mdn_status_string(mdn_status status_argument) {
 
 /* ---- meshes ---- */
 
+} // extern "C"
+
+namespace {
+
+// A mesh handle's contents from validated caller buffers, in locality order: what
+// mdn_mesh_create builds and mdn_mesh_set_vertices rebuilds.
+mdn_mesh prepared(const mdn::PositionBuffer &positions, const mdn::TriangleBuffer &triangles) {
+    mdn::Mesh mesh = mdn::copy_mesh(positions, triangles);
+    mdn::Locality order = mdn::reorder_for_locality(mesh);
+    mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
+    return {std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle)};
+}
+
+} // namespace
+
+extern "C" {
+
 mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_type,
                                    size_t position_stride, size_t vertex_count,
                                    const void *triangles, mdn_index index_type,
@@ -73,13 +91,36 @@ mdn_status mdn_mesh_create_strided(const void *positions, mdn_scalar position_ty
     return guarded([&] {
         require_not_null(out, "out");
         *out = nullptr;
-        mdn::Mesh mesh = mdn::copy_mesh(
+        *out = new mdn_mesh(prepared(
             {positions, from_caller(position_type, "scalar type"), position_stride, vertex_count},
-            {triangles, from_caller(index_type, "index type"), triangle_stride, triangle_count});
-        std::vector<int> original = mdn::reorder_for_locality(mesh);
-        mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
-        *out = new mdn_mesh{std::move(mesh), std::move(original)};
+            {triangles, from_caller(index_type, "index type"), triangle_stride, triangle_count}));
     });
+}
+
+mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_scalar scalar,
+                                         size_t stride_bytes, size_t vertex_count) {
+    return guarded([&] {
+        require_not_null(mesh, "mesh");
+        const std::size_t expected = static_cast<std::size_t>(mesh->mesh.vertex_count());
+        if (vertex_count != expected)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, "the mesh has " + std::to_string(expected) +
+                                                        " vertices; got " +
+                                                        std::to_string(vertex_count));
+        // The caller's triangles, in the caller's order and numbering, as create received them.
+        std::vector<std::uint32_t> triangles(3 * mesh->mesh.triangles.size());
+        for (std::size_t t = 0; t < mesh->mesh.triangles.size(); ++t)
+            for (int k = 0; k < 3; ++k)
+                triangles[3 * static_cast<std::size_t>(mesh->original_triangle[t]) + k] =
+                    static_cast<std::uint32_t>(mesh->original_vertex[mesh->mesh.triangles[t][k]]);
+        mdn_mesh rebuilt =
+            prepared({xyz, from_caller(scalar, "scalar type"), stride_bytes, vertex_count},
+                     {triangles.data(), MDN_UINT32, 0, mesh->mesh.triangles.size()});
+        std::swap(*mesh, rebuilt); // the only write: on any failure above the mesh is unchanged
+    });
+}
+
+mdn_status mdn_mesh_set_vertices(mdn_mesh *mesh, const double *xyz, size_t vertex_count) {
+    return mdn_mesh_set_vertices_strided(mesh, xyz, MDN_FLOAT64, 0, vertex_count);
 }
 
 mdn_status mdn_mesh_create(const double *xyz, size_t vertex_count, const uint32_t *triangles,

@@ -6,11 +6,12 @@
 
 #include <vector>
 
-// The mesh in locality order (core/locality.hpp) and, per internal vertex, the caller's index
-// of it.
+// The mesh in locality order (core/locality.hpp) and, per internal vertex and triangle, the
+// caller's index of it (the triangles' to rebuild the mesh from new positions exactly as
+// mdn_mesh_create would).
 struct mdn_mesh {
     mdn::Mesh mesh;
-    std::vector<int> original_vertex;
+    std::vector<int> original_vertex, original_triangle;
 };
 
 struct mdn_params {

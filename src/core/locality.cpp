@@ -49,7 +49,7 @@ std::vector<int> sorted_by(const std::vector<std::uint64_t> &key) {
 
 } // namespace
 
-std::vector<int> reorder_for_locality(Mesh &mesh) {
+Locality reorder_for_locality(Mesh &mesh) {
     const int n = mesh.vertex_count(), m = mesh.triangle_count();
     const MortonCode morton(mesh.positions);
     std::vector<std::uint64_t> key(n);
@@ -78,7 +78,7 @@ std::vector<int> reorder_for_locality(Mesh &mesh) {
 
     mesh.positions.swap(positions);
     mesh.triangles.swap(triangles);
-    return original;
+    return {original, face_order};
 }
 
 } // namespace mdn

@@ -9,9 +9,14 @@
 
 namespace mdn {
 
+// For each new vertex index its original index, and for each new triangle its original index.
+struct Locality {
+    std::vector<int> original_vertex, original_triangle;
+};
+
 // Reorders mesh.positions and mesh.triangles (remapping indices) along a Z-order (Morton)
 // curve of the positions; triangles by the curve position of their barycenter. Must run before
-// the topology is built. Returns, for each new vertex index, its original index.
-std::vector<int> reorder_for_locality(Mesh &mesh);
+// the topology is built.
+Locality reorder_for_locality(Mesh &mesh);
 
 } // namespace mdn

@@ -502,6 +502,20 @@ class Mesh(_Owned):
         with self._lock:
             return _capi.lib().mdn_mesh_vertex_count(self._live())
 
+    def set_vertices(self, vertices):
+        """New positions for the same triangles (mdn_mesh_set_vertices): any form the
+        constructor takes, with the mesh's vertex count. A denoise afterwards is bit-identical
+        to one on a freshly created Mesh; on an error the mesh is unchanged."""
+        positions = _vertex_buffer(vertices)
+        with self._lock:
+            handle = self._live()
+            if self._busy:
+                raise RuntimeError("Mesh.set_vertices() called from its own progress callback")
+            _capi.check(_capi.lib().mdn_mesh_set_vertices_strided(
+                handle, positions.pointer, positions.ctype, positions.stride, positions.count))
+            self._numpy_dtype = (positions.owner.dtype if _is_ndarray(positions.owner)
+                                 else None)
+
     def estimate_noise(self):
         """The library's estimate of the noise (mdn_mesh_estimate_noise): the standard deviation
         of the vertices' offsets along the normal, in the mesh's units (0 for a tiny mesh)."""

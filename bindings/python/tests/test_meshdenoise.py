@@ -247,6 +247,26 @@ class MethodTest(unittest.TestCase):
         self.assertEqual(bits(once), bits(meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin",
                                                               iterations=2)))
 
+    def test_set_vertices(self):
+        # New positions for the same triangles: bit-identical to a fresh Mesh; errors keep it.
+        other = add_noise(SPHERE, sigma=0.03, seed=7)
+        fresh = meshdenoise.denoise(other, SPHERE_TRIANGLES, "taubin")
+        with meshdenoise.Mesh(NOISY, SPHERE_TRIANGLES) as mesh:
+            mesh.denoise("taubin")
+            mesh.set_vertices(other)
+            self.assertEqual(bits(mesh.vertices), bits(other))
+            mesh.denoise("taubin")
+            self.assertEqual(bits(mesh.vertices), bits(fresh))
+            before = bits(mesh.vertices)
+            with self.assertRaises(meshdenoise.InvalidArgumentError):
+                mesh.set_vertices(other[:-1])
+            broken = [list(v) for v in other]
+            broken[5][0] = float("nan")
+            with self.assertRaises(meshdenoise.InvalidMeshError) as caught:
+                mesh.set_vertices(broken)
+            self.assertIn("vertex 5", str(caught.exception))
+            self.assertEqual(bits(mesh.vertices), before)
+
     def test_params_object_as_method(self):
         with meshdenoise.Params("taubin", iterations=3) as params:
             a = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, params)

@@ -132,6 +132,18 @@ extern "C" {
     pub fn mdn_method_from_name(name: *const c_char, method: *mut mdn_method) -> mdn_status;
     pub fn mdn_default_method() -> mdn_method;
     pub fn mdn_mesh_estimate_noise(mesh: *const mdn_mesh, sigma: *mut c_double) -> mdn_status;
+    pub fn mdn_mesh_set_vertices(
+        mesh: *mut mdn_mesh,
+        xyz: *const c_double,
+        vertex_count: usize,
+    ) -> mdn_status;
+    pub fn mdn_mesh_set_vertices_strided(
+        mesh: *mut mdn_mesh,
+        xyz: *const c_void,
+        scalar: mdn_scalar,
+        stride_bytes: usize,
+        vertex_count: usize,
+    ) -> mdn_status;
 
     pub fn mdn_params_create(method: mdn_method, out: *mut *mut mdn_params) -> mdn_status;
     pub fn mdn_params_destroy(params: *mut mdn_params);

@@ -635,6 +635,19 @@ impl Mesh {
         Ok(sigma)
     }
 
+    /// New positions for the same triangles (`mdn_mesh_set_vertices`): a later denoise is
+    /// bit-identical to one on a freshly created mesh. On an error the mesh is unchanged.
+    pub fn set_vertices(&mut self, vertices: &[[f64; 3]]) -> Result<(), Error> {
+        // SAFETY: live handle; the slice holds vertices.len() packed triples.
+        check(unsafe {
+            sys::mdn_mesh_set_vertices(
+                self.raw.as_ptr(),
+                vertices.as_ptr() as *const f64,
+                vertices.len(),
+            )
+        })
+    }
+
     pub fn triangle_count(&self) -> usize {
         // SAFETY: live handle.
         unsafe { sys::mdn_mesh_triangle_count(self.raw.as_ptr()) }

@@ -347,3 +347,25 @@ fn meshes_and_params_move_between_threads() {
     assert_send::<Params>();
     assert_send::<Error>();
 }
+
+#[test]
+fn set_vertices_matches_a_fresh_mesh() {
+    let (noisy, triangles) = noisy_sphere();
+    let (sphere, _) = icosphere(3);
+    let other = add_noise(&sphere, 0.03, 7);
+    let mut fresh = Mesh::new(&other, &triangles).unwrap();
+    fresh.denoise_default().unwrap();
+    let mut mesh = Mesh::new(&noisy, &triangles).unwrap();
+    mesh.denoise_default().unwrap();
+    mesh.set_vertices(&other).unwrap();
+    assert_eq!(mesh.vertices(), other);
+    mesh.denoise_default().unwrap();
+    assert_eq!(mesh.vertices(), fresh.vertices());
+    let before = mesh.vertices();
+    let error = mesh.set_vertices(&other[1..]).unwrap_err();
+    assert_eq!(error.status, Status::InvalidArgument);
+    let mut broken = other.clone();
+    broken[5][0] = f64::NAN;
+    assert_eq!(mesh.set_vertices(&broken).unwrap_err().status, Status::InvalidMesh);
+    assert_eq!(mesh.vertices(), before);
+}
