@@ -531,6 +531,82 @@ void test_set_vertices(void **) {
     mdn_mesh_destroy(mesh);
 }
 
+// mdn_mesh_set_vertex_weights (c-api.md): 0 keeps a vertex bit-exactly, all ones is the same as
+// none, w in (0, 1) scales the method's displacement; bad weights are refused and change nothing.
+void test_vertex_weights(void **) {
+    const MeshData input = test::noisy(mdn::tools::torus(1.0, 0.4, 40, 20), 0.2, 11);
+    const std::size_t n = input.vertex_count();
+    for (int method = 0; method < static_cast<int>(mdn_method_count()); ++method) {
+        mdn_params *p = test::params(static_cast<mdn_method>(method));
+        const MeshData free_result = test::denoise(input, p);
+        auto weighted = [&](const std::vector<double> &w) {
+            mdn_mesh *mesh = test::create(input);
+            assert_int_equal(mdn_mesh_set_vertex_weights(mesh, w.data(), n), MDN_OK);
+            assert_int_equal(mdn_denoise(mesh, p, nullptr, nullptr), MDN_OK);
+            MeshData out = test::fetch(mesh, input);
+            mdn_mesh_destroy(mesh);
+            return out;
+        };
+        assert_true(test::bit_identical(weighted(std::vector<double>(n, 1.0)), free_result));
+        std::vector<double> w(n, 1.0);
+        for (std::size_t v = 0; v < n; v += 7)
+            w[v] = 0.0; // markers
+        for (std::size_t v = 3; v < n; v += 7)
+            w[v] = 0.5;
+        const MeshData out = weighted(w);
+        for (std::size_t v = 0; v < n; ++v)
+            for (int k = 0; k < 3; ++k) {
+                const double x = out.xyz[3 * v + k], in = input.xyz[3 * v + k];
+                if (w[v] == 0.0) assert_true(x == in);
+            }
+        // A half-weight vertex moves half as far as it does in the same weighted run's method
+        // output, which is free there: compare against a run where only the zeros are set.
+        std::vector<double> zeros_only = w;
+        for (double &x : zeros_only)
+            if (x == 0.5) x = 1.0;
+        const MeshData full = weighted(zeros_only);
+        for (std::size_t v = 3; v < n; v += 7)
+            for (int k = 0; k < 3; ++k) {
+                const double expected =
+                    input.xyz[3 * v + k] + 0.5 * (full.xyz[3 * v + k] - input.xyz[3 * v + k]);
+                assert_true(std::abs(out.xyz[3 * v + k] - expected) < 1e-12);
+            }
+        mdn_params_destroy(p);
+    }
+
+    mdn_mesh *mesh = test::create(input);
+    std::vector<double> w(n, 1.0);
+    w[0] = 0.0;
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, w.data(), n), MDN_OK);
+    std::vector<double> bad = w;
+    bad[9] = 1.5;
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, bad.data(), n), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "vertex 9"));
+    bad[9] = std::nan("");
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, bad.data(), n), MDN_ERROR_INVALID_ARGUMENT);
+    bad[9] = -0.1;
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, bad.data(), n), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, w.data(), n - 1),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_set_vertex_weights(nullptr, w.data(), n), MDN_ERROR_INVALID_ARGUMENT);
+    // The refused calls left w in place (vertex 0 fixed), and the weights survive
+    // mdn_mesh_set_vertices.
+    assert_int_equal(mdn_mesh_set_vertices(mesh, input.xyz.data(), n), MDN_OK);
+    assert_int_equal(mdn_denoise(mesh, nullptr, nullptr, nullptr), MDN_OK);
+    MeshData out = test::fetch(mesh, input);
+    for (int k = 0; k < 3; ++k)
+        assert_true(out.xyz[k] == input.xyz[k]);
+    // NULL clears: the same as a fresh mesh.
+    assert_int_equal(mdn_mesh_set_vertices(mesh, input.xyz.data(), n), MDN_OK);
+    assert_int_equal(mdn_mesh_set_vertex_weights(mesh, nullptr, 0), MDN_OK);
+    assert_int_equal(mdn_denoise(mesh, nullptr, nullptr, nullptr), MDN_OK);
+    mdn_mesh *fresh = test::create(input);
+    assert_int_equal(mdn_denoise(fresh, nullptr, nullptr, nullptr), MDN_OK);
+    assert_true(test::bit_identical(test::fetch(mesh, input), test::fetch(fresh, input)));
+    mdn_mesh_destroy(fresh);
+    mdn_mesh_destroy(mesh);
+}
+
 } // namespace
 
 int main() {
@@ -550,6 +626,7 @@ int main() {
         cmocka_unit_test(test_progress_and_cancellation),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),
+        cmocka_unit_test(test_vertex_weights),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -304,6 +304,17 @@ MDN_API mdn_method mdn_default_method(void);
  * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL arguments; MDN_ERROR_OUT_OF_MEMORY. */
 MDN_API mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma);
 
+/* Per-vertex weights in [0, 1], one per vertex in the caller's order (markers, fitted CAD
+ * regions, hole rims, a scanner's confidence): 0 = the vertex keeps its position bit-exactly and
+ * every method treats it as fixed (its neighbours adapt to it); w in (0, 1) = the vertex moves
+ * w times the displacement the method gives it, the same soft constraint for every method; 1 =
+ * free (the default). All ones gives a result bit-identical to none. NULL clears them. They
+ * stay with their vertices through mdn_mesh_set_vertices(). Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for a NULL mesh, vertex_count other than the mesh's, or a value
+ * outside [0, 1] or NaN (naming the vertex); the mesh's weights are then unchanged. */
+MDN_API mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *weights,
+                                               size_t vertex_count);
+
 /* New positions for the same connectivity (a sequence of scans of one template): xyz holds
  * vertex_count vertices in the caller's order, as for mdn_mesh_create(); same validation
  * (MDN_ERROR_INVALID_MESH for a NaN or infinite coordinate, naming it). A denoise afterwards is

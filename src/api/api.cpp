@@ -77,7 +77,8 @@ mdn_mesh prepared(const mdn::PositionBuffer &positions, const mdn::TriangleBuffe
     mdn::Mesh mesh = mdn::copy_mesh(positions, triangles);
     mdn::Locality order = mdn::reorder_for_locality(mesh);
     mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
-    return {std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle)};
+    return {
+        std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle), {}};
 }
 
 } // namespace
@@ -115,7 +116,29 @@ mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_sc
         mdn_mesh rebuilt =
             prepared({xyz, from_caller(scalar, "scalar type"), stride_bytes, vertex_count},
                      {triangles.data(), MDN_UINT32, 0, mesh->mesh.triangles.size()});
+        rebuilt.weights.swap(mesh->weights); // per caller vertex: they stay with the vertices
         std::swap(*mesh, rebuilt); // the only write: on any failure above the mesh is unchanged
+    });
+}
+
+mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *weights, size_t vertex_count) {
+    return guarded([&] {
+        require_not_null(mesh, "mesh");
+        if (weights == nullptr) {
+            mesh->weights.clear();
+            return;
+        }
+        const std::size_t expected = static_cast<std::size_t>(mesh->mesh.vertex_count());
+        if (vertex_count != expected)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, "the mesh has " + std::to_string(expected) +
+                                                        " vertices; got " +
+                                                        std::to_string(vertex_count) + " weights");
+        for (std::size_t v = 0; v < vertex_count; ++v)
+            if (!(weights[v] >= 0.0 && weights[v] <= 1.0))
+                throw Error(MDN_ERROR_INVALID_ARGUMENT, "weight of vertex " + std::to_string(v) +
+                                                            " is " + std::to_string(weights[v]) +
+                                                            "; weights lie in [0, 1]");
+        mesh->weights.assign(weights, weights + vertex_count);
     });
 }
 
@@ -350,7 +373,13 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
         const mdn::ParamSet defaults(mdn::default_method());
         const mdn::ParamSet &set = params ? params->set : defaults;
         mdn::Progress tracker(progress, user);
-        mdn::denoise(mesh->mesh, set.call(), tracker);
+        std::vector<double> weights; // in the internal vertex order
+        if (!mesh->weights.empty()) {
+            weights.resize(mesh->weights.size());
+            for (std::size_t v = 0; v < weights.size(); ++v)
+                weights[v] = mesh->weights[static_cast<std::size_t>(mesh->original_vertex[v])];
+        }
+        mdn::denoise(mesh->mesh, set.call(), weights, tracker);
     });
 }
 

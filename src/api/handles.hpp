@@ -12,6 +12,7 @@
 struct mdn_mesh {
     mdn::Mesh mesh;
     std::vector<int> original_vertex, original_triangle;
+    std::vector<double> weights; // mdn_mesh_set_vertex_weights, in the caller's order; empty = none
 };
 
 struct mdn_params {

@@ -10,7 +10,8 @@
 
 namespace mdn {
 
-void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
+void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
+             Progress &progress) {
     // All used vertices at one point: no scale to measure, nothing to denoise; every method's
     // answer is the input.
     const std::optional<Normalization> frame = Normalization::of(mesh);
@@ -18,11 +19,19 @@ void denoise(Mesh &mesh, const MethodCall &method, Progress &progress) {
         progress.report(1.0, "done");
         return;
     }
-    const VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
+    VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
+    for (std::size_t v = 0; v < weights.size(); ++v)
+        if (weights[v] == 0.0) fixed[v] = 1;
     const TeamScope team(resolve_threads(method.threads));
     const Points normalized = frame->apply(mesh.positions);
     Points result;
     method.run(mesh, normalized, fixed, progress, result);
+    for (std::size_t v = 0; v < weights.size(); ++v)
+        if (weights[v] > 0.0 && weights[v] < 1.0) {
+            const Eigen::Index row = static_cast<Eigen::Index>(v);
+            result.row(row) =
+                normalized.row(row) + weights[v] * (result.row(row) - normalized.row(row));
+        }
     Points denoised = frame->undo(result, normalized, mesh.positions, fixed);
     if (!denoised.allFinite())
         throw Error(MDN_ERROR_NUMERICAL,

@@ -24,9 +24,13 @@ struct MethodCall {
 };
 
 // Denoises mesh.positions with the method, its parallel loops on one thread team for the call
-// (core/parallel.hpp). All or nothing: on any error (cancellation included) the positions are
-// unchanged.
-void denoise(Mesh &mesh, const MethodCall &method, Progress &progress);
+// (core/parallel.hpp). weights: empty, or one per vertex in [0, 1] (mdn_mesh_set_vertex_weights):
+// a vertex of weight 0 is held fixed inside the method (its neighbours adapt to it) and keeps
+// its coordinates bit for bit; one of weight w in (0, 1) moves w times the method's
+// displacement; weight 1 is free, so all ones is bit-identical to none. All or nothing: on any
+// error (cancellation included) the positions are unchanged.
+void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
+             Progress &progress);
 
 // The noise of mesh.positions in the mesh's units (geometry/noise_estimate.hpp), measured in
 // normalised coordinates like a denoise, so any finite scale works; 0 when the used vertices

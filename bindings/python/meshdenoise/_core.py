@@ -516,6 +516,22 @@ class Mesh(_Owned):
             self._numpy_dtype = (positions.owner.dtype if _is_ndarray(positions.owner)
                                  else None)
 
+    def set_vertex_weights(self, weights):
+        """Per-vertex weights in [0, 1] (mdn_mesh_set_vertex_weights), one per vertex: 0 keeps
+        a vertex exactly, 1 leaves it free, w in between scales its displacement by w. A
+        sequence of numbers or a numpy array; None clears them."""
+        with self._lock:
+            handle = self._live()
+            if self._busy:
+                raise RuntimeError("Mesh.set_vertex_weights() called from its own progress "
+                                   "callback")
+            if weights is None:
+                _capi.check(_capi.lib().mdn_mesh_set_vertex_weights(handle, None, 0))
+                return
+            values = _weights_array(weights)
+            pointer = ctypes.cast(values.buffer_info()[0], ctypes.POINTER(ctypes.c_double))
+            _capi.check(_capi.lib().mdn_mesh_set_vertex_weights(handle, pointer, len(values)))
+
     def estimate_noise(self):
         """The library's estimate of the noise (mdn_mesh_estimate_noise): the standard deviation
         of the vertices' offsets along the normal, in the mesh's units (0 for a tiny mesh)."""
@@ -618,9 +634,33 @@ class Mesh(_Owned):
                                                                  self.triangle_count)
 
 
-def denoise(vertices, triangles, method=None, progress=None, preset=None, **params):
+def _weights_array(weights):
+    """Per-vertex weights as a packed array of doubles."""
+    if _is_ndarray(weights):
+        flat = weights.reshape(-1)
+        if flat.dtype.kind not in "fiub":
+            raise TypeError("vertex weights must be numbers; got dtype %s" % weights.dtype)
+        return array.array("d", flat.astype("<f8").tobytes())
+    values = array.array("d")
+    try:
+        for w in weights:
+            if isinstance(w, (str, bytes)) or not isinstance(w, numbers.Real):
+                raise TypeError
+            values.append(float(w))
+    except TypeError:
+        raise TypeError("vertex weights must be a sequence of numbers; got %r"
+                        % (weights,)) from None
+    return values
+
+
+def denoise(vertices, triangles, method=None, progress=None, preset=None, weights=None,
+            **params):
     """Returns denoised copies of vertices: a numpy array of the input's float dtype for a numpy
-    input, else a list of [x, y, z] lists. See Mesh.denoise() for the other arguments."""
+    input, else a list of [x, y, z] lists. weights: per-vertex weights in [0, 1] (see
+    Mesh.set_vertex_weights); a string is the umbrella methods' "weights" parameter (uniform or
+    cotangent) as before. See Mesh.denoise() for the other arguments."""
+    if isinstance(weights, str):
+        params["weights"], weights = weights, None
     if isinstance(method, Params):
         settings, owned = method, False
         if preset is not None or params:
@@ -632,6 +672,8 @@ def denoise(vertices, triangles, method=None, progress=None, preset=None, **para
         settings, owned = Params(method, preset=preset, **params), True
     try:
         with Mesh(vertices, triangles) as mesh:
+            if weights is not None:
+                mesh.set_vertex_weights(weights)
             mesh._run(settings, progress)
             return mesh.vertices
     finally:

@@ -267,6 +267,33 @@ class MethodTest(unittest.TestCase):
             self.assertIn("vertex 5", str(caught.exception))
             self.assertEqual(bits(mesh.vertices), before)
 
+    def test_vertex_weights(self):
+        free = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin")
+        ones = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin", weights=[1.0] * len(NOISY))
+        self.assertEqual(bits(ones), bits(free))
+        weights = [0.0 if i % 5 == 0 else 1.0 for i in range(len(NOISY))]
+        held = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin", weights=weights)
+        for i in range(0, len(NOISY), 5):
+            self.assertEqual(bits([held[i]]), bits([NOISY[i]]))
+        if np is not None:  # a numpy array gives the same
+            again = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin",
+                                        weights=np.array(weights, dtype=np.float32))
+            self.assertEqual(bits(again), bits(held))
+        # A string is still the umbrella methods' own "weights" parameter.
+        meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin", weights="cotangent")
+        with meshdenoise.Mesh(NOISY, SPHERE_TRIANGLES) as mesh:
+            with self.assertRaises(meshdenoise.InvalidArgumentError) as caught:
+                mesh.set_vertex_weights([2.0] * len(NOISY))
+            self.assertIn("vertex 0", str(caught.exception))
+            with self.assertRaises(meshdenoise.InvalidArgumentError):
+                mesh.set_vertex_weights([1.0] * 3)
+            with self.assertRaises(TypeError):
+                mesh.set_vertex_weights(["a"] * len(NOISY))
+            mesh.set_vertex_weights(weights)
+            mesh.set_vertex_weights(None)
+            mesh.denoise("taubin")
+            self.assertEqual(bits(mesh.vertices), bits(free))
+
     def test_params_object_as_method(self):
         with meshdenoise.Params("taubin", iterations=3) as params:
             a = meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, params)

@@ -132,6 +132,11 @@ extern "C" {
     pub fn mdn_method_from_name(name: *const c_char, method: *mut mdn_method) -> mdn_status;
     pub fn mdn_default_method() -> mdn_method;
     pub fn mdn_mesh_estimate_noise(mesh: *const mdn_mesh, sigma: *mut c_double) -> mdn_status;
+    pub fn mdn_mesh_set_vertex_weights(
+        mesh: *mut mdn_mesh,
+        weights: *const c_double,
+        vertex_count: usize,
+    ) -> mdn_status;
     pub fn mdn_mesh_set_vertices(
         mesh: *mut mdn_mesh,
         xyz: *const c_double,

@@ -635,6 +635,14 @@ impl Mesh {
         Ok(sigma)
     }
 
+    /// Per-vertex weights in [0, 1] (`mdn_mesh_set_vertex_weights`): 0 keeps a vertex exactly,
+    /// 1 leaves it free, w in between scales its displacement; `None` clears them.
+    pub fn set_vertex_weights(&mut self, weights: Option<&[f64]>) -> Result<(), Error> {
+        let (pointer, count) = weights.map_or((core::ptr::null(), 0), |w| (w.as_ptr(), w.len()));
+        // SAFETY: live handle; pointer is null or holds count doubles.
+        check(unsafe { sys::mdn_mesh_set_vertex_weights(self.raw.as_ptr(), pointer, count) })
+    }
+
     /// New positions for the same triangles (`mdn_mesh_set_vertices`): a later denoise is
     /// bit-identical to one on a freshly created mesh. On an error the mesh is unchanged.
     pub fn set_vertices(&mut self, vertices: &[[f64; 3]]) -> Result<(), Error> {

@@ -369,3 +369,25 @@ fn set_vertices_matches_a_fresh_mesh() {
     assert_eq!(mesh.set_vertices(&broken).unwrap_err().status, Status::InvalidMesh);
     assert_eq!(mesh.vertices(), before);
 }
+
+#[test]
+fn vertex_weights_hold_and_free() {
+    let (noisy, triangles) = noisy_sphere();
+    let mut free = Mesh::new(&noisy, &triangles).unwrap();
+    free.denoise_default().unwrap();
+    let mut mesh = Mesh::new(&noisy, &triangles).unwrap();
+    mesh.set_vertex_weights(Some(&vec![1.0; noisy.len()])).unwrap();
+    mesh.denoise_default().unwrap();
+    assert_eq!(mesh.vertices(), free.vertices());
+    let weights: Vec<f64> = (0..noisy.len()).map(|i| if i % 5 == 0 { 0.0 } else { 1.0 }).collect();
+    let mut held = Mesh::new(&noisy, &triangles).unwrap();
+    held.set_vertex_weights(Some(&weights)).unwrap();
+    held.denoise_default().unwrap();
+    let out = held.vertices();
+    for i in (0..noisy.len()).step_by(5) {
+        assert_eq!(out[i], noisy[i]);
+    }
+    let error = held.set_vertex_weights(Some(&[0.5, 2.0])).unwrap_err();
+    assert_eq!(error.status, Status::InvalidArgument);
+    held.set_vertex_weights(None).unwrap();
+}
