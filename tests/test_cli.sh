@@ -10,6 +10,11 @@ check() { # description, then a command that must succeed
   local what=$1; shift
   if "$@" >"$work/out" 2>"$work/err"; then echo "ok   $what"; else echo "FAIL $what"; cat "$work/out" "$work/err"; fails=$((fails + 1)); fi
 }
+exit_code() { # description, expected exit code, command
+  local what=$1 expected=$2 code=0; shift 2
+  "$@" >"$work/out" 2>"$work/err" || code=$?
+  if [ "$code" -eq "$expected" ]; then echo "ok   $what"; else echo "FAIL $what (exit $code, not $expected)"; cat "$work/err"; fails=$((fails + 1)); fi
+}
 must_fail() { # description, expected message fragment (not empty), command
   local what=$1 message=$2; shift 2
   [ -n "$message" ] || { echo "FAIL $what: must_fail needs a message to look for"; fails=$((fails + 1)); return; }
@@ -69,6 +74,14 @@ hostile ply-bad-index.ply "face 0: vertex index 3 is outside" "${ply_head}end_he
 hostile nan.stl "line 4: coordinate 'nan' is not finite" "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n"
 hostile obj-index-zero.obj "vertex index 0" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"
 must_fail "subdivide out of memory is an error, not an abort" "out of memory" bash -c "ulimit -v 300000; exec '$cli' --generate sphere --subdivide 8 --method taubin -q"
+check "--version" bash -c "'$cli' --version | grep -qE '^meshdenoise [0-9]+\.[0-9]+\.[0-9]+$'"
+exit_code "exit 2 for a usage error" 2 "$cli" "$work/a.off" --method taubin --sigma 2
+exit_code "exit 2 for a bad parameter value" 2 "$cli" "$work/a.off" --method taubin --lambda 3
+exit_code "exit 3 for an unreadable input" 3 "$cli" "$work/missing.off" --method taubin
+exit_code "exit 3 for a bad index" 3 "$cli" "$work/index-too-large.off" --method taubin
+must_fail "unknown output format found before the work" "unknown mesh format '.xyz'" "$cli" --generate sphere --add-noise 0.2 -o "$work/out.xyz"
+exit_code "exit 4 for an output that cannot be written" 4 "$cli" --generate sphere --add-noise 0.2 -o "$work/no/such/dir/out.off"
+check "no output written for an unknown format" bash -c "[ ! -e '$work/out.xyz' ]"
 check "no temporary file is left behind" bash -c "! ls '$work' | grep -q 'out.off.'"
 printf "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n" >"$work/square.off"
 check "indices and order kept exactly (OFF round trip)" bash -c "'$cli' '$work/square.off' --method taubin --iterations 1 -o '$work/square2.off' -q && tail -n 2 '$work/square2.off' | cmp - <(printf '3 0 1 2\n3 1 3 2\n')"

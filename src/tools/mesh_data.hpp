@@ -31,6 +31,9 @@ double signed_volume(const MeshData &data);
 // and line or element. Writing replaces the target only once the new file is complete. ----
 MeshData read_mesh(const std::string &path);
 void write_mesh(const std::string &path, const MeshData &data);
+// Why write_mesh(path) would fail before any data is there (an extension no writer knows, a
+// directory that does not exist or cannot be written); empty when it can be tried.
+std::string cannot_write_mesh(const std::string &path);
 // The formats with readers of our own (mesh_formats.cpp): "off", "obj", "ply", "stl".
 bool has_own_format(const std::string &extension);
 // A file's bytes as a mesh (name is used in messages), and a mesh as a file's bytes.

@@ -121,6 +121,19 @@ MeshData read_mesh(const std::string &path) {
     return data;
 }
 
+std::string cannot_write_mesh(const std::string &path) {
+    const std::string ext = lower_extension(path);
+    if (!has_own_format(ext) && !OpenMesh::IO::IOManager().can_write(ext))
+        return "cannot write '" + path + "': unknown mesh format '." + ext +
+               "' (use .off, .obj, .ply, .stl or another format OpenMesh writes)";
+    const std::size_t slash = path.find_last_of('/');
+    const std::string directory = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+    if (::access(directory.c_str(), W_OK) != 0)
+        return "cannot write '" + path + "': directory '" + directory +
+               "' does not exist or is not writable";
+    return "";
+}
+
 void write_mesh(const std::string &path, const MeshData &data) {
     const std::string ext = lower_extension(path);
     if (has_own_format(ext))

@@ -32,13 +32,17 @@ struct MeshHandle {
     ~MeshHandle() { mdn_mesh_destroy(mesh); }
 };
 
-[[noreturn]] void fail(const std::string &message) {
+// Exit codes (README, "Command line"): what failed, for scripts that handle failures.
+enum Exit { kUsage = 2, kInput = 3, kOutput = 4, kDenoise = 5 };
+
+[[noreturn]] void fail(const std::string &message, Exit code = kUsage) {
     std::fprintf(stderr, "meshdenoise: %s\n", message.c_str());
-    std::exit(1);
+    std::exit(code);
 }
 
-void check(mdn_status status) {
-    if (status != MDN_OK) fail(std::string(mdn_status_string(status)) + ": " + mdn_last_error());
+void check(mdn_status status, Exit code) {
+    if (status != MDN_OK)
+        fail(std::string(mdn_status_string(status)) + ": " + mdn_last_error(), code);
 }
 
 const char *type_name(mdn_param_type type) {
@@ -100,7 +104,11 @@ void print_help() {
         "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
         "  -q, --quiet           no progress bar\n"
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
+        "  --version             the library's version\n"
         "  -h, --help            this help\n\n"
+        "exit codes: 0 done, 2 usage (options, parameters), 3 input (reading or validating\n"
+        "the mesh), 4 output (an output that cannot be written; checked before any work),\n"
+        "5 denoise (the library's error)\n\n"
         "methods and their parameters (--name value; defaults and bounds from the library):\n",
         mdn_method_name(mdn_default_method()));
     for_each_method([](const MethodInfo &method) {
@@ -179,11 +187,11 @@ void set_parameter(mdn_params *params, const std::string &name, const char *valu
     if (mdn_params_type(params, name.c_str(), &type) != MDN_OK)
         fail("unknown option --" + name + " (" + mdn_last_error() + ")");
     if (type == MDN_PARAM_DOUBLE)
-        check(mdn_params_set_double(params, name.c_str(), parse_real(name, value)));
+        check(mdn_params_set_double(params, name.c_str(), parse_real(name, value)), kUsage);
     else if (type == MDN_PARAM_INT || is_integer(value))
-        check(mdn_params_set_int(params, name.c_str(), parse_integer(name, value)));
+        check(mdn_params_set_int(params, name.c_str(), parse_integer(name, value)), kUsage);
     else
-        check(mdn_params_set_choice(params, name.c_str(), value));
+        check(mdn_params_set_choice(params, name.c_str(), value), kUsage);
 }
 
 // Progress callback state: the bar, and the seconds between reports, each charged to the
@@ -245,6 +253,9 @@ Request parse(int argc, char **argv) {
         if (arg == "-h" || arg == "--help") {
             print_help();
             std::exit(0);
+        } else if (arg == "--version") {
+            std::printf("meshdenoise %s\n", mdn_version_string());
+            std::exit(0);
         } else if (arg == "--parameters-markdown") {
             print_markdown();
             std::exit(0);
@@ -301,10 +312,17 @@ struct Outcome {
 
 Outcome run(const Request &r) {
     mdn_method method;
-    check(mdn_method_from_name(r.method_name.c_str(), &method));
+    check(mdn_method_from_name(r.method_name.c_str(), &method), kUsage);
     ParamsHandle params;
-    check(mdn_params_create(method, &params.params));
-    if (!r.preset.empty()) check(mdn_params_apply_preset(params.params, r.preset.c_str()));
+    check(mdn_params_create(method, &params.params), kUsage);
+    if (!r.preset.empty()) check(mdn_params_apply_preset(params.params, r.preset.c_str()), kUsage);
+    // Every output is checked before any work: a typo in an extension or directory must not
+    // cost a whole denoise.
+    for (const std::string *path : {&r.output, &r.clean_output, &r.noisy_output})
+        if (!path->empty()) {
+            const std::string problem = mdn::tools::cannot_write_mesh(*path);
+            if (!problem.empty()) fail(problem, kOutput);
+        }
     for (const auto &[name, value] : r.settings)
         set_parameter(params.params, name, value.c_str());
 
@@ -314,36 +332,39 @@ Outcome run(const Request &r) {
         for (int k = 0; k < r.subdivisions; ++k)
             mdn::tools::subdivide_midpoints(o.clean);
         o.noisy = o.clean;
-        if (!r.clean_output.empty()) mdn::tools::write_mesh(r.clean_output, o.clean);
         if (r.noise_level > 0)
             mdn::tools::add_gaussian_noise(o.noisy, r.noise_level, r.seed, r.noise_direction);
-        if (!r.noisy_output.empty()) mdn::tools::write_mesh(r.noisy_output, o.noisy);
     } catch (const std::bad_alloc &) {
-        fail("out of memory while preparing the mesh");
+        fail("out of memory while preparing the mesh", kInput);
     } catch (const std::exception &e) {
-        fail(e.what());
+        fail(e.what(), kInput);
     }
+    auto write = [](const std::string &path, const MeshData &data) {
+        if (path.empty()) return;
+        try {
+            mdn::tools::write_mesh(path, data);
+        } catch (const std::exception &e) {
+            fail(e.what(), kOutput);
+        }
+    };
+    write(r.clean_output, o.clean);
+    write(r.noisy_output, o.noisy);
 
     MeshHandle mesh;
     check(mdn_mesh_create(o.noisy.xyz.data(), o.noisy.vertex_count(), o.noisy.triangles.data(),
-                          o.noisy.triangle_count(), &mesh.mesh));
-    check(mdn_mesh_estimate_noise(mesh.mesh, &o.noise_sigma));
+                          o.noisy.triangle_count(), &mesh.mesh),
+          kInput);
+    check(mdn_mesh_estimate_noise(mesh.mesh, &o.noise_sigma), kDenoise);
     o.progress.bar = !r.quiet && isatty(STDERR_FILENO);
     const auto start = o.progress.last = std::chrono::steady_clock::now();
     const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &o.progress);
     o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress.bar) std::fprintf(stderr, "\n");
-    check(status);
+    check(status, kDenoise);
 
     o.result = o.noisy;
-    check(mdn_mesh_get_vertices(mesh.mesh, o.result.xyz.data(), o.result.vertex_count()));
-    if (!r.output.empty()) {
-        try {
-            mdn::tools::write_mesh(r.output, o.result);
-        } catch (const std::exception &e) {
-            fail(e.what());
-        }
-    }
+    check(mdn_mesh_get_vertices(mesh.mesh, o.result.xyz.data(), o.result.vertex_count()), kDenoise);
+    write(r.output, o.result);
     return o;
 }
 
