@@ -27,6 +27,14 @@ mdn_add_cmocka_test(test_robustness)
 mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
 
+# The C++ header as an application sees it: the public include directory and the shared library
+# only, strict warnings.
+add_executable(test_cpp_api test_cpp_api.cpp)
+target_compile_options(test_cpp_api PRIVATE -Wall -Wextra -pedantic -Werror)
+target_include_directories(test_cpp_api PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(test_cpp_api PRIVATE meshdenoise cmocka::cmocka)
+add_test(NAME test_cpp_api COMMAND test_cpp_api)
+
 # The header in strict C11, linked against the shared library as a C program would be.
 add_executable(test_header_c11 test_header_c11.c)
 set_target_properties(test_header_c11 PROPERTIES C_STANDARD 11 C_EXTENSIONS OFF)

@@ -1,0 +1,237 @@
+// meshdenoise C++ API: a header-only C++17 layer over the C ABI of meshdenoise.h (and nothing
+// else: it links against the same shared library, so one binary serves C and C++ callers).
+//
+//   #include <meshdenoise/meshdenoise.hpp>
+//
+//   meshdenoise::Mesh mesh(xyz.data(), vertex_count, triangles.data(), triangle_count);
+//   meshdenoise::Params params(meshdenoise::Method::Taubin);
+//   params.set("iterations", 20).set("weights", "cotangent");
+//   mesh.denoise(params, [](double fraction, const char *stage) {
+//       std::printf("%s %.0f%%\n", stage, 100 * fraction);
+//       return false; // true cancels
+//   });
+//   std::vector<double> smooth = mesh.vertices();
+//
+// Objects own their handles (RAII; movable, not copyable). Every failing call throws
+// meshdenoise::Error, which carries the mdn_status and the library's message (mdn_last_error());
+// a failed or cancelled denoise leaves the mesh as it was. An exception thrown by a progress
+// callback cancels the run and is rethrown once the library has returned. Buffers are plain
+// pointers with counts, so std::vector, std::array and spans all fit.
+#pragma once
+
+#include <meshdenoise/meshdenoise.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace meshdenoise {
+
+enum class Method : int {
+    GradientNlm = MDN_METHOD_GRADIENT_NLM,
+    Bilateral = MDN_METHOD_BILATERAL,
+    VertexNlm = MDN_METHOD_VERTEX_NLM,
+    Taubin = MDN_METHOD_TAUBIN,
+    Laplacian = MDN_METHOD_LAPLACIAN,
+};
+
+// A failed library call: status() is the C status, what() the library's message.
+class Error : public std::runtime_error {
+public:
+    Error(mdn_status status, const std::string &message)
+        : std::runtime_error(std::string(mdn_status_string(status)) + ": " + message),
+          status_(status) {}
+    mdn_status status() const noexcept { return status_; }
+
+private:
+    mdn_status status_;
+};
+
+namespace detail {
+inline void check(mdn_status status) {
+    if (status != MDN_OK) throw Error(status, mdn_last_error());
+}
+inline mdn_method raw(Method method) { return static_cast<mdn_method>(method); }
+} // namespace detail
+
+inline std::string version() { return mdn_version_string(); }
+
+// The method mdn_denoise() runs without parameters.
+inline Method default_method() { return static_cast<Method>(mdn_default_method()); }
+
+inline std::string method_name(Method method) {
+    const char *name = mdn_method_name(detail::raw(method));
+    if (name == nullptr) throw Error(MDN_ERROR_INVALID_ARGUMENT, "unknown method");
+    return name;
+}
+
+inline Method method_from_name(const std::string &name) {
+    mdn_method method;
+    detail::check(mdn_method_from_name(name.c_str(), &method));
+    return static_cast<Method>(method);
+}
+
+// Parameters of one method (an mdn_params handle), starting from its defaults.
+class Params {
+public:
+    explicit Params(Method method = default_method()) {
+        detail::check(mdn_params_create(detail::raw(method), &handle_));
+    }
+    ~Params() { mdn_params_destroy(handle_); }
+    Params(Params &&other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
+    Params &operator=(Params &&other) noexcept {
+        std::swap(handle_, other.handle_);
+        return *this;
+    }
+    Params(const Params &) = delete;
+    Params &operator=(const Params &) = delete;
+
+    Method method() const { return static_cast<Method>(mdn_params_method(handle_)); }
+
+    // Each returns *this, so settings chain; out-of-bounds values throw (never clamped).
+    Params &set(const char *name, int value) { return set(name, static_cast<long long>(value)); }
+    Params &set(const char *name, long long value) {
+        detail::check(mdn_params_set_int(handle_, name, value));
+        return *this;
+    }
+    Params &set(const char *name, double value) {
+        detail::check(mdn_params_set_double(handle_, name, value));
+        return *this;
+    }
+    Params &set(const char *name, const char *option) { // a choice parameter, by option name
+        detail::check(mdn_params_set_choice(handle_, name, option));
+        return *this;
+    }
+    Params &apply_preset(const char *preset) {
+        detail::check(mdn_params_apply_preset(handle_, preset));
+        return *this;
+    }
+
+    double get_double(const char *name) const {
+        double value = 0.0;
+        detail::check(mdn_params_get_double(handle_, name, &value));
+        return value;
+    }
+    long long get_int(const char *name) const {
+        long long value = 0;
+        detail::check(mdn_params_get_int(handle_, name, &value));
+        return value;
+    }
+    std::string get_choice(const char *name) const {
+        const char *option = nullptr;
+        detail::check(mdn_params_get_choice(handle_, name, &option));
+        return option;
+    }
+
+    std::vector<std::string> names() const {
+        std::vector<std::string> out;
+        for (std::size_t i = 0; i < mdn_params_count(handle_); ++i)
+            out.emplace_back(mdn_params_name(handle_, i));
+        return out;
+    }
+
+    const mdn_params *handle() const noexcept { return handle_; }
+    mdn_params *handle() noexcept { return handle_; }
+
+private:
+    mdn_params *handle_ = nullptr;
+};
+
+// progress(fraction in [0, 1], stage name) on the calling thread; true cancels the run.
+using Progress = std::function<bool(double fraction, const char *stage)>;
+
+// A triangle mesh owned by the library (an mdn_mesh handle). Vertices are in the caller's order.
+class Mesh {
+public:
+    // xyz: 3 doubles per vertex; triangles: 3 indices per triangle. Copied.
+    Mesh(const double *xyz, std::size_t vertex_count, const std::uint32_t *triangles,
+         std::size_t triangle_count) {
+        detail::check(mdn_mesh_create(xyz, vertex_count, triangles, triangle_count, &handle_));
+    }
+    // Any scalar or index type and stride (bytes between elements; 0 = packed).
+    Mesh(const void *positions, mdn_scalar position_type, std::size_t position_stride,
+         std::size_t vertex_count, const void *triangles, mdn_index index_type,
+         std::size_t triangle_stride, std::size_t triangle_count) {
+        detail::check(mdn_mesh_create_strided(positions, position_type, position_stride,
+                                              vertex_count, triangles, index_type, triangle_stride,
+                                              triangle_count, &handle_));
+    }
+    ~Mesh() { mdn_mesh_destroy(handle_); }
+    Mesh(Mesh &&other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
+    Mesh &operator=(Mesh &&other) noexcept {
+        std::swap(handle_, other.handle_);
+        return *this;
+    }
+    Mesh(const Mesh &) = delete;
+    Mesh &operator=(const Mesh &) = delete;
+
+    std::size_t vertex_count() const { return mdn_mesh_vertex_count(handle_); }
+    std::size_t triangle_count() const { return mdn_mesh_triangle_count(handle_); }
+
+    // Writes 3 x vertex_count() doubles to out (capacity: vertices out can hold).
+    void get_vertices(double *out, std::size_t capacity) const {
+        detail::check(mdn_mesh_get_vertices(handle_, out, capacity));
+    }
+    std::vector<double> vertices() const {
+        std::vector<double> out(3 * vertex_count());
+        get_vertices(out.data(), vertex_count());
+        return out;
+    }
+
+    // New positions, same triangles: a later denoise equals one on a fresh mesh, bit for bit.
+    void set_vertices(const double *xyz, std::size_t vertex_count) {
+        detail::check(mdn_mesh_set_vertices(handle_, xyz, vertex_count));
+    }
+    // One weight in [0, 1] per vertex (0 holds it exactly, 1 leaves it free); clear_ removes them.
+    void set_vertex_weights(const double *weights, std::size_t vertex_count) {
+        detail::check(mdn_mesh_set_vertex_weights(handle_, weights, vertex_count));
+    }
+    void clear_vertex_weights() { detail::check(mdn_mesh_set_vertex_weights(handle_, nullptr, 0)); }
+
+    double estimate_noise() const {
+        double sigma = 0.0;
+        detail::check(mdn_mesh_estimate_noise(handle_, &sigma));
+        return sigma;
+    }
+
+    // With the default method and its defaults, or with params; progress may be empty.
+    void denoise(const Progress &progress = {}) { run(nullptr, progress); }
+    void denoise(const Params &params, const Progress &progress = {}) {
+        run(params.handle(), progress);
+    }
+
+    const mdn_mesh *handle() const noexcept { return handle_; }
+    mdn_mesh *handle() noexcept { return handle_; }
+
+private:
+    struct Callback {
+        const Progress *progress;
+        std::exception_ptr error;
+    };
+    static int trampoline(void *user, double fraction, const char *stage) noexcept {
+        Callback *callback = static_cast<Callback *>(user);
+        if (callback->error) return 1;
+        try {
+            return (*callback->progress)(fraction, stage) ? 1 : 0;
+        } catch (...) {
+            callback->error = std::current_exception(); // rethrown after the call: cancel now
+            return 1;
+        }
+    }
+    void run(const mdn_params *params, const Progress &progress) {
+        Callback callback{&progress, nullptr};
+        const mdn_status status =
+            mdn_denoise(handle_, params, progress ? &Mesh::trampoline : nullptr, &callback);
+        if (callback.error) std::rethrow_exception(callback.error);
+        detail::check(status);
+    }
+
+    mdn_mesh *handle_ = nullptr;
+};
+
+} // namespace meshdenoise
