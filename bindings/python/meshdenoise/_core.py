@@ -8,6 +8,7 @@ import math
 import numbers
 import signal
 import threading
+from typing import Any, Callable, List, Optional, Union
 
 from . import _capi
 from . import _errors
@@ -41,14 +42,14 @@ def _encode(name, what):
     return name.encode("utf-8")
 
 
-def methods():
+def methods() -> List[str]:
     """The names of all methods, in the order of the C enum mdn_method. Some may not be built in
     this version of the library (mdn_denoise then raises InvalidArgumentError)."""
     lib = _capi.lib()
     return [_text(lib.mdn_method_name(i)) for i in range(lib.mdn_method_count())]
 
 
-def default_method():
+def default_method() -> str:
     """The name of the library's default method (mdn_default_method(), e.g. "gradient-nlm"):
     what every method=None below means."""
     lib = _capi.lib()
@@ -63,19 +64,19 @@ def _method_id(method):
     return value.value
 
 
-def parameters(method=None):
+def parameters(method: Optional[str] = None) -> List[ParameterInfo]:
     """The parameters of a method as a list of ParameterInfo."""
     with Params(method) as params:
         return params.describe()
 
 
-def presets(method=None):
+def presets(method: Optional[str] = None) -> List[str]:
     """The names of a method's presets (e.g. ["paper"])."""
     with Params(method) as params:
         return params.presets()
 
 
-def version():
+def version() -> str:
     """The run-time library's version string, "major.minor.patch"."""
     return _text(_capi.lib().mdn_version_string())
 
@@ -502,7 +503,7 @@ class Mesh(_Owned):
         with self._lock:
             return _capi.lib().mdn_mesh_vertex_count(self._live())
 
-    def set_vertices(self, vertices):
+    def set_vertices(self, vertices: Any) -> None:
         """New positions for the same triangles (mdn_mesh_set_vertices): any form the
         constructor takes, with the mesh's vertex count. A denoise afterwards is bit-identical
         to one on a freshly created Mesh; on an error the mesh is unchanged."""
@@ -516,7 +517,7 @@ class Mesh(_Owned):
             self._numpy_dtype = (positions.owner.dtype if _is_ndarray(positions.owner)
                                  else None)
 
-    def set_vertex_weights(self, weights):
+    def set_vertex_weights(self, weights: Any) -> None:
         """Per-vertex weights in [0, 1] (mdn_mesh_set_vertex_weights), one per vertex: 0 keeps
         a vertex exactly, 1 leaves it free, w in between scales its displacement by w. A
         sequence of numbers or a numpy array; None clears them."""
@@ -532,7 +533,7 @@ class Mesh(_Owned):
             pointer = ctypes.cast(values.buffer_info()[0], ctypes.POINTER(ctypes.c_double))
             _capi.check(_capi.lib().mdn_mesh_set_vertex_weights(handle, pointer, len(values)))
 
-    def estimate_noise(self):
+    def estimate_noise(self) -> float:
         """The library's estimate of the noise (mdn_mesh_estimate_noise): the standard deviation
         of the vertices' offsets along the normal, in the mesh's units (0 for a tiny mesh)."""
         sigma = ctypes.c_double()
@@ -550,9 +551,13 @@ class Mesh(_Owned):
         """The current positions, a new array of the kind the mesh was created from."""
         return self.get_vertices()
 
-    def get_vertices(self, dtype=None):
+    def get_vertices(self, dtype: Any = None, out: Any = None) -> Any:
         """The current positions. dtype: None (the kind the mesh was created from), "list"
-        (a list of [x, y, z] lists), or a numpy float dtype (float32 or float64)."""
+        (a list of [x, y, z] lists), or a numpy float dtype (float32 or float64). out: a
+        writable numpy array of shape (n, 3), float32 or float64, whose rows hold 3 contiguous
+        values (any row stride): filled in place and returned, no new array."""
+        if out is not None:
+            return self._fill(out)
         if dtype is None:
             dtype = self._numpy_dtype if self._numpy_dtype is not None else "list"
         with self._lock:
@@ -574,6 +579,30 @@ class Mesh(_Owned):
             _capi.check(lib.mdn_mesh_get_vertices_strided(handle, out.ctypes.data, ctype, 0,
                                                           count))
             return out
+
+    def _fill(self, out):
+        if not _is_ndarray(out):
+            raise TypeError("out must be a numpy array, got %s" % type(out).__name__)
+        _require_rows_of_3(out, "out")
+        if out.dtype not in (_np.dtype(_np.float32), _np.dtype(_np.float64)):
+            raise TypeError("out must be float32 or float64, not %s" % out.dtype)
+        if not out.flags.writeable:
+            raise ValueError("out is read-only")
+        item = out.itemsize
+        if out.strides[1] != item or (out.shape[0] > 1 and out.strides[0] < 3 * item):
+            raise ValueError("out's rows must hold 3 contiguous values (a non-negative row "
+                             "stride of at least one row)")
+        with self._lock:
+            handle, lib = self._live(), _capi.lib()
+            count = lib.mdn_mesh_vertex_count(handle)
+            if out.shape[0] != count:
+                raise ValueError("out has %d rows; the mesh has %d vertices"
+                                 % (out.shape[0], count))
+            ctype = _capi.FLOAT32 if item == 4 else _capi.FLOAT64
+            stride = out.strides[0] if count > 1 else 0
+            _capi.check(lib.mdn_mesh_get_vertices_strided(handle, out.ctypes.data, ctype, stride,
+                                                          count))
+        return out
 
     # ---- denoising ----
     def denoise(self, method=None, progress=None, preset=None, **params):
@@ -653,12 +682,16 @@ def _weights_array(weights):
     return values
 
 
-def denoise(vertices, triangles, method=None, progress=None, preset=None, weights=None,
-            **params):
+def denoise(vertices: Any, triangles: Any, method: Union[str, "Params", None] = None,
+            progress: Optional[Callable[[float, str], Any]] = None, preset: Optional[str] = None,
+            weights: Any = None, out: Any = None, **params: Any) -> Any:
     """Returns denoised copies of vertices: a numpy array of the input's float dtype for a numpy
-    input, else a list of [x, y, z] lists. weights: per-vertex weights in [0, 1] (see
-    Mesh.set_vertex_weights); a string is the umbrella methods' "weights" parameter (uniform or
-    cotangent) as before. See Mesh.denoise() for the other arguments."""
+    input (float16 and integer inputs are read exactly and come back as float64), else a list of
+    [x, y, z] lists; with out (see Mesh.get_vertices), the result is written into it and out is
+    returned. weights: per-vertex weights in [0, 1] (see Mesh.set_vertex_weights); a string is
+    the umbrella methods' "weights" parameter (uniform or cotangent) as before. params: the
+    method's parameters by name (typed per method in meshdenoise._parameters). See
+    Mesh.denoise() for the other arguments."""
     if isinstance(weights, str):
         params["weights"], weights = weights, None
     if isinstance(method, Params):
@@ -675,7 +708,7 @@ def denoise(vertices, triangles, method=None, progress=None, preset=None, weight
             if weights is not None:
                 mesh.set_vertex_weights(weights)
             mesh._run(settings, progress)
-            return mesh.vertices
+            return mesh.get_vertices(out=out)
     finally:
         if owned:
             settings.close()

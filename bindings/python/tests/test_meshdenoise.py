@@ -126,6 +126,19 @@ class LibraryTest(unittest.TestCase):
             self.assertEqual(getattr(lib, name).argtypes, argtypes, name)
             self.assertIs(getattr(lib, name).restype, restype, name)
 
+    def test_typing(self):
+        package = os.path.dirname(meshdenoise.__file__)
+        self.assertTrue(os.path.exists(os.path.join(package, "py.typed")))
+        from meshdenoise import _parameters
+        self.assertEqual(list(_parameters.MethodName.__args__), meshdenoise.methods())
+        generator = os.path.join(os.path.dirname(package), "generate_typing.py")
+        if not os.path.exists(generator):
+            self.skipTest("generate_typing.py is not next to this copy of the package")
+        run = subprocess.run([sys.executable, generator, "--check"], capture_output=True,
+                             text=True, env=dict(os.environ,
+                                                 MESHDENOISE_LIBRARY=meshdenoise.library_path()))
+        self.assertEqual(run.returncode, 0, run.stderr)
+
     def test_parameters_introspection(self):
         taubin = {p.name: p for p in meshdenoise.parameters("taubin")}
         self.assertIn("iterations", taubin)
@@ -666,6 +679,37 @@ class NumpyTest(unittest.TestCase):
             with self.assertRaises(meshdenoise.CancelledError):
                 mesh.denoise(progress=lambda fraction, stage: True)
             self.assertEqual(mesh.vertices.tobytes(), before)
+
+    def test_out_writes_into_the_callers_array(self):
+        vertices = np.array(NOISY, dtype=np.float64)
+        triangles = np.array(SPHERE_TRIANGLES, dtype=np.uint32)
+        expected = meshdenoise.denoise(vertices, triangles, "taubin")
+        out = np.zeros_like(vertices)
+        self.assertIs(meshdenoise.denoise(vertices, triangles, "taubin", out=out), out)
+        self.assertTrue(np.array_equal(out, expected))
+        wide = np.zeros((len(NOISY), 5), dtype=np.float32)  # a strided float32 view
+        view = wide[:, 1:4]
+        meshdenoise.denoise(vertices, triangles, "taubin", out=view)
+        self.assertTrue(np.array_equal(view, expected.astype(np.float32)))
+        self.assertTrue(not wide[:, 0].any() and not wide[:, 4].any())
+        with self.assertRaises(ValueError):
+            meshdenoise.denoise(vertices, triangles, "taubin", out=np.zeros((3, 3)))
+        frozen = np.zeros_like(vertices)
+        frozen.flags.writeable = False
+        with self.assertRaises(ValueError):
+            meshdenoise.denoise(vertices, triangles, "taubin", out=frozen)
+        with self.assertRaises(TypeError):
+            meshdenoise.denoise(vertices, triangles, "taubin", out=[[0.0] * 3] * len(NOISY))
+        with self.assertRaises(TypeError):
+            meshdenoise.denoise(vertices, triangles, "taubin", out=np.zeros((len(NOISY), 3),
+                                                                            dtype=np.int64))
+
+    def test_float16_is_read_exactly(self):
+        half = np.array(NOISY, dtype=np.float16)
+        result = meshdenoise.denoise(half, SPHERE_TRIANGLES, "taubin")
+        self.assertEqual(result.dtype, np.float64)
+        same = meshdenoise.denoise(half.astype(np.float64), SPHERE_TRIANGLES, "taubin")
+        self.assertTrue(np.array_equal(result, same))
 
     def test_lists_with_numpy_triangles(self):
         result = meshdenoise.denoise(NOISY, self.triangles, "taubin")
