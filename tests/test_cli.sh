@@ -82,6 +82,20 @@ exit_code "exit 3 for a bad index" 3 "$cli" "$work/index-too-large.off" --method
 must_fail "unknown output format found before the work" "unknown mesh format '.xyz'" "$cli" --generate sphere --add-noise 0.2 -o "$work/out.xyz"
 exit_code "exit 4 for an output that cannot be written" 4 "$cli" --generate sphere --add-noise 0.2 -o "$work/no/such/dir/out.off"
 check "no output written for an unknown format" bash -c "[ ! -e '$work/out.xyz' ]"
+# Encodings and weights (issue #14): binary in, binary out; --ascii / --binary; STL as exact text;
+# per-vertex weights from a file or a PLY vertex property.
+check "write binary PLY" "$cli" "$work/a.off" --method taubin --iterations 1 -o "$work/bin.ply" --binary -q
+check "binary PLY header" bash -c "head -2 '$work/bin.ply' | grep -q 'format binary_little_endian 1.0'"
+check "binary in, binary out" bash -c "'$cli' '$work/bin.ply' --method taubin --iterations 1 -o '$work/bin2.ply' -q && head -2 '$work/bin2.ply' | grep -q binary_little_endian"
+check "--ascii overrides" bash -c "'$cli' '$work/bin.ply' --method taubin --iterations 1 -o '$work/asc.ply' --ascii -q && head -2 '$work/asc.ply' | grep -q 'format ascii'"
+exit_code "--binary for a text format is an output error" 4 "$cli" "$work/a.off" -o "$work/x.off" --binary
+n=$(sed -n 2p "$work/a.off" | cut -d' ' -f1)
+awk -v n="$n" 'BEGIN { for (i = 0; i < n; i++) print 0 }' >"$work/zeros.txt"
+check "weights 0 keep every vertex exactly (OFF bytes unchanged)" bash -c "'$cli' '$work/a.off' --vertex-weights '$work/zeros.txt' -o '$work/held.off' -q && cmp '$work/a.off' '$work/held.off'"
+must_fail "weights file of the wrong length" "holds 3 numbers" bash -c "printf '0 0 0\n' >'$work/three.txt' && exec '$cli' '$work/a.off' --vertex-weights '$work/three.txt'"
+printf 'ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nproperty float confidence\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n' >"$work/conf.ply"
+check "weights from a PLY vertex property" bash -c "'$cli' '$work/conf.ply' --method laplacian --vertex-weights confidence -o '$work/conf2.ply' -q && sed -n '/end_header/,\$p' '$work/conf2.ply' | sed -n 2,5p | cmp - <(printf '0 0 0\n1 0 0\n0 1 0\n0 0 1\n')"
+check "ASCII STL keeps doubles exactly" bash -c "'$cli' '$work/a.off' --method taubin --iterations 1 -o '$work/t.stl' --ascii -q && '$cli' '$work/t.stl' --vertex-weights '$work/zeros.txt' -o '$work/t2.stl' --ascii -q && cmp '$work/t.stl' '$work/t2.stl'"
 check "no temporary file is left behind" bash -c "! ls '$work' | grep -q 'out.off.'"
 printf "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n" >"$work/square.off"
 check "indices and order kept exactly (OFF round trip)" bash -c "'$cli' '$work/square.off' --method taubin --iterations 1 -o '$work/square2.off' -q && tail -n 2 '$work/square2.off' | cmp - <(printf '3 0 1 2\n3 1 3 2\n')"

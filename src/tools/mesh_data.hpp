@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,16 +31,31 @@ double signed_volume(const MeshData &data);
 // ---- files: OBJ, OFF, PLY, STL by extension (case-insensitive) with strict readers of our
 // own, other formats through OpenMesh (mesh_io.cpp); throws std::runtime_error naming the file
 // and line or element. Writing replaces the target only once the new file is complete. ----
-MeshData read_mesh(const std::string &path);
-void write_mesh(const std::string &path, const MeshData &data);
+// What a file held besides the mesh.
+struct FileInfo {
+    bool binary = false; // a binary PLY or STL
+    // PLY vertex properties other than x, y, z (confidence, quality, colours), one per vertex.
+    std::map<std::string, std::vector<double>> vertex_properties;
+};
+MeshData read_mesh(const std::string &path, FileInfo *info = nullptr);
+// binary: PLY as binary little-endian (doubles), STL as binary (floats, the format's) or as
+// text (shortest exact decimals); none = the format's default (STL binary, the rest text).
+// OFF and OBJ are text only.
+void write_mesh(const std::string &path, const MeshData &data,
+                std::optional<bool> binary = std::nullopt);
 // Why write_mesh(path) would fail before any data is there (an extension no writer knows, a
 // directory that does not exist or cannot be written); empty when it can be tried.
 std::string cannot_write_mesh(const std::string &path);
 // The formats with readers of our own (mesh_formats.cpp): "off", "obj", "ply", "stl".
 bool has_own_format(const std::string &extension);
 // A file's bytes as a mesh (name is used in messages), and a mesh as a file's bytes.
-MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name);
-std::string format_mesh(const MeshData &data, const std::string &extension);
+MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name,
+                    FileInfo *info = nullptr);
+std::string format_mesh(const MeshData &data, const std::string &extension, bool binary);
+// The lower-case extension of path, without the dot ("" for none).
+std::string lower_extension(const std::string &path);
+// Whether extension has a binary form (PLY, STL).
+bool has_binary_form(const std::string &extension);
 
 // ---- shapes generated in code ----
 // Subdivided icosahedron on a sphere: 10 * 4^level + 2 vertices.

@@ -272,7 +272,7 @@ private:
     std::size_t position_ = 0;
 };
 
-MeshData read_ply(const std::string &path, const std::string &text) {
+MeshData read_ply(const std::string &path, const std::string &text, FileInfo *info) {
     const std::size_t header_end = text.find("end_header");
     if (text.compare(0, 3, "ply") != 0) fail(path, "line 1", "not a PLY file (no 'ply' magic)");
     if (header_end == std::string::npos) fail(path, "header", "no end_header line");
@@ -311,6 +311,7 @@ MeshData read_ply(const std::string &path, const std::string &text) {
         // comment, obj_info: nothing to read.
     }
     const bool ascii = format == "ascii";
+    if (info) info->binary = !ascii;
     if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
         fail(path, "header", "unknown format '" + format + "'");
     // What each element takes at least, so no count promises more than the file holds.
@@ -345,6 +346,11 @@ MeshData read_ply(const std::string &path, const std::string &text) {
                 fail(path, "header", "element vertex has no x, y and z");
             vertex_count = e.count;
             data.xyz.resize(3 * static_cast<std::size_t>(e.count));
+            if (info)
+                for (const Property &p : e.properties)
+                    if (!p.list && !(p.name == "x" || p.name == "y" || p.name == "z"))
+                        info->vertex_properties[p.name].assign(static_cast<std::size_t>(e.count),
+                                                               0.0);
         }
         if (faces && indices < 0) fail(path, "header", "element face has no vertex_indices");
         if (faces && vertex_count < 0) fail(path, "header", "faces come before the vertices");
@@ -383,11 +389,15 @@ MeshData read_ply(const std::string &path, const std::string &text) {
                                               ? static_cast<long long>(value)
                                               : -1);
                     }
+                    bool coordinate = false;
                     for (int c = 0; c < 3; ++c)
                         if (vertices && static_cast<int>(k) == xyz[c]) {
                             if (!std::isfinite(value)) fail(path, where, "coordinate not finite");
                             data.xyz[3 * static_cast<std::size_t>(i) + c] = value;
+                            coordinate = true;
                         }
+                    if (vertices && !coordinate && !p.list && info)
+                        info->vertex_properties[p.name][static_cast<std::size_t>(i)] = value;
                 }
             }
             if (faces)
@@ -401,7 +411,7 @@ MeshData read_ply(const std::string &path, const std::string &text) {
 
 // ---- STL ----
 
-MeshData read_stl(const std::string &path, const std::string &text) {
+MeshData read_stl(const std::string &path, const std::string &text, FileInfo *info) {
     MeshData data;
     std::map<std::array<double, 3>, std::uint32_t> index; // exact corner coordinates
     auto corner = [&](const std::array<double, 3> &p) {
@@ -413,6 +423,7 @@ MeshData read_stl(const std::string &path, const std::string &text) {
     std::uint32_t declared = 0;
     if (text.size() >= 84) std::memcpy(&declared, text.data() + 80, 4);
     const bool binary = text.size() >= 84 && text.size() == 84 + 50ull * declared;
+    if (info) info->binary = binary;
     if (binary) {
         for (std::uint32_t f = 0; f < declared; ++f) {
             const char *record = text.data() + 84 + 50ull * f;
@@ -480,6 +491,63 @@ std::string ascii_body(const MeshData &data, const char *vertex_prefix, const ch
     return out;
 }
 
+// The unit normal of triangle t (zero for a degenerate one).
+std::array<double, 3> face_normal(const MeshData &data, std::size_t t) {
+    const double *p[3];
+    for (int k = 0; k < 3; ++k)
+        p[k] = &data.xyz[3 * data.triangles[3 * t + k]];
+    const double n[3] = {
+        (p[1][1] - p[0][1]) * (p[2][2] - p[0][2]) - (p[1][2] - p[0][2]) * (p[2][1] - p[0][1]),
+        (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]) - (p[1][0] - p[0][0]) * (p[2][2] - p[0][2]),
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])};
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(length > 0)) return {0.0, 0.0, 0.0};
+    return {n[0] / length, n[1] / length, n[2] / length};
+}
+
+std::string stl_text(const MeshData &data) {
+    std::string out = "solid meshdenoise\n";
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        const std::array<double, 3> n = face_normal(data, t);
+        out += "facet normal ";
+        for (int k = 0; k < 3; ++k) {
+            if (k) out += ' ';
+            append_number(out, n[k]);
+        }
+        out += "\nouter loop\n";
+        for (int c = 0; c < 3; ++c) {
+            out += "vertex ";
+            for (int k = 0; k < 3; ++k) {
+                if (k) out += ' ';
+                append_number(out, data.xyz[3 * data.triangles[3 * t + c] + k]);
+            }
+            out += '\n';
+        }
+        out += "endloop\nendfacet\n";
+    }
+    return out + "endsolid meshdenoise\n";
+}
+
+// Binary little-endian PLY: doubles for the coordinates, a uchar count and int indices.
+std::string ply_binary(const MeshData &data) {
+    std::string out = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                      std::to_string(data.vertex_count()) +
+                      "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+                      std::to_string(data.triangle_count()) +
+                      "\nproperty list uchar int vertex_indices\nend_header\n";
+    const std::size_t header = out.size();
+    out.resize(header + 24 * data.vertex_count() + 13 * data.triangle_count());
+    char *at = &out[header];
+    std::memcpy(at, data.xyz.data(), 24 * data.vertex_count()); // little-endian hosts
+    at += 24 * data.vertex_count();
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        *at++ = 3;
+        std::memcpy(at, &data.triangles[3 * t], 12);
+        at += 12;
+    }
+    return out;
+}
+
 std::string stl_bytes(const MeshData &data) {
     std::string out(84 + 50 * data.triangle_count(), '\0');
     const std::uint32_t count = static_cast<std::uint32_t>(data.triangle_count());
@@ -510,15 +578,24 @@ bool has_own_format(const std::string &extension) {
     return extension == "off" || extension == "obj" || extension == "ply" || extension == "stl";
 }
 
-MeshData parse_mesh(const std::string &text, const std::string &extension,
-                    const std::string &name) {
+MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name,
+                    FileInfo *info) {
+    if (info) *info = FileInfo();
     return extension == "off"   ? read_off(name, text)
            : extension == "obj" ? read_obj(name, text)
-           : extension == "ply" ? read_ply(name, text)
-                                : read_stl(name, text);
+           : extension == "ply" ? read_ply(name, text, info)
+                                : read_stl(name, text, info);
 }
 
-std::string format_mesh(const MeshData &data, const std::string &extension) {
+bool has_binary_form(const std::string &extension) {
+    return extension == "ply" || extension == "stl";
+}
+
+std::string format_mesh(const MeshData &data, const std::string &extension, bool binary) {
+    if (binary && !has_binary_form(extension))
+        throw std::runtime_error("." + extension + " has no binary form (PLY and STL have)");
+    if (extension == "ply" && binary) return ply_binary(data);
+    if (extension == "stl") return binary ? stl_bytes(data) : stl_text(data);
     if (extension == "off")
         return "OFF\n" + std::to_string(data.vertex_count()) + " " +
                std::to_string(data.triangle_count()) + " 0\n" + ascii_body(data, "", "3 ", 0);

@@ -25,16 +25,6 @@ struct DoubleTraits : public OpenMesh::DefaultTraits {
 };
 using FileMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
 
-std::string lower_extension(const std::string &path) {
-    const std::size_t dot = path.find_last_of('.');
-    const std::size_t slash = path.find_last_of('/');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 std::string read_file(const std::string &path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot open mesh file '" + path + "'");
@@ -113,10 +103,21 @@ void write_with_openmesh(const std::string &path, const MeshData &data) {
 
 } // namespace
 
-MeshData read_mesh(const std::string &path) {
+std::string lower_extension(const std::string &path) {
+    const std::size_t dot = path.find_last_of('.');
+    const std::size_t slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+MeshData read_mesh(const std::string &path, FileInfo *info) {
     const std::string ext = lower_extension(path);
-    const MeshData data =
-        has_own_format(ext) ? parse_mesh(read_file(path), ext, path) : read_with_openmesh(path);
+    if (info) *info = FileInfo();
+    const MeshData data = has_own_format(ext) ? parse_mesh(read_file(path), ext, path, info)
+                                              : read_with_openmesh(path);
     if (data.triangles.empty()) throw std::runtime_error("mesh file '" + path + "' has no faces");
     return data;
 }
@@ -134,10 +135,10 @@ std::string cannot_write_mesh(const std::string &path) {
     return "";
 }
 
-void write_mesh(const std::string &path, const MeshData &data) {
+void write_mesh(const std::string &path, const MeshData &data, std::optional<bool> binary) {
     const std::string ext = lower_extension(path);
     if (has_own_format(ext))
-        replace_file(path, format_mesh(data, ext));
+        replace_file(path, format_mesh(data, ext, binary.value_or(ext == "stl")));
     else
         write_with_openmesh(path, data);
 }

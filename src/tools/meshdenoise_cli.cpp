@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unistd.h>
@@ -104,6 +106,11 @@ void print_help() {
         "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
         "  -q, --quiet           no progress bar\n"
         "  --tsv                 print the summary as one line of tab-separated key=value\n"
+        "  --binary, --ascii     the outputs' encoding for PLY and STL (default: the input's,\n"
+        "                        else binary STL and text PLY); OFF and OBJ are text\n"
+        "  --vertex-weights SRC  per-vertex weights in [0, 1] (0 holds a vertex, 1 frees it):\n"
+        "                        a vertex property of the input PLY (e.g. confidence), or a\n"
+        "                        text file with one number per vertex\n"
         "  --version             the library's version\n"
         "  -h, --help            this help\n\n"
         "exit codes: 0 done, 2 usage (options, parameters), 3 input (reading or validating\n"
@@ -231,6 +238,8 @@ MeshData generate(const std::string &shape) {
 // Everything the command line asks for.
 struct Request {
     std::string input, output, noisy_output, clean_output, method_name, preset, shape;
+    std::string vertex_weights;        // a PLY vertex property of the input, or a text file
+    std::optional<bool> binary_output; // --binary / --ascii; none = like the input
     double noise_level = 0.0;
     mdn::tools::NoiseDirection noise_direction = mdn::tools::NoiseDirection::Isotropic;
     int subdivisions = 0;
@@ -287,6 +296,12 @@ Request parse(int argc, char **argv) {
             r.shape = value();
         else if (arg == "-q" || arg == "--quiet")
             r.quiet = true;
+        else if (arg == "--binary")
+            r.binary_output = true;
+        else if (arg == "--ascii")
+            r.binary_output = false;
+        else if (arg == "--vertex-weights")
+            r.vertex_weights = value();
         else if (arg == "--tsv")
             r.tsv = true;
         else if (arg.rfind("--", 0) == 0)
@@ -305,10 +320,40 @@ Request parse(int argc, char **argv) {
 // The meshes of one run: the reference, its noisy copy (the input) and the result.
 struct Outcome {
     MeshData clean, noisy, result;
+    mdn::tools::FileInfo file;   // what the input file held besides the mesh
+    std::vector<double> weights; // --vertex-weights, one per vertex
     double seconds = 0.0;
     double noise_sigma = 0.0; // the library's estimate on the input (mdn_mesh_estimate_noise)
     ProgressState progress;
 };
+
+// --vertex-weights: a vertex property of the input PLY, else a text file of numbers.
+std::vector<double> vertex_weights(const Request &r, const Outcome &o) {
+    const auto property = o.file.vertex_properties.find(r.vertex_weights);
+    if (property != o.file.vertex_properties.end()) return property->second;
+    std::ifstream in(r.vertex_weights);
+    if (!in)
+        fail("--vertex-weights: '" + r.vertex_weights +
+                 "' is neither a vertex property of the input nor a readable file",
+             kInput);
+    std::vector<double> weights;
+    std::string token;
+    while (in >> token) {
+        char *end = nullptr;
+        const double w = std::strtod(token.c_str(), &end);
+        if (end == token.c_str() || *end != '\0')
+            fail("--vertex-weights: '" + token + "' in '" + r.vertex_weights +
+                     "' is not a number (value " + std::to_string(weights.size()) + ")",
+                 kInput);
+        weights.push_back(w);
+    }
+    if (weights.size() != o.clean.vertex_count())
+        fail("--vertex-weights: '" + r.vertex_weights + "' holds " +
+                 std::to_string(weights.size()) + " numbers for " +
+                 std::to_string(o.clean.vertex_count()) + " vertices",
+             kInput);
+    return weights;
+}
 
 Outcome run(const Request &r) {
     mdn_method method;
@@ -320,7 +365,10 @@ Outcome run(const Request &r) {
     // cost a whole denoise.
     for (const std::string *path : {&r.output, &r.clean_output, &r.noisy_output})
         if (!path->empty()) {
-            const std::string problem = mdn::tools::cannot_write_mesh(*path);
+            std::string problem = mdn::tools::cannot_write_mesh(*path);
+            if (problem.empty() && r.binary_output == true &&
+                !mdn::tools::has_binary_form(mdn::tools::lower_extension(*path)))
+                problem = "--binary: '" + *path + "' is a text format (PLY and STL have binary)";
             if (!problem.empty()) fail(problem, kOutput);
         }
     for (const auto &[name, value] : r.settings)
@@ -328,7 +376,8 @@ Outcome run(const Request &r) {
 
     Outcome o;
     try {
-        o.clean = r.shape.empty() ? mdn::tools::read_mesh(r.input) : generate(r.shape);
+        o.clean = r.shape.empty() ? mdn::tools::read_mesh(r.input, &o.file) : generate(r.shape);
+        if (!r.vertex_weights.empty()) o.weights = vertex_weights(r, o);
         for (int k = 0; k < r.subdivisions; ++k)
             mdn::tools::subdivide_midpoints(o.clean);
         o.noisy = o.clean;
@@ -339,10 +388,15 @@ Outcome run(const Request &r) {
     } catch (const std::exception &e) {
         fail(e.what(), kInput);
     }
-    auto write = [](const std::string &path, const MeshData &data) {
+    // Binary in, binary out, unless --binary or --ascii says otherwise.
+    const std::optional<bool> binary = r.binary_output ? r.binary_output
+                                       : o.file.binary ? std::optional<bool>(true)
+                                                       : std::nullopt;
+    auto write = [&](const std::string &path, const MeshData &data) {
         if (path.empty()) return;
         try {
-            mdn::tools::write_mesh(path, data);
+            const bool can = mdn::tools::has_binary_form(mdn::tools::lower_extension(path));
+            mdn::tools::write_mesh(path, data, can ? binary : std::nullopt);
         } catch (const std::exception &e) {
             fail(e.what(), kOutput);
         }
@@ -355,6 +409,8 @@ Outcome run(const Request &r) {
                           o.noisy.triangle_count(), &mesh.mesh),
           kInput);
     check(mdn_mesh_estimate_noise(mesh.mesh, &o.noise_sigma), kDenoise);
+    if (!o.weights.empty())
+        check(mdn_mesh_set_vertex_weights(mesh.mesh, o.weights.data(), o.weights.size()), kInput);
     o.progress.bar = !r.quiet && isatty(STDERR_FILENO);
     const auto start = o.progress.last = std::chrono::steady_clock::now();
     const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &o.progress);
