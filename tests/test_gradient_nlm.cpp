@@ -173,6 +173,44 @@ int cancel_at(void *user, double, const char *stage) {
     return c->call++ == c->cancel_on;
 }
 
+// The conjugate-gradient solve reports while it iterates (issue #14: at scan size the solve was
+// silent for tens of seconds), its fractions rise, and a cancel there leaves the mesh as it was.
+struct SolveReports {
+    std::vector<double> fractions; // overall fractions reported during "solve"
+    int cancel_after = -1;
+};
+
+int record_solve(void *user, double fraction, const char *stage) {
+    auto *r = static_cast<SolveReports *>(user);
+    if (std::string(stage) != "solve") return 0;
+    r->fractions.push_back(fraction);
+    return static_cast<int>(r->fractions.size()) == r->cancel_after;
+}
+
+void test_conjugate_gradients_report_progress(void **) {
+    const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 96, 48), 0.2, 7);
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_choice(p, "solver", "cg"), MDN_OK);
+    assert_int_equal(mdn_params_set_double(p, "solver_tolerance", 1e-10), MDN_OK);
+    assert_int_equal(mdn_params_set_int(p, "iterations", 1), MDN_OK);
+    mdn_mesh *mesh = test::create(noisy);
+    SolveReports all;
+    assert_int_equal(mdn_denoise(mesh, p, record_solve, &all), MDN_OK);
+    // 0 before, 1 after, and the iterations' reports between.
+    assert_true(all.fractions.size() > 4);
+    for (std::size_t i = 1; i < all.fractions.size(); ++i)
+        assert_true(all.fractions[i] >= all.fractions[i - 1]);
+    mdn_mesh_destroy(mesh);
+    mesh = test::create(noisy);
+    SolveReports cancel;
+    cancel.cancel_after = 3; // inside the iterations
+    assert_int_equal(mdn_denoise(mesh, p, record_solve, &cancel), MDN_ERROR_CANCELLED);
+    assert_true(test::contains(mdn_last_error(), "solve"));
+    assert_true(test::bit_identical(test::fetch(mesh, noisy), noisy));
+    mdn_mesh_destroy(mesh);
+    mdn_params_destroy(p);
+}
+
 // (f) Cancelling at any report, in any stage, leaves the mesh bit-identical.
 void test_cancellation_at_every_stage(void **) {
     const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 48, 24), 0.2, 7);
@@ -403,6 +441,7 @@ int main() {
         cmocka_unit_test(test_boundary_vertices_fixed),
         cmocka_unit_test(test_components_independent),
         cmocka_unit_test(test_cancellation_at_every_stage),
+        cmocka_unit_test(test_conjugate_gradients_report_progress),
         cmocka_unit_test(test_volume_preserved),
         cmocka_unit_test(test_threads_bit_identical),
         cmocka_unit_test(test_paper_preset),

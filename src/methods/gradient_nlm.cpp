@@ -278,7 +278,8 @@ private:
         progress_.report(0.0, "solve");
         Points div, next;
         divergence(mesh_, domain, filtered_, threads_, div);
-        poisson_.solve(div, g.barycenters, current, next);
+        poisson_.solve(div, g.barycenters, current, next,
+                       [&](double fraction) { progress_.report(fraction, "solve"); });
         current.swap(next);
         progress_.report(1.0, "solve");
     }

@@ -102,7 +102,8 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
 }
 
 void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
-                                  const Points &anchor, Points &out) const {
+                                  const Points &anchor, Points &out,
+                                  const SpdSolver::IterationReport &report) const {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     out.resize(n, 3);
     for (int v = 0; v < n; ++v)
@@ -118,7 +119,7 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     Eigen::MatrixXd guess(rhs.rows(), 3);
     for (int v = 0; v < n; ++v)
         if (free_index_[v] >= 0) guess.row(free_index_[v]) = anchor.row(v);
-    const Eigen::MatrixXd x = solver_.solve(rhs, guess);
+    const Eigen::MatrixXd x = solver_.solve(rhs, guess, report);
     for (int v = 0; v < n; ++v)
         if (free_index_[v] >= 0) out.row(v) = x.row(free_index_[v]);
 }

@@ -43,9 +43,9 @@ public:
 
     // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face;
     // anchor: the positions the anchor term pulls towards (the mesh entering the iteration).
-    // Writes all positions to out, the fixed ones unchanged.
+    // Writes all positions to out, the fixed ones unchanged. report: as SpdSolver::solve's.
     void solve(const Points &divergence, const std::vector<Vec3> &targets, const Points &anchor,
-               Points &out) const;
+               Points &out, const SpdSolver::IterationReport &report = {}) const;
 
 private:
     const Mesh &mesh_;

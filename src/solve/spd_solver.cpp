@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -13,6 +14,7 @@ namespace {
 using Block = Eigen::MatrixXd;        // n x k, one column per right-hand side
 constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
 constexpr int kMaxIterations = 5000;
+constexpr int kReportEvery = 8; // iterations between progress reports
 
 // Column-wise dot products a_j . b_j, summed block by block in a fixed order.
 Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
@@ -48,12 +50,14 @@ void SpdSolver::set_matrix(SparseMatrix M) {
     matrix_ = M; // symmetric, so the row-major copy is the same matrix
 }
 
-Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const {
-    return kind_ == SolverKind::Direct ? cholesky_.solve(B) : conjugate_gradient(B, guess);
+Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
+                                 const IterationReport &report) const {
+    return kind_ == SolverKind::Direct ? cholesky_.solve(B) : conjugate_gradient(B, guess, report);
 }
 
 Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
-                                              const Eigen::MatrixXd &guess) const {
+                                              const Eigen::MatrixXd &guess,
+                                              const IterationReport &report) const {
     const Eigen::Index n = B.rows(), k = B.cols();
     auto product = [&](const Block &x, Block &out) {
         out.resize(n, k);
@@ -88,6 +92,16 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
             all = all && done[c];
         }
         if (all) return x;
+        // The fraction done: how far the slowest column's residual has fallen towards its
+        // target, on a log scale (CG's residual falls roughly geometrically).
+        if (report && iteration % kReportEvery == kReportEvery - 1) {
+            double fraction = 1.0;
+            for (Eigen::Index c = 0; c < k; ++c)
+                if (!done[c] && initial[c] > target[c] && residual[c] > 0.0)
+                    fraction = std::min(fraction, std::log(initial[c] / residual[c]) /
+                                                      std::log(initial[c] / target[c]));
+            report(std::clamp(fraction, 0.0, 1.0));
+        }
         product(p, q);
         const Eigen::VectorXd pq = column_dots(p, q, threads_);
         Eigen::VectorXd alpha(k), beta(k);

@@ -14,6 +14,8 @@
 
 #include "solve/sparse_cholesky.hpp"
 
+#include <functional>
+
 #include <Eigen/Core>
 
 namespace mdn {
@@ -29,17 +31,21 @@ struct SolverSettings {
 class SpdSolver {
 public:
     static constexpr int kDirectLimit = 100000;
+    using IterationReport = std::function<void(double fraction)>;
 
     explicit SpdSolver(const SolverSettings &settings);
 
     // Sets the matrix (symmetric, both triangles stored) for the following solves.
     void set_matrix(SparseMatrix M);
     // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
-    Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess) const;
+    // report, when given, hears the fraction done every few iterations of an iterative solve
+    // (progress and cancellation: it may throw, which abandons the solve).
+    Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
+                          const IterationReport &report = {}) const;
 
 private:
-    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B,
-                                       const Eigen::MatrixXd &guess) const;
+    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
+                                       const IterationReport &report) const;
 
     SolverKind requested_, kind_;
     double tolerance_;
