@@ -57,6 +57,26 @@ inline void check(mdn_status status) {
     if (status != MDN_OK) throw Error(status, mdn_last_error());
 }
 inline mdn_method raw(Method method) { return static_cast<mdn_method>(method); }
+
+// Owns one C handle: destroyed with the object, moved but never copied.
+template <class T, void (*Destroy)(T *)> class Handle {
+public:
+    Handle() = default;
+    ~Handle() { Destroy(handle_); }
+    Handle(Handle &&other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
+    Handle &operator=(Handle &&other) noexcept {
+        std::swap(handle_, other.handle_);
+        return *this;
+    }
+    Handle(const Handle &) = delete;
+    Handle &operator=(const Handle &) = delete;
+
+    const T *handle() const noexcept { return handle_; }
+    T *handle() noexcept { return handle_; }
+
+protected:
+    T *handle_ = nullptr;
+};
 } // namespace detail
 
 inline std::string version() { return mdn_version_string(); }
@@ -77,19 +97,11 @@ inline Method method_from_name(const std::string &name) {
 }
 
 // Parameters of one method (an mdn_params handle), starting from its defaults.
-class Params {
+class Params : public detail::Handle<mdn_params, mdn_params_destroy> {
 public:
     explicit Params(Method method = default_method()) {
         detail::check(mdn_params_create(detail::raw(method), &handle_));
     }
-    ~Params() { mdn_params_destroy(handle_); }
-    Params(Params &&other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
-    Params &operator=(Params &&other) noexcept {
-        std::swap(handle_, other.handle_);
-        return *this;
-    }
-    Params(const Params &) = delete;
-    Params &operator=(const Params &) = delete;
 
     Method method() const { return static_cast<Method>(mdn_params_method(handle_)); }
 
@@ -134,19 +146,13 @@ public:
             out.emplace_back(mdn_params_name(handle_, i));
         return out;
     }
-
-    const mdn_params *handle() const noexcept { return handle_; }
-    mdn_params *handle() noexcept { return handle_; }
-
-private:
-    mdn_params *handle_ = nullptr;
 };
 
 // progress(fraction in [0, 1], stage name) on the calling thread; true cancels the run.
 using Progress = std::function<bool(double fraction, const char *stage)>;
 
 // A triangle mesh owned by the library (an mdn_mesh handle). Vertices are in the caller's order.
-class Mesh {
+class Mesh : public detail::Handle<mdn_mesh, mdn_mesh_destroy> {
 public:
     // xyz: 3 doubles per vertex; triangles: 3 indices per triangle. Copied.
     Mesh(const double *xyz, std::size_t vertex_count, const std::uint32_t *triangles,
@@ -161,14 +167,6 @@ public:
                                               vertex_count, triangles, index_type, triangle_stride,
                                               triangle_count, &handle_));
     }
-    ~Mesh() { mdn_mesh_destroy(handle_); }
-    Mesh(Mesh &&other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
-    Mesh &operator=(Mesh &&other) noexcept {
-        std::swap(handle_, other.handle_);
-        return *this;
-    }
-    Mesh(const Mesh &) = delete;
-    Mesh &operator=(const Mesh &) = delete;
 
     std::size_t vertex_count() const { return mdn_mesh_vertex_count(handle_); }
     std::size_t triangle_count() const { return mdn_mesh_triangle_count(handle_); }
@@ -205,9 +203,6 @@ public:
         run(params.handle(), progress);
     }
 
-    const mdn_mesh *handle() const noexcept { return handle_; }
-    mdn_mesh *handle() noexcept { return handle_; }
-
 private:
     struct Callback {
         const Progress *progress;
@@ -230,8 +225,6 @@ private:
         if (callback.error) std::rethrow_exception(callback.error);
         detail::check(status);
     }
-
-    mdn_mesh *handle_ = nullptr;
 };
 
 } // namespace meshdenoise
