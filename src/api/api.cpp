@@ -81,6 +81,15 @@ mdn_mesh prepared(const mdn::PositionBuffer &positions, const mdn::TriangleBuffe
         std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle), {}};
 }
 
+// A per-vertex argument must have one entry per vertex of the mesh.
+void require_vertex_count(const mdn_mesh &mesh, std::size_t count, const char *what) {
+    const std::size_t expected = static_cast<std::size_t>(mesh.mesh.vertex_count());
+    if (count != expected)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, "the mesh has " + std::to_string(expected) +
+                                                    " vertices; got " + std::to_string(count) +
+                                                    " " + what);
+}
+
 } // namespace
 
 extern "C" {
@@ -102,11 +111,7 @@ mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_sc
                                          size_t stride_bytes, size_t vertex_count) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
-        const std::size_t expected = static_cast<std::size_t>(mesh->mesh.vertex_count());
-        if (vertex_count != expected)
-            throw Error(MDN_ERROR_INVALID_ARGUMENT, "the mesh has " + std::to_string(expected) +
-                                                        " vertices; got " +
-                                                        std::to_string(vertex_count));
+        require_vertex_count(*mesh, vertex_count, "vertices");
         // The caller's triangles, in the caller's order and numbering, as create received them.
         std::vector<std::uint32_t> triangles(3 * mesh->mesh.triangles.size());
         for (std::size_t t = 0; t < mesh->mesh.triangles.size(); ++t)
@@ -128,11 +133,7 @@ mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *weights, si
             mesh->weights.clear();
             return;
         }
-        const std::size_t expected = static_cast<std::size_t>(mesh->mesh.vertex_count());
-        if (vertex_count != expected)
-            throw Error(MDN_ERROR_INVALID_ARGUMENT, "the mesh has " + std::to_string(expected) +
-                                                        " vertices; got " +
-                                                        std::to_string(vertex_count) + " weights");
+        require_vertex_count(*mesh, vertex_count, "weights");
         for (std::size_t v = 0; v < vertex_count; ++v)
             if (!(weights[v] >= 0.0 && weights[v] <= 1.0))
                 throw Error(MDN_ERROR_INVALID_ARGUMENT, "weight of vertex " + std::to_string(v) +

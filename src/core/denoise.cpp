@@ -3,7 +3,6 @@
 #include "core/error.hpp"
 #include "core/normalization.hpp"
 #include "core/parallel.hpp"
-#include "geometry/measures.hpp"
 #include "geometry/noise_estimate.hpp"
 
 #include <string>
