@@ -468,16 +468,21 @@ void append_number(std::string &out, double x) {
     out.append(buffer, error == std::errc() ? end : buffer);
 }
 
+// Three numbers separated by spaces (a vertex or a normal), each the shortest exact decimal.
+void append_triple(std::string &out, const double *x) {
+    for (int k = 0; k < 3; ++k) {
+        if (k) out += ' ';
+        append_number(out, x[k]);
+    }
+}
+
 std::string ascii_body(const MeshData &data, const char *vertex_prefix, const char *face_prefix,
                        std::uint32_t base) {
     std::string out;
     out.reserve(40 * data.vertex_count() + 24 * data.triangle_count());
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         out += vertex_prefix;
-        for (int k = 0; k < 3; ++k) {
-            if (k) out += ' ';
-            append_number(out, data.xyz[3 * v + k]);
-        }
+        append_triple(out, &data.xyz[3 * v]);
         out += '\n';
     }
     for (std::size_t t = 0; t < data.triangle_count(); ++t) {
@@ -510,17 +515,11 @@ std::string stl_text(const MeshData &data) {
     for (std::size_t t = 0; t < data.triangle_count(); ++t) {
         const std::array<double, 3> n = face_normal(data, t);
         out += "facet normal ";
-        for (int k = 0; k < 3; ++k) {
-            if (k) out += ' ';
-            append_number(out, n[k]);
-        }
+        append_triple(out, n.data());
         out += "\nouter loop\n";
         for (int c = 0; c < 3; ++c) {
             out += "vertex ";
-            for (int k = 0; k < 3; ++k) {
-                if (k) out += ' ';
-                append_number(out, data.xyz[3 * data.triangles[3 * t + c] + k]);
-            }
+            append_triple(out, &data.xyz[3 * data.triangles[3 * t + c]]);
             out += '\n';
         }
         out += "endloop\nendfacet\n";
