@@ -17,9 +17,18 @@ run() { # target, corpus directory, seconds, max input length
   local work=$root/build-fuzz/corpus-$1
   mkdir -p "$work" "$root/build-fuzz/crashes"
   cp -n "$2"/* "$work/" 2>/dev/null || true
+  local log=$root/build-fuzz/$1.log status=0
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 "$root/build-fuzz/$1" "$work" \
       -max_total_time="$3" -max_len="$4" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
-      -artifact_prefix="$root/build-fuzz/crashes/$1-" 2>&1 | tail -n 12
+      -artifact_prefix="$root/build-fuzz/crashes/$1-" >"$log" 2>&1 || status=$?
+  if [ "$status" -ne 0 ]; then
+    # The whole report (the stack is what a CI log must keep) and the input, in hex.
+    grep -v -e '^#[0-9]' -e '^INFO:' "$log" | tail -n 150
+    for input in "$root/build-fuzz/crashes/$1-"*; do [ -f "$input" ] && od -A x -t x1z "$input" | head -n 64; done
+    echo "fuzzing $1: FAILED (exit $status)"
+    return "$status"
+  fi
+  tail -n 3 "$log"
   echo "fuzzing $1: $3 s without a crash"
 }
 run fuzz_denoise "$root/tests/fuzz/corpus" "$seconds" 2048

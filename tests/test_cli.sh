@@ -71,6 +71,10 @@ hostile no-end-header.ply "no end_header" "${ply_head}${tri}3 0 1 2\n"
 hostile list-2-31.ply "face 0: list count 2147483647" "${ply_head}end_header\n${tri}2147483647 0 1 2\n"
 hostile list-minus-5.ply "face 0: list count -5" "${ply_head}end_header\n${tri}-5 0 1 2\n"
 hostile ply-bad-index.ply "face 0: vertex index 3 is outside" "${ply_head}end_header\n${tri}3 0 1 3\n"
+hostile empty-element-2-31.ply "element nothing count 2147483647 is more than the file holds" "ply\nformat ascii 1.0\nelement nothing 2147483647\nend_header\n"
+# Fuzzer find: a binary element without properties holds no bytes, so its count costs no time.
+printf 'ply\nformat binary_little_endian 1.0\nelement nothing 2147483647\nelement vertex 3\nproperty uchar x\nproperty uchar y\nproperty uchar z\nelement face 1\nproperty list uchar uchar vertex_indices\nend_header\n\0\0\0\1\0\0\0\1\0\3\0\1\2' >"$work/empty-binary.ply"
+check "binary element without properties is skipped at once" timeout 20 "$cli" "$work/empty-binary.ply" --method taubin --iterations 1 -o "$work/empty-binary.off" -q
 hostile nan.stl "line 4: coordinate 'nan' is not finite" "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n"
 hostile obj-index-zero.obj "vertex index 0" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"
 must_fail "subdivide out of memory is an error, not an abort" "out of memory" bash -c "ulimit -v 300000; exec '$cli' --generate sphere --subdivide 8 --method taubin -q"

@@ -317,7 +317,8 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
     // What each element takes at least, so no count promises more than the file holds.
     const std::size_t room = text.size() - body;
     for (const Element &e : elements) {
-        std::size_t least = 0;
+        // An ASCII element is a line of its own even without properties.
+        std::size_t least = ascii ? 1 : 0;
         for (const Property &p : e.properties)
             least += ascii ? 2 : scalar_bytes(p.list ? p.count : p.value);
         if (least > 0 && static_cast<unsigned long long>(e.count) > room / least)
@@ -354,6 +355,8 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
         }
         if (faces && indices < 0) fail(path, "header", "element face has no vertex_indices");
         if (faces && vertex_count < 0) fail(path, "header", "faces come before the vertices");
+        // A binary element without properties holds no bytes, whatever its count says.
+        if (!ascii && e.properties.empty()) continue;
         for (long long i = 0; i < e.count; ++i) {
             const std::string where = e.name + " " + std::to_string(i);
             if (ascii && !lines.next()) fail(path, where, "the file ends before this element");
