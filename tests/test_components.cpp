@@ -2,6 +2,7 @@
 // exactly, or to rounding, whatever the triangulation.
 #include "support.hpp"
 
+#include "core/progress.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/laplacian.hpp"
 #include "geometry/neighbourhood.hpp"
@@ -10,7 +11,10 @@
 
 #include <Eigen/Geometry>
 
+#include <atomic>
+#include <chrono>
 #include <random>
+#include <thread>
 
 using test::MeshData;
 
@@ -183,7 +187,8 @@ void test_conjugate_gradient_equals_direct_solve(void **) {
         }
     mdn::SparseMatrix M(n, n);
     M.setFromTriplets(entries.begin(), entries.end());
-    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3), guess = Eigen::MatrixXd::Zero(n, 3);
+    // Four right-hand sides: the product's passes of three columns and of one.
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 4), guess = Eigen::MatrixXd::Zero(n, 4);
 
     mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
     direct.set_matrix(M);
@@ -199,6 +204,73 @@ void test_conjugate_gradient_equals_direct_solve(void **) {
     }
 }
 
+// The progress heartbeat (issue #14): a loop with no report of its own still reaches the
+// callback every Progress::kHeartbeat on the calling thread, in its current stage, and a
+// cancel from a beat stops the loop long before its end, on one thread and on a team.
+struct Heard {
+    int calls = 0, cancel_at = 0; // cancel_at: the call that cancels (0 = never)
+    std::thread::id thread;
+    bool other_thread = false;
+    std::string stage;
+};
+
+int hear(void *user, double, const char *stage) {
+    Heard &heard = *static_cast<Heard *>(user);
+    heard.other_thread = heard.other_thread || std::this_thread::get_id() != heard.thread;
+    heard.stage = stage;
+    return ++heard.calls == heard.cancel_at;
+}
+
+void test_heartbeat_reaches_the_callback_during_a_silent_loop(void **) {
+    using namespace std::chrono;
+    const int items = 2000; // 1 ms each: two seconds of work without a report
+    for (int threads : {1, 2}) {
+        Heard heard;
+        heard.thread = std::this_thread::get_id();
+        mdn::Progress progress(hear, &heard);
+        const mdn::TeamScope team(threads);
+        const mdn::PulseScope pulse(progress);
+        progress.report(0.5, "filter");
+        heard.calls = 0;
+        std::atomic<int> done{0};
+        mdn::parallel_for(threads, items, [&](int) {
+            std::this_thread::sleep_for(microseconds(1000));
+            ++done;
+        });
+        const double per_thread_seconds = items * 1e-3 / threads;
+        print_message("%d thread(s): %d beats in %.1f s of loop\n", threads, heard.calls,
+                      per_thread_seconds);
+        // About one per 0.1 s; a loaded machine only stretches the sleeps, so the loop longer.
+        assert_true(heard.calls >= 5);
+        assert_false(heard.other_thread);
+        assert_string_equal(heard.stage.c_str(), "filter");
+        assert_int_equal(done.load(), items);
+    }
+    for (int threads : {1, 2}) {
+        Heard heard;
+        heard.thread = std::this_thread::get_id();
+        heard.cancel_at = 1;
+        mdn::Progress progress(hear, &heard);
+        const mdn::TeamScope team(threads);
+        const mdn::PulseScope pulse(progress);
+        std::atomic<int> done{0};
+        bool cancelled = false;
+        try {
+            mdn::parallel_for(threads, items, [&](int) {
+                std::this_thread::sleep_for(microseconds(1000));
+                ++done;
+            });
+        } catch (const mdn::Error &e) {
+            cancelled = e.status() == MDN_ERROR_CANCELLED;
+        }
+        print_message("%d thread(s): cancelled after %d of %d items\n", threads, done.load(),
+                      items);
+        assert_true(cancelled);
+        // The first beat comes after 0.1 s; the other thread stops at its next checkpoint.
+        assert_true(done.load() < items / 2);
+    }
+}
+
 } // namespace
 
 int main() {
@@ -208,6 +280,7 @@ int main() {
         cmocka_unit_test(test_plane_patch_descriptor_is_zero),
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
+        cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -22,6 +22,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     for (std::size_t v = 0; v < weights.size(); ++v)
         if (weights[v] == 0.0) fixed[v] = 1;
     const TeamScope team(resolve_threads(method.threads));
+    const PulseScope pulse(progress);
     const Points normalized = frame->apply(mesh.positions);
     Points result;
     method.run(mesh, normalized, fixed, progress, result);

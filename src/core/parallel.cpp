@@ -18,7 +18,9 @@ namespace {
 
 thread_local ThreadTeam *t_team = nullptr; // the team of the TeamScope alive on this thread
 thread_local int t_index = 0;
-thread_local bool t_inside = false; // running a block of a parallel loop
+thread_local bool t_inside = false;    // running a block of a parallel loop
+thread_local Pulse *t_pulse = nullptr; // the pulse of the PulseScope alive on this thread
+thread_local const std::atomic<bool> *t_failed = nullptr; // the running job's failure flag
 
 int processors() {
 #ifdef __linux__
@@ -43,8 +45,10 @@ struct Job {
 void execute(Job &job, int index) noexcept {
     const int saved_index = t_index;
     const bool saved_inside = t_inside;
+    const std::atomic<bool> *saved_failed = t_failed;
     t_index = index;
     t_inside = true;
+    t_failed = &job.failed;
     try {
         if (job.chunk == 0) {
             const std::int64_t first = job.count * index / job.participants;
@@ -64,6 +68,7 @@ void execute(Job &job, int index) noexcept {
     }
     t_index = saved_index;
     t_inside = saved_inside;
+    t_failed = saved_failed;
 }
 
 } // namespace
@@ -144,6 +149,16 @@ int resolve_threads(int requested) {
 }
 
 int thread_index() { return t_index; }
+
+PulseScope::PulseScope(Pulse &pulse) : previous_(t_pulse) { t_pulse = &pulse; }
+
+PulseScope::~PulseScope() { t_pulse = previous_; }
+
+bool detail::checkpoint() {
+    if (t_failed != nullptr && t_failed->load(std::memory_order_relaxed)) return false;
+    if (t_pulse != nullptr) t_pulse->beat();
+    return true;
+}
 
 TeamScope::TeamScope(int threads)
     : team_(std::make_unique<ThreadTeam>(threads)), previous_(t_team) {

@@ -44,13 +44,48 @@ private:
 void parallel_blocks(int threads, std::int64_t count, std::int64_t chunk,
                      const std::function<void(std::int64_t first, std::int64_t last)> &block);
 
+// A heartbeat for long loops: while a PulseScope is alive on a thread, every loop that thread
+// runs (parallel_for, serial or as one of the team) calls beat() every kCheckpointItems items on
+// that thread, so progress reports and cancellation reach the caller during any loop, however long.
+// beat() may throw (a cancel): the loop is abandoned like any loop whose body throws.
+class Pulse {
+public:
+    virtual void beat() = 0;
+
+protected:
+    ~Pulse() = default;
+};
+
+class PulseScope {
+public:
+    explicit PulseScope(Pulse &pulse);
+    ~PulseScope();
+    PulseScope(const PulseScope &) = delete;
+    PulseScope &operator=(const PulseScope &) = delete;
+
+private:
+    Pulse *previous_;
+};
+
+namespace detail {
+constexpr std::int64_t kCheckpointItems = 64; // items between two checkpoints of a loop
+// Beats this thread's pulse, if any; false once another block of the loop has failed (the
+// rest of this block is then skipped: its result is thrown away with the loop's).
+bool checkpoint();
+} // namespace detail
+
 // parallel_blocks with body(i) for every item.
 template <class Index, class Body>
 void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0) {
     parallel_blocks(threads, static_cast<std::int64_t>(count), chunk,
                     [&body](std::int64_t first, std::int64_t last) {
-                        for (std::int64_t i = first; i < last; ++i)
+                        for (std::int64_t i = first; i < last; ++i) {
                             body(static_cast<Index>(i));
+                            if ((i - first) % detail::kCheckpointItems ==
+                                    detail::kCheckpointItems - 1 &&
+                                !detail::checkpoint())
+                                return;
+                        }
                     });
 }
 

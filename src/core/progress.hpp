@@ -2,6 +2,10 @@
 #pragma once
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
+
+#include <chrono>
+#include <string>
 
 #include <meshdenoise/meshdenoise.h>
 
@@ -9,9 +13,15 @@ namespace mdn {
 
 // Maps work-local fractions onto one non-decreasing overall fraction and calls the user's
 // callback; a non-zero return throws Error(MDN_ERROR_CANCELLED). Always used on the calling
-// thread, never inside a parallel region.
-class Progress {
+// thread, never inside a parallel region. As the pulse of the call's loops (PulseScope) it
+// repeats the last report whenever kHeartbeat has passed without one, so the callback hears
+// from every stage at least that often, however long its loops (issue #14: cancel within
+// 0.5 s at any size).
+class Progress final : public Pulse {
 public:
+    using Clock = std::chrono::steady_clock;
+    static constexpr Clock::duration kHeartbeat = std::chrono::milliseconds(100);
+
     Progress(mdn_progress_fn callback, void *user) : callback_(callback), user_(user) {}
 
     // The sub-range [begin, end) of the overall fraction that the next reports refer to.
@@ -27,15 +37,27 @@ public:
         if (overall < last_) overall = last_;
         if (overall > 1.0) overall = 1.0;
         last_ = overall;
-        if (callback_(user_, overall, stage) != 0)
-            throw Error(MDN_ERROR_CANCELLED,
-                        std::string("cancelled by the progress callback during ") + stage);
+        stage_ = stage;
+        call();
+    }
+
+    void beat() override {
+        if (callback_ != nullptr && Clock::now() - last_call_ >= kHeartbeat) call();
     }
 
 private:
+    void call() {
+        last_call_ = Clock::now();
+        if (callback_(user_, last_, stage_) != 0)
+            throw Error(MDN_ERROR_CANCELLED,
+                        std::string("cancelled by the progress callback during ") + stage_);
+    }
+
     mdn_progress_fn callback_;
     void *user_;
     double begin_ = 0.0, end_ = 1.0, last_ = 0.0;
+    const char *stage_ = "prepare"; // before the method's first report
+    Clock::time_point last_call_ = Clock::now();
 };
 
 } // namespace mdn

@@ -1,5 +1,7 @@
 #include "solve/poisson_reconstruction.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 
 namespace mdn {
@@ -8,120 +10,195 @@ PoissonReconstruction::PoissonReconstruction(
     const Mesh &mesh, const std::vector<std::uint8_t> &fixed, const Points &fixed_positions,
     double barycenter_weight, PoissonFormulation formulation, const SolverSettings &solver)
     : mesh_(mesh), free_index_(mesh.vertex_count(), -1), fixed_index_(mesh.vertex_count(), -1),
-      weight_(barycenter_weight), formulation_(formulation), solver_(solver) {
-    int free_count = 0, fixed_count = 0;
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        (fixed[v] ? fixed_index_[v] = fixed_count++ : free_index_[v] = free_count++);
+      weight_(barycenter_weight), formulation_(formulation), threads_(solver.threads),
+      solver_(solver) {
+    const int n = mesh.vertex_count();
+    int fixed_count = 0;
+    for (int v = 0; v < n; ++v) {
+        if (fixed[v]) {
+            fixed_index_[v] = fixed_count++;
+        } else {
+            free_index_[v] = static_cast<int>(free_vertex_.size());
+            free_vertex_.push_back(v);
+        }
+    }
     fixed_positions_.resize(fixed_count, 3);
-    for (int v = 0; v < mesh.vertex_count(); ++v)
+    for (int v = 0; v < n; ++v)
         if (fixed_index_[v] >= 0) fixed_positions_.row(fixed_index_[v]) = fixed_positions.row(v);
+
+    // K's pattern: column v holds the corners of the triangles around v (v among them).
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
+    std::vector<std::vector<int>> columns(static_cast<std::size_t>(n));
+    parallel_for(threads_, n, [&](int v) {
+        std::vector<int> &rows = columns[v];
+        for (int s = vf.begin(v); s < vf.end(v); ++s)
+            for (int a : mesh.triangles[vf.items[s]])
+                rows.push_back(a);
+        std::sort(rows.begin(), rows.end());
+        rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    });
+    for (int v = 0; v < n; ++v)
+        outer[v + 1] = outer[v] + static_cast<int>(columns[v].size());
+    stiffness_.resize(n, n);
+    stiffness_.resizeNonZeros(outer[n]);
+    std::copy(outer.begin(), outer.end(), stiffness_.outerIndexPtr());
+    parallel_for(threads_, n, [&](int v) {
+        std::copy(columns[v].begin(), columns[v].end(), stiffness_.innerIndexPtr() + outer[v]);
+        std::vector<int>().swap(columns[v]);
+    });
+
+    // The normal matrix's pattern: the free rows each column's sums reach, and the diagonal.
+    const int unknowns = static_cast<int>(free_vertex_.size());
+    std::vector<std::vector<int>> normal_columns(static_cast<std::size_t>(unknowns));
+    std::vector<std::vector<int>> marks(static_cast<std::size_t>(resolve_threads(threads_)));
+    parallel_for(threads_, unknowns, [&](int j) {
+        std::vector<int> &mark = marks[thread_index()];
+        if (mark.empty()) mark.assign(static_cast<std::size_t>(n), -1);
+        normal_column_rows(j, mark, normal_columns[j]);
+        std::sort(normal_columns[j].begin(), normal_columns[j].end());
+    });
+    std::vector<int> normal_outer(static_cast<std::size_t>(unknowns) + 1, 0);
+    for (int j = 0; j < unknowns; ++j)
+        normal_outer[j + 1] = normal_outer[j] + static_cast<int>(normal_columns[j].size());
+    normal_.resize(unknowns, unknowns);
+    normal_.resizeNonZeros(normal_outer[unknowns]);
+    std::copy(normal_outer.begin(), normal_outer.end(), normal_.outerIndexPtr());
+    parallel_for(threads_, unknowns, [&](int j) {
+        std::copy(normal_columns[j].begin(), normal_columns[j].end(),
+                  normal_.innerIndexPtr() + normal_outer[j]);
+        std::vector<int>().swap(normal_columns[j]);
+    });
 }
 
-namespace {
-
-// Column-by-column assembly of compressed sparse matrices, straight into their arrays: the
-// triplet lists setFromTriplets needs would cost 16 bytes per entry on top.
-class ColumnAssembler {
-public:
-    ColumnAssembler(int rows, std::size_t nonzeros) : rows_(rows) {
-        outer_.push_back(0);
-        inner_.reserve(nonzeros);
-        values_.reserve(nonzeros);
+void PoissonReconstruction::normal_column_rows(int j, std::vector<int> &mark,
+                                               std::vector<int> &rows) const {
+    const int vj = free_vertex_[j];
+    const int *outer = stiffness_.outerIndexPtr(), *inner = stiffness_.innerIndexPtr();
+    rows.clear();
+    auto add = [&](int u) {
+        if (free_index_[u] >= 0 && mark[u] != j) mark[u] = j, rows.push_back(free_index_[u]);
+    };
+    add(vj);
+    // Least squares: N(u, vj) = sum_r K(r, u) K(r, vj), r over column vj, u over column r (the
+    // 2-ring); Galerkin: K(u, vj) itself. The barycenter term reaches the same triangles' corners.
+    for (int s = outer[vj]; s < outer[vj + 1]; ++s) {
+        const int r = inner[s];
+        if (formulation_ == PoissonFormulation::Galerkin)
+            add(r);
+        else
+            for (int q = outer[r]; q < outer[r + 1]; ++q)
+                add(inner[q]);
     }
-    // Appends the next column; entries sorted by row, duplicates summed.
-    void add_column(std::vector<std::pair<int, double>> &entries) {
-        std::sort(entries.begin(), entries.end(),
-                  [](const auto &a, const auto &b) { return a.first < b.first; });
-        for (std::size_t e = 0; e < entries.size(); ++e) {
-            if (e > 0 && entries[e].first == entries[e - 1].first)
-                values_.back() += entries[e].second;
-            else
-                inner_.push_back(entries[e].first), values_.push_back(entries[e].second);
-        }
-        outer_.push_back(static_cast<int>(inner_.size()));
-    }
-    SparseMatrix finish() const {
-        const int columns = static_cast<int>(outer_.size()) - 1;
-        return Eigen::Map<const SparseMatrix>(rows_, columns, static_cast<int>(inner_.size()),
-                                              outer_.data(), inner_.data(), values_.data());
-    }
-
-private:
-    int rows_;
-    std::vector<int> outer_, inner_;
-    std::vector<double> values_;
-};
-
-} // namespace
+}
 
 void PoissonReconstruction::set_domain(const FaceGradients &domain) {
-    const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
-    const int free_count = n - static_cast<int>(fixed_positions_.rows());
+    const int n = mesh_.vertex_count();
+    const int unknowns = static_cast<int>(free_vertex_.size());
     const Adjacency &vf = mesh_.topology.vertex_faces;
-    const std::size_t corners = 3 * static_cast<std::size_t>(m);
-    // Column v of K holds sum_t S(t) grad phi_a . grad phi_v over the triangles t around v;
-    // column v of C holds beta / 3 in the rows of those triangles. Free vertices' columns go to
-    // K_F and C_F, fixed ones' to K_B and C_B, both in increasing vertex order as numbered.
-    ColumnAssembler kf(n, 3 * corners), kb(n, 0), cf(m, corners), cb(m, 0);
-    std::vector<std::pair<int, double>> k_column, c_column;
-    for (int v = 0; v < n; ++v) {
-        k_column.clear();
-        c_column.clear();
+    const int *outer = stiffness_.outerIndexPtr(), *inner = stiffness_.innerIndexPtr();
+    // Column v of K: sum_t S(t) grad phi_a . grad phi_v over the triangles t around v.
+    double *k = stiffness_.valuePtr();
+    parallel_for(threads_, n, [&](int v) {
+        const int first = outer[v], last = outer[v + 1];
+        std::fill(k + first, k + last, 0.0);
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
             const int t = vf.items[s];
             const Triangle &tri = mesh_.triangles[t];
             const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
-            for (int a = 0; a < 3; ++a)
-                k_column.emplace_back(tri[a], domain.areas[t] * domain.gradients[t][a].dot(
-                                                                    domain.gradients[t][corner]));
-            c_column.emplace_back(t, weight_ / 3.0);
+            for (int a = 0; a < 3; ++a) {
+                const int at =
+                    static_cast<int>(std::lower_bound(inner + first, inner + last, tri[a]) - inner);
+                k[at] += domain.areas[t] * domain.gradients[t][a].dot(domain.gradients[t][corner]);
+            }
         }
-        (free_index_[v] >= 0 ? kf : kb).add_column(k_column);
-        (free_index_[v] >= 0 ? cf : cb).add_column(c_column);
-    }
-    const SparseMatrix KF = kf.finish(), CF = cf.finish();
-    KB_ = kb.finish();
-    CB_ = cb.finish();
-    CFt_ = CF.transpose();
-    if (formulation_ == PoissonFormulation::LeastSquares) {
-        left_ = KF.transpose();
-    } else { // the free rows of K x = d
-        std::vector<Eigen::Triplet<double, int>> rows;
-        for (int v = 0; v < n; ++v)
-            if (free_index_[v] >= 0) rows.emplace_back(free_index_[v], v, 1.0);
-        left_.resize(free_count, n);
-        left_.setFromTriplets(rows.begin(), rows.end());
-    }
-    if (free_count == 0) return;
-    SparseMatrix normal = left_ * KF + CFt_ * CF;
-    anchor_weight_ = 1e-10 * normal.diagonal().mean();
+    });
+    if (unknowns == 0) return;
+
+    // Column j of the normal matrix, summed into a per-thread array over the vertices.
+    const double barycenter = weight_ / 3.0, barycenter2 = barycenter * barycenter;
+    const int *normal_outer = normal_.outerIndexPtr(), *normal_inner = normal_.innerIndexPtr();
+    double *normal = normal_.valuePtr();
+    std::vector<std::vector<double>> sums(static_cast<std::size_t>(resolve_threads(threads_)));
+    parallel_for(threads_, unknowns, [&](int j) {
+        std::vector<double> &sum = sums[thread_index()];
+        if (sum.empty()) sum.assign(static_cast<std::size_t>(n), 0.0);
+        const int vj = free_vertex_[j];
+        // Only free rows are summed: they are the pattern, which the gather clears again.
+        for (int s = outer[vj]; s < outer[vj + 1]; ++s) {
+            const int r = inner[s];
+            if (formulation_ == PoissonFormulation::Galerkin) {
+                if (free_index_[r] >= 0) sum[r] += k[s];
+            } else {
+                for (int q = outer[r]; q < outer[r + 1]; ++q)
+                    if (free_index_[inner[q]] >= 0) sum[inner[q]] += k[q] * k[s];
+            }
+        }
+        for (int s = vf.begin(vj); s < vf.end(vj); ++s)
+            for (int u : mesh_.triangles[vf.items[s]])
+                if (free_index_[u] >= 0) sum[u] += barycenter2;
+        for (int e = normal_outer[j]; e < normal_outer[j + 1]; ++e) {
+            double &entry = sum[free_vertex_[normal_inner[e]]];
+            normal[e] = entry;
+            entry = 0.0;
+        }
+    });
+    // The anchor: 1e-10 x the mean diagonal, summed in order (the same for any thread count).
+    double trace = 0.0;
+    for (int j = 0; j < unknowns; ++j)
+        trace += normal_.coeff(j, j);
+    anchor_weight_ = 1e-10 * trace / unknowns;
     if (!(anchor_weight_ > 0.0))
         anchor_weight_ = 1e-10; // K and C both vanish: all corners coincide
-    normal.diagonal().array() += anchor_weight_;
-    solver_.set_matrix(std::move(normal));
+    normal_.diagonal().array() += anchor_weight_;
+    solver_.set_matrix(normal_);
 }
 
 void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
                                   const Points &anchor, Points &out,
                                   const SpdSolver::IterationReport &report) const {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
+    const int unknowns = static_cast<int>(free_vertex_.size());
     out.resize(n, 3);
     for (int v = 0; v < n; ++v)
         if (fixed_index_[v] >= 0) out.row(v) = fixed_positions_.row(fixed_index_[v]);
-    if (left_.rows() == 0) return;
-    Eigen::MatrixXd c(m, 3);
-    for (int t = 0; t < m; ++t)
-        c.row(t) = weight_ * targets[t].transpose();
-    Eigen::MatrixXd rhs = left_ * (Eigen::MatrixXd(divergence) - KB_ * fixed_positions_);
-    rhs += CFt_ * (c - CB_ * fixed_positions_);
-    for (int v = 0; v < n; ++v)
-        if (free_index_[v] >= 0) rhs.row(free_index_[v]) += anchor_weight_ * anchor.row(v);
-    Eigen::MatrixXd guess(rhs.rows(), 3);
-    for (int v = 0; v < n; ++v)
-        if (free_index_[v] >= 0) guess.row(free_index_[v]) = anchor.row(v);
+    if (unknowns == 0) return;
+    const int *outer = stiffness_.outerIndexPtr(), *inner = stiffness_.innerIndexPtr();
+    const double *k = stiffness_.valuePtr();
+    const double barycenter = weight_ / 3.0;
+    // The residuals the fixed vertices leave: d - K_B x_B per vertex, c - C_B x_B per face.
+    Points vertex_residual(n, 3), face_residual(m, 3);
+    parallel_for(threads_, n, [&](int r) {
+        Eigen::RowVector3d d = divergence.row(r);
+        for (int s = outer[r]; s < outer[r + 1]; ++s)
+            if (fixed_index_[inner[s]] >= 0)
+                d -= k[s] * fixed_positions_.row(fixed_index_[inner[s]]);
+        vertex_residual.row(r) = d;
+    });
+    parallel_for(threads_, m, [&](int t) {
+        Eigen::RowVector3d c = weight_ * targets[t].transpose();
+        for (int v : mesh_.triangles[t])
+            if (fixed_index_[v] >= 0) c -= barycenter * fixed_positions_.row(fixed_index_[v]);
+        face_residual.row(t) = c;
+    });
+    const Adjacency &vf = mesh_.topology.vertex_faces;
+    Eigen::MatrixXd rhs(unknowns, 3), guess(unknowns, 3);
+    parallel_for(threads_, unknowns, [&](int j) {
+        const int vj = free_vertex_[j];
+        Eigen::RowVector3d b = Eigen::RowVector3d::Zero();
+        if (formulation_ == PoissonFormulation::Galerkin)
+            b = vertex_residual.row(vj);
+        else
+            for (int s = outer[vj]; s < outer[vj + 1]; ++s)
+                b += k[s] * vertex_residual.row(inner[s]);
+        for (int s = vf.begin(vj); s < vf.end(vj); ++s)
+            b += barycenter * face_residual.row(vf.items[s]);
+        rhs.row(j) = b + anchor_weight_ * anchor.row(vj);
+        guess.row(j) = anchor.row(vj);
+    });
     const Eigen::MatrixXd x = solver_.solve(rhs, guess, report);
-    for (int v = 0; v < n; ++v)
-        if (free_index_[v] >= 0) out.row(v) = x.row(free_index_[v]);
+    for (int j = 0; j < unknowns; ++j)
+        out.row(free_vertex_[j]) = x.row(j);
 }
 
 } // namespace mdn

@@ -7,6 +7,10 @@
 // Eq. 5): they are eliminated, and only the free ones are unknowns. Solved through the normal
 // equations (K_F^T K_F + beta^2 C_F^T C_F) x_F = K_F^T (d - K_B x_B) + beta^2 C_F^T (c - C_B x_B)
 // with a sparse Cholesky factorisation whose symbolic analysis is reused across domains.
+// Neither K_F, C_F nor their products are formed as matrices: every entry of the normal matrix
+// and the right-hand side is summed straight from K's columns and the triangles around each
+// vertex (K is symmetric, so column v is also row v), one column per task, so the assembly
+// runs in parallel, in the same order for any thread count.
 //
 // The Galerkin formulation minimises the Dirichlet energy instead,
 //     int |grad x - w|^2 + beta^2 || C x - c ||^2,
@@ -48,13 +52,23 @@ public:
                Points &out, const SpdSolver::IterationReport &report = {}) const;
 
 private:
+    // The free rows u of column j (free index) of the normal matrix, unsorted, once each;
+    // mark: per vertex, the last column that saw it.
+    void normal_column_rows(int j, std::vector<int> &mark, std::vector<int> &rows) const;
+
     const Mesh &mesh_;
     std::vector<int> free_index_, fixed_index_; // per vertex: its unknown / fixed number, or -1
-    Eigen::MatrixXd fixed_positions_;           // x_B, one row per fixed vertex
+    std::vector<int> free_vertex_;              // per unknown: its vertex
+    Points fixed_positions_;                    // x_B, one row per fixed vertex
     double weight_;
     PoissonFormulation formulation_;
-    SparseMatrix left_, CFt_, KB_,
-        CB_; // K_F^T (or the free-row selection), beta C_F^T, K_B, beta C_B
+    int threads_;
+    // K over all vertices (symmetric: column v is also row v), its pattern the corners of the
+    // triangles around each vertex, sorted; the values follow the domain.
+    SparseMatrix stiffness_;
+    // The normal matrix over the unknowns (both triangles), its pattern found once (it depends
+    // on the connectivity only), its values assembled column by column in parallel.
+    SparseMatrix normal_;
     double anchor_weight_ = 0.0;
     SpdSolver solver_;
 };

@@ -36,7 +36,7 @@ SpdSolver::SpdSolver(const SolverSettings &settings)
     : requested_(settings.kind), kind_(settings.kind), tolerance_(settings.tolerance),
       threads_(settings.threads) {}
 
-void SpdSolver::set_matrix(SparseMatrix M) {
+void SpdSolver::set_matrix(const SparseMatrix &M) {
     kind_ = requested_ != SolverKind::Auto ? requested_
             : M.rows() <= kDirectLimit     ? SolverKind::Direct
                                            : SolverKind::ConjugateGradient;
@@ -47,7 +47,7 @@ void SpdSolver::set_matrix(SparseMatrix M) {
     inverse_diagonal_ = M.diagonal().cwiseInverse();
     if (!inverse_diagonal_.allFinite())
         throw Error(MDN_ERROR_NUMERICAL, "the system has a zero diagonal entry");
-    matrix_ = M; // symmetric, so the row-major copy is the same matrix
+    matrix_ = &M;
 }
 
 Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
@@ -59,9 +59,33 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
                                               const Eigen::MatrixXd &guess,
                                               const IterationReport &report) const {
     const Eigen::Index n = B.rows(), k = B.cols();
+    // M is symmetric, so its compressed columns are also its compressed rows: the product runs
+    // row by row in parallel, summed entry by entry (Eigen's sparse-row-times-dense product
+    // allocates a temporary per row: a third of the solve's time at scan size).
+    const int *outer = matrix_->outerIndexPtr(), *inner = matrix_->innerIndexPtr();
+    const double *values = matrix_->valuePtr();
     auto product = [&](const Block &x, Block &out) {
         out.resize(n, k);
-        parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = matrix_.row(row) * x; });
+        // Three columns per pass over a row (the coordinates: one pass).
+        parallel_for(threads_, n, [&](Eigen::Index row) {
+            for (Eigen::Index c = 0; c < k; c += 3) {
+                const Eigen::Index width = std::min<Eigen::Index>(3, k - c);
+                const double *x0 = x.col(c).data();
+                const double *x1 = x.col(c + (width > 1 ? 1 : 0)).data();
+                const double *x2 = x.col(c + (width > 2 ? 2 : 0)).data();
+                double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+                for (int e = outer[row]; e < outer[row + 1]; ++e) {
+                    const double v = values[e];
+                    const int at = inner[e];
+                    s0 += v * x0[at];
+                    s1 += v * x1[at];
+                    s2 += v * x2[at];
+                }
+                const double sums[3] = {s0, s1, s2};
+                for (Eigen::Index w = 0; w < width; ++w)
+                    out(row, c + w) = sums[w];
+            }
+        });
     };
     auto precondition = [&](const Block &r, Block &z) {
         z.resize(n, k);

@@ -35,8 +35,9 @@ public:
 
     explicit SpdSolver(const SolverSettings &settings);
 
-    // Sets the matrix (symmetric, both triangles stored) for the following solves.
-    void set_matrix(SparseMatrix M);
+    // Sets the matrix (symmetric, both triangles stored) for the following solves; M must
+    // outlive them (iterative strategies read it, a direct one keeps its factor only).
+    void set_matrix(const SparseMatrix &M);
     // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
     // report, when given, hears the fraction done every few iterations of an iterative solve
     // (progress and cancellation: it may throw, which abandons the solve).
@@ -51,7 +52,7 @@ private:
     double tolerance_;
     int threads_;
     SparseCholesky cholesky_;
-    Eigen::SparseMatrix<double, Eigen::RowMajor, int> matrix_; // row-major: parallel products
+    const SparseMatrix *matrix_ = nullptr;
     Eigen::VectorXd inverse_diagonal_;
 };
 
