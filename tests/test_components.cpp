@@ -271,6 +271,57 @@ void test_heartbeat_reaches_the_callback_during_a_silent_loop(void **) {
     }
 }
 
+// The direct factorisation beats the pulse as it goes: a cancel arrives inside one large
+// factorisation (a 3D grid Laplacian: its fill makes it take seconds), not after it.
+void test_direct_factorisation_beats_the_pulse(void **) {
+    const int side = 28, n = side * side * side;
+    std::vector<Eigen::Triplet<double, int>> entries;
+    auto at = [&](int i, int j, int k) { return (i * side + j) * side + k; };
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j)
+            for (int k = 0; k < side; ++k) {
+                const int r = at(i, j, k);
+                entries.emplace_back(r, r, 6.01);
+                if (i > 0) entries.emplace_back(r, at(i - 1, j, k), -1.0);
+                if (i + 1 < side) entries.emplace_back(r, at(i + 1, j, k), -1.0);
+                if (j > 0) entries.emplace_back(r, at(i, j - 1, k), -1.0);
+                if (j + 1 < side) entries.emplace_back(r, at(i, j + 1, k), -1.0);
+                if (k > 0) entries.emplace_back(r, at(i, j, k - 1), -1.0);
+                if (k + 1 < side) entries.emplace_back(r, at(i, j, k + 1), -1.0);
+            }
+    mdn::SparseMatrix M(n, n);
+    M.setFromTriplets(entries.begin(), entries.end());
+    for (int cancel_at : {0, 1}) {
+        Heard heard;
+        heard.thread = std::this_thread::get_id();
+        heard.cancel_at = cancel_at;
+        mdn::Progress progress(hear, &heard);
+        const mdn::PulseScope pulse(progress);
+        mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
+        const auto start = std::chrono::steady_clock::now();
+        bool cancelled = false;
+        try {
+            direct.set_matrix(M);
+        } catch (const mdn::Error &e) {
+            cancelled = e.status() == MDN_ERROR_CANCELLED;
+        }
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        print_message("factorisation of %d unknowns: %d beats, %s after %.2f s\n", n, heard.calls,
+                      cancelled ? "cancelled" : "done", seconds);
+        if (cancel_at == 0) {
+            assert_false(cancelled);
+            assert_true(heard.calls >= 2);
+            const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
+            const Eigen::MatrixXd x = direct.solve(B, Eigen::MatrixXd::Zero(n, 3));
+            assert_true((M * x - B).norm() < 1e-10 * B.norm());
+        } else {
+            assert_true(cancelled);
+            assert_int_equal(heard.calls, 1);
+        }
+    }
+}
+
 } // namespace
 
 int main() {
@@ -281,6 +332,7 @@ int main() {
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
+        cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

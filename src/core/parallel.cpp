@@ -154,9 +154,13 @@ PulseScope::PulseScope(Pulse &pulse) : previous_(t_pulse) { t_pulse = &pulse; }
 
 PulseScope::~PulseScope() { t_pulse = previous_; }
 
+void heartbeat() {
+    if (t_pulse != nullptr) t_pulse->beat();
+}
+
 bool detail::checkpoint() {
     if (t_failed != nullptr && t_failed->load(std::memory_order_relaxed)) return false;
-    if (t_pulse != nullptr) t_pulse->beat();
+    heartbeat();
     return true;
 }
 

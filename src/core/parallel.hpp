@@ -67,6 +67,9 @@ private:
     Pulse *previous_;
 };
 
+// Beats this thread's pulse, if any: for long serial work outside loops (a factorisation).
+void heartbeat();
+
 namespace detail {
 constexpr std::int64_t kCheckpointItems = 64; // items between two checkpoints of a loop
 // Beats this thread's pulse, if any; false once another block of the loop has failed (the

@@ -102,39 +102,46 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     // sample is v's residual less the mean of its 1-ring's, divided by its standard deviation
     // under pure noise, sqrt(sum of squared coefficients) x sigma.
     std::vector<double> samples(count, -1.0); // -1: no sample
-    std::vector<std::vector<std::pair<int, double>>> scratch(threads);
+    // Per thread: each vertex's summed coefficient, and the vertices touched for this sample.
+    struct Coefficients {
+        std::vector<double> sum;
+        std::vector<int> touched;
+    };
+    std::vector<Coefficients> scratch(threads);
     parallel_for(
         threads, count,
         [&](int i) {
             const int v = i * stride;
             if (!valid[slot[v]]) return;
-            std::vector<std::pair<int, double>> &terms = scratch[thread_index()];
-            terms.clear();
-            double neighbour_sum = 0.0;
+            Coefficients &c = scratch[thread_index()];
+            if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(n), 0.0);
+            auto add = [&c](const Residual &r, double scale) {
+                for (const auto &[vertex, coefficient] : r.terms) {
+                    if (c.sum[vertex] == 0.0) c.touched.push_back(vertex);
+                    c.sum[vertex] += scale * coefficient;
+                }
+            };
             int neighbours = 0;
+            for (int k = nb.begin(v); k < nb.end(v); ++k)
+                neighbours += valid[slot[nb.items[k]]];
+            if (neighbours < 3) return;
+            const double w = -1.0 / neighbours;
+            double value = residuals[slot[v]].value;
+            add(residuals[slot[v]], 1.0);
             for (int k = nb.begin(v); k < nb.end(v); ++k) {
                 const int j = slot[nb.items[k]];
                 if (!valid[j]) continue;
-                ++neighbours;
-                neighbour_sum += residuals[j].value;
-                terms.insert(terms.end(), residuals[j].terms.begin(), residuals[j].terms.end());
+                value += w * residuals[j].value;
+                add(residuals[j], w);
             }
-            if (neighbours < 3) return;
-            const double w = -1.0 / neighbours;
-            for (auto &term : terms)
-                term.second *= w;
-            const Residual &own = residuals[slot[v]];
-            terms.insert(terms.end(), own.terms.begin(), own.terms.end());
-            const double value = own.value + w * neighbour_sum;
-            std::sort(terms.begin(), terms.end());
+            // A vertex whose coefficients cancel to exactly 0 may be listed twice: harmless,
+            // its square is 0.
             double variance = 0.0;
-            for (std::size_t k = 0; k < terms.size();) {
-                double sum = 0.0;
-                const int vertex = terms[k].first;
-                for (; k < terms.size() && terms[k].first == vertex; ++k)
-                    sum += terms[k].second;
-                variance += sum * sum;
+            for (int vertex : c.touched) {
+                variance += c.sum[vertex] * c.sum[vertex];
+                c.sum[vertex] = 0.0;
             }
+            c.touched.clear();
             if (variance > 0.0) samples[i] = std::abs(value) / std::sqrt(variance);
         },
         64);
