@@ -65,57 +65,54 @@ Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles
             pairs.emplace_back(v, f);
     topology.vertex_faces = group_by_key(vertex_count, pairs);
 
-    // Undirected edges as sorted (min, max, face) records; runs of one key are one edge.
-    struct EdgeRecord {
-        int a, b, face;
-    };
-    std::vector<EdgeRecord> records;
-    records.reserve(3 * static_cast<std::size_t>(m));
-    for (int f = 0; f < m; ++f)
-        for (int k = 0; k < 3; ++k) {
-            const int i = triangles[f][k], j = triangles[f][(k + 1) % 3];
-            records.push_back({std::min(i, j), std::max(i, j), f});
-        }
-    std::sort(records.begin(), records.end(), [](const EdgeRecord &x, const EdgeRecord &y) {
-        return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-    });
-
+    // Undirected edges (a, b), a < b, vertex by vertex: the (b, face) spokes of the triangles
+    // around a, sorted; runs of one b are one edge (the order a global sort of (a, b, face)
+    // records would give, at the cost of sorting a dozen items per vertex).
     topology.vertex_flags.assign(static_cast<std::size_t>(vertex_count), 0);
-    std::vector<std::pair<int, int>> neighbour_pairs, face_pairs;
-    neighbour_pairs.reserve(records.size());
-    for (std::size_t r = 0; r < records.size();) {
-        std::size_t s = r;
-        while (s < records.size() && records[s].a == records[r].a && records[s].b == records[r].b)
-            ++s;
-        const int a = records[r].a, b = records[r].b;
-        neighbour_pairs.emplace_back(a, b);
-        neighbour_pairs.emplace_back(b, a);
-        const std::size_t faces = s - r;
-        if (faces == 1) {
-            topology.vertex_flags[a] |= kVertexBoundary;
-            topology.vertex_flags[b] |= kVertexBoundary;
-        } else if (faces > 2) {
-            ++topology.non_manifold_edge_count;
-            topology.vertex_flags[a] |= kVertexNonManifold;
-            topology.vertex_flags[b] |= kVertexNonManifold;
-        }
-        // Two faces on an edge are neighbours; more (a non-manifold edge, a repeated triangle)
-        // are linked as a cycle, each to the next, so k faces on one edge cost O(k), not O(k^2)
-        // (issue #13), and a walk still reaches them all.
-        if (faces == 2) {
-            if (records[r].face != records[r + 1].face) {
-                face_pairs.emplace_back(records[r].face, records[r + 1].face);
-                face_pairs.emplace_back(records[r + 1].face, records[r].face);
+    std::vector<std::pair<int, int>> neighbour_pairs, face_pairs, spokes;
+    neighbour_pairs.reserve(3 * static_cast<std::size_t>(m));
+    face_pairs.reserve(3 * static_cast<std::size_t>(m));
+    const Adjacency &vf = topology.vertex_faces;
+    for (int a = 0; a < vertex_count; ++a) {
+        spokes.clear();
+        for (int i = vf.begin(a); i < vf.end(a); ++i)
+            for (int w : triangles[vf.items[i]])
+                if (w > a) spokes.emplace_back(w, vf.items[i]);
+        std::sort(spokes.begin(), spokes.end());
+        for (std::size_t r = 0; r < spokes.size();) {
+            std::size_t s = r;
+            while (s < spokes.size() && spokes[s].first == spokes[r].first)
+                ++s;
+            const int b = spokes[r].first;
+            neighbour_pairs.emplace_back(a, b);
+            neighbour_pairs.emplace_back(b, a);
+            const std::size_t faces = s - r;
+            if (faces == 1) {
+                topology.vertex_flags[a] |= kVertexBoundary;
+                topology.vertex_flags[b] |= kVertexBoundary;
+            } else if (faces > 2) {
+                ++topology.non_manifold_edge_count;
+                topology.vertex_flags[a] |= kVertexNonManifold;
+                topology.vertex_flags[b] |= kVertexNonManifold;
             }
-        } else if (faces > 2) {
-            for (std::size_t x = r; x < s; ++x) {
-                const std::size_t y = x + 1 < s ? x + 1 : r;
-                if (records[x].face == records[y].face) continue;
-                face_pairs.emplace_back(records[x].face, records[y].face);
-                face_pairs.emplace_back(records[y].face, records[x].face);
+            // Two faces on an edge are neighbours; more (a non-manifold edge, a repeated
+            // triangle) are linked as a cycle, each to the next, so k faces on one edge cost
+            // O(k), not O(k^2) (issue #13), and a walk still reaches them all.
+            if (faces == 2) {
+                if (spokes[r].second != spokes[r + 1].second) {
+                    face_pairs.emplace_back(spokes[r].second, spokes[r + 1].second);
+                    face_pairs.emplace_back(spokes[r + 1].second, spokes[r].second);
+                }
+            } else if (faces > 2) {
+                for (std::size_t x = r; x < s; ++x) {
+                    const std::size_t y = x + 1 < s ? x + 1 : r;
+                    if (spokes[x].second == spokes[y].second) continue;
+                    face_pairs.emplace_back(spokes[x].second, spokes[y].second);
+                    face_pairs.emplace_back(spokes[y].second, spokes[x].second);
+                }
             }
+            r = s;
         }
-        r = s;
     }
     topology.vertex_neighbours = group_by_key(vertex_count, neighbour_pairs);
     for (int v = 0; v < vertex_count; ++v)

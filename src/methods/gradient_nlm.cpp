@@ -121,12 +121,14 @@ public:
                                 kLeastRange, s_.normal_sigma);
         double noise = input_noise;
         for (int it = 0; it < rounds; ++it) {
-            // Adaptive: round k covers [1 - 2^-k, 1 - 2^-(k+1)) of the progress (the count is
-            // not known in advance), the last one the rest.
+            // Adaptive: the count is not known in advance, so round k covers a quarter of what
+            // is left, [1 - q^k, 1 - q^(k+1)) with q = 3/4 (the last one the rest): the rate of
+            // the first rounds then predicts four, the typical count (bench/results/rounds.md),
+            // and a time-to-go estimate from the fraction errs long rather than short.
             double begin = static_cast<double>(it) / rounds, span = 1.0 / rounds;
             if (adaptive) {
-                begin = 1.0 - std::ldexp(1.0, -it);
-                span = it + 1 < rounds ? std::ldexp(1.0, -it - 1) : 1.0 - begin;
+                begin = 1.0 - std::pow(0.75, it);
+                span = it + 1 < rounds ? 0.25 * std::pow(0.75, it) : 1.0 - begin;
             }
             round_noise_ = noise;
             if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)

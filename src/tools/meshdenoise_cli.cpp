@@ -205,9 +205,28 @@ void set_parameter(mdn_params *params, const std::string &name, const char *valu
 // stage named by the report that ends it (the library reports at the end of each work chunk).
 struct ProgressState {
     bool bar = false;
-    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), last = start,
+                                          drawn{};
     std::vector<std::pair<std::string, double>> stage_seconds;
 };
+
+// The bar: fraction, stage, time so far and the time left at the average rate so far (shown
+// once 2% is done, as the first reports come before the fraction means much).
+void draw_bar(ProgressState &state, double fraction, const char *stage) {
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1.0 && now - state.drawn < std::chrono::milliseconds(100)) return;
+    state.drawn = now;
+    const double elapsed = std::chrono::duration<double>(now - state.start).count();
+    const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
+    char eta[32] = "ETA --";
+    if (fraction >= 1.0)
+        std::snprintf(eta, sizeof eta, "done");
+    else if (fraction >= 0.02)
+        std::snprintf(eta, sizeof eta, "ETA %.0f s", elapsed * (1.0 - fraction) / fraction);
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-11s %6.1f s, %-12s", filled,
+                 "##############################", width - filled, "",
+                 static_cast<int>(fraction * 100 + 0.5), stage, elapsed, eta);
+}
 
 int on_progress(void *user, double fraction, const char *stage) {
     auto *state = static_cast<ProgressState *>(user);
@@ -220,11 +239,7 @@ int on_progress(void *user, double fraction, const char *stage) {
         state->stage_seconds.emplace_back(stage, elapsed);
     else
         found->second += elapsed;
-    if (state->bar) {
-        const int width = 30, filled = static_cast<int>(fraction * width + 0.5);
-        std::fprintf(stderr, "\r[%.*s%*s] %3d%% %-12s", filled, "##############################",
-                     width - filled, "", static_cast<int>(fraction * 100 + 0.5), stage);
-    }
+    if (state->bar) draw_bar(*state, fraction, stage);
     return 0;
 }
 
@@ -412,7 +427,7 @@ Outcome run(const Request &r) {
     if (!o.weights.empty())
         check(mdn_mesh_set_vertex_weights(mesh.mesh, o.weights.data(), o.weights.size()), kInput);
     o.progress.bar = !r.quiet && isatty(STDERR_FILENO);
-    const auto start = o.progress.last = std::chrono::steady_clock::now();
+    const auto start = o.progress.start = o.progress.last = std::chrono::steady_clock::now();
     const mdn_status status = mdn_denoise(mesh.mesh, params.params, on_progress, &o.progress);
     o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.progress.bar) std::fprintf(stderr, "\n");
