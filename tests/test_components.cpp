@@ -61,7 +61,8 @@ void test_gradient_of_linear_function_is_constant(void **) {
     for (int t = 0; t < mesh.triangle_count(); ++t) {
         mdn::Vec3 gradient = mdn::Vec3::Zero();
         for (int k = 0; k < 3; ++k)
-            gradient += g.gradients[t][k] * a.dot(mdn::point(mesh.positions, mesh.triangles[t][k]));
+            gradient +=
+                g.gradients[t].col(k) * a.dot(mdn::point(mesh.positions, mesh.triangles[t][k]));
         worst = std::max(worst, (gradient - expected).norm());
         // The gradient of the coordinates is the tangent projector.
         const mdn::Mat3 G = mdn::position_gradient(mesh, g, mesh.positions, t);

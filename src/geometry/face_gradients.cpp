@@ -40,7 +40,7 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
         out.areas[t] = effective;
         out.barycenters[t] = (p[0] + p[1] + p[2]) / 3.0;
         for (int k = 0; k < 3; ++k)
-            out.gradients[t][k] =
+            out.gradients[t].col(k) =
                 effective > 0.0 ? Vec3(n.cross(edge[k]) / (2.0 * effective)) : Vec3::Zero();
     });
 }
@@ -48,7 +48,7 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
 Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t) {
     Mat3 G = Mat3::Zero();
     for (int k = 0; k < 3; ++k)
-        G += g.gradients[t][k] * positions.row(mesh.triangles[t][k]);
+        G += g.gradients[t].col(k) * positions.row(mesh.triangles[t][k]);
     return G;
 }
 
@@ -63,7 +63,7 @@ void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3
             const int t = vf.items[s];
             const Triangle &tri = mesh.triangles[t];
             const int k = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
-            sum += g.areas[t] * g.gradients[t][k].transpose() * field[t];
+            sum += g.areas[t] * g.gradients[t].col(k).transpose() * field[t];
         }
         out.row(v) = sum;
     });

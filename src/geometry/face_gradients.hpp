@@ -20,11 +20,13 @@ struct FaceGradients {
     // the hat functions of its corners, grad phi_a = n x (p_c - p_b) / (2 S), counter-clockwise.
     // The effective area is floored at kAreaFloor x (longest edge)^2, which bounds every
     // cotangent by about 1 / (2 kAreaFloor): near-degenerate faces stay finite, and a face whose
-    // corners coincide contributes nothing.
+    // corners coincide contributes nothing. gradients[t].col(k) is grad phi of corner k: a
+    // matrix, not an array of vectors, so resizing leaves the memory to the parallel loop that
+    // fills it (an aggregate would be zeroed first, serially: 0.65 s at 3.3M faces).
     std::vector<Vec3> normals;
     std::vector<double> areas;
     std::vector<Vec3> barycenters;
-    std::vector<std::array<Vec3, 3>> gradients;
+    std::vector<Mat3> gradients;
 
     static constexpr double kAreaFloor = 5e-4;
 };

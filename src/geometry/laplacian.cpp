@@ -34,7 +34,7 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
             const int k = corner_of(tri, v);
             for (int o : {(k + 1) % 3, (k + 2) % 3})
                 weights[neighbour_slot(nb, v, tri[o])] -=
-                    g.areas[t] * g.gradients[t][k].dot(g.gradients[t][o]);
+                    g.areas[t] * g.gradients[t].col(k).dot(g.gradients[t].col(o));
         }
     });
 }

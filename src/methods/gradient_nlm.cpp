@@ -250,7 +250,7 @@ private:
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
         const bool smoothed_domain = it == 0 && s_.domain_smoothing > 0;
-        if (smoothed_domain) std::vector<std::array<Vec3, 3>>().swap(g.gradients);
+        if (smoothed_domain) std::vector<Mat3>().swap(g.gradients);
         if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
         // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
@@ -266,7 +266,9 @@ private:
             poisson_.set_domain(domain);
         }
 
-        filtered_ = gradient_;
+        // The filter writes every face (no copy of the unfiltered field first: 0.3 s of serial
+        // copying at 3.3M faces); without a search window the field goes to the solve as it is.
+        filtered_.resize(gradient_.size());
         if (s_.search_radius > 0.0) {
             if (s_.patch_similarity)
                 describe(g, current, mean_edge);
@@ -279,7 +281,7 @@ private:
         stage(begin, span, 0.8, 1.0);
         progress_.report(0.0, "solve");
         Points div, next;
-        divergence(mesh_, domain, filtered_, threads_, div);
+        divergence(mesh_, domain, s_.search_radius > 0.0 ? filtered_ : gradient_, threads_, div);
         poisson_.solve(div, g.barycenters, current, next,
                        [&](double fraction) { progress_.report(fraction, "solve"); });
         current.swap(next);
@@ -300,8 +302,10 @@ private:
     // The face gradients of the mesh smoothed by domain_smoothing umbrella steps.
     FaceGradients smoothed_copy(const Points &current) const {
         Points smoothed = current, next;
+        heartbeat(); // the copy and the weights are serial: 0.1-0.2 s each at 1.66M vertices
         std::vector<double> uniform;
         edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
+        heartbeat();
         FaceGradients domain;
         for (int k = 0; k < s_.domain_smoothing; ++k) {
             if (s_.domain_until_unfolded) {

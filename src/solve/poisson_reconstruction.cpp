@@ -109,7 +109,8 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
             for (int a = 0; a < 3; ++a) {
                 const int at =
                     static_cast<int>(std::lower_bound(inner + first, inner + last, tri[a]) - inner);
-                k[at] += domain.areas[t] * domain.gradients[t][a].dot(domain.gradients[t][corner]);
+                k[at] += domain.areas[t] *
+                         domain.gradients[t].col(a).dot(domain.gradients[t].col(corner));
             }
         }
     });

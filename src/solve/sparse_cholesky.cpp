@@ -44,10 +44,12 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
 void SparseCholesky::analyse(const SparseMatrix &M) {
     const int n = static_cast<int>(M.rows());
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-    Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd);
+    Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd); // silent: Eigen's
+    heartbeat();
     order_ = amd.inverse(); // AMD gives the new-to-old order; twistedBy wants old-to-new
     permuted_.resize(n, n);
     permuted_.selfadjointView<Eigen::Upper>() = M.selfadjointView<Eigen::Lower>().twistedBy(order_);
+    heartbeat();
 
     parent_.assign(static_cast<std::size_t>(n), -1);
     std::vector<int> counts(static_cast<std::size_t>(n), 0), flag(static_cast<std::size_t>(n));

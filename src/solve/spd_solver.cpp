@@ -93,11 +93,15 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
                      [&](Eigen::Index row) { z.row(row) = inverse_diagonal_[row] * r.row(row); });
     };
 
+    // The copies and the subtraction are serial (0.1 s each at 1.66M rows): a beat after each.
     Block x = guess, r, z, p, q;
+    heartbeat();
     product(x, q);
     r = B - q;
+    heartbeat();
     precondition(r, z);
     p = z;
+    heartbeat();
     Eigen::VectorXd rz = column_dots(r, z, threads_);
     const Eigen::VectorXd initial = column_dots(r, r, threads_).cwiseSqrt();
     // A column stops when its residual has fallen by the tolerance (or is zero to rounding

@@ -31,18 +31,43 @@ double signed_volume(const MeshData &data);
 // ---- files: OBJ, OFF, PLY, STL by extension (case-insensitive) with strict readers of our
 // own, other formats through OpenMesh (mesh_io.cpp); throws std::runtime_error naming the file
 // and line or element. Writing replaces the target only once the new file is complete. ----
-// What a file held besides the mesh.
+// One scalar property of a PLY vertex element (confidence, quality, colours, texture
+// coordinates), every value exact in a double, written back in its own type.
+struct VertexProperty {
+    std::string name, type; // type as the header spells it ("uchar", "float", ...)
+    std::vector<double> values;
+};
+// What a file held besides the mesh, so a denoise can write it back (issue #14): the mesh's
+// per-vertex data travel with it; per-vertex normals are recomputed from the new positions.
 struct FileInfo {
+    std::string format;  // the extension it was read as
     bool binary = false; // a binary PLY or STL
-    // PLY vertex properties other than x, y, z (confidence, quality, colours), one per vertex.
-    std::map<std::string, std::vector<double>> vertex_properties;
+    // PLY: the vertex element's properties other than x, y, z, in file order (nx, ny, nz
+    // among them when present: rewritten as the new normals).
+    std::vector<VertexProperty> vertex_properties;
+    // OBJ and OFF: what each vertex line holds after x y z (and after the normal, for OFF),
+    // verbatim: OBJ's vertex colours, OFF's colours and texture coordinates. Empty when none.
+    std::vector<std::string> vertex_extras;
+    bool vertex_normals = false; // OBJ vn / OFF N / PLY nx ny nz: recomputed when written
+    std::string off_keyword;     // OFF: the header keyword (OFF, COFF, NOFF, STCNOFF, ...)
+    // OBJ: the vt lines verbatim, the vt of each triangle corner (-1: none), and every line
+    // that is not v, vt, vn or f (mtllib, usemtl, o, g, s, comments) with the number of
+    // triangles before it, so materials and groups come back where they were.
+    std::vector<std::string> texture_lines;
+    std::vector<int> corner_texcoords;
+    std::vector<std::pair<std::size_t, std::string>> other_lines;
+    // What was read but cannot be written back (face properties, face colours).
+    std::vector<std::string> dropped;
+
+    const VertexProperty *property(const std::string &name) const;
 };
 MeshData read_mesh(const std::string &path, FileInfo *info = nullptr);
 // binary: PLY as binary little-endian (doubles), STL as binary (floats, the format's) or as
 // text (shortest exact decimals); none = the format's default (STL binary, the rest text).
-// OFF and OBJ are text only.
+// OFF and OBJ are text only. attributes: what the mesh's file held (read_mesh's FileInfo),
+// written back when the formats match and the vertex count is the same.
 void write_mesh(const std::string &path, const MeshData &data,
-                std::optional<bool> binary = std::nullopt);
+                std::optional<bool> binary = std::nullopt, const FileInfo *attributes = nullptr);
 // Why write_mesh(path) would fail before any data is there (an extension no writer knows, a
 // directory that does not exist or cannot be written); empty when it can be tried.
 std::string cannot_write_mesh(const std::string &path);
@@ -51,7 +76,12 @@ bool has_own_format(const std::string &extension);
 // A file's bytes as a mesh (name is used in messages), and a mesh as a file's bytes.
 MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name,
                     FileInfo *info = nullptr);
-std::string format_mesh(const MeshData &data, const std::string &extension, bool binary);
+std::string format_mesh(const MeshData &data, const std::string &extension, bool binary,
+                        const FileInfo *attributes = nullptr);
+// Whether write_mesh(path, data, ..., &attributes) writes them back (same format, same vertex
+// count); else what it leaves out, in words, for a note.
+std::string attributes_left_out(const std::string &path, const MeshData &data,
+                                const FileInfo &attributes);
 // The lower-case extension of path, without the dot ("" for none).
 std::string lower_extension(const std::string &path);
 // Whether extension has a binary form (PLY, STL).

@@ -64,24 +64,26 @@ public:
     void need(bool ok, const std::string &what) const {
         if (!ok) fail(what);
     }
+    // The messages below are built only on failure: these run once per value of the file.
     double real(std::size_t k, const char *what) const {
-        need(k < tokens_.size(), std::string("missing ") + what);
+        if (k >= tokens_.size()) fail(std::string("missing ") + what);
         double value = 0.0;
         const std::string_view t = tokens_[k];
         const char *begin = t.data() + (!t.empty() && t[0] == '+');
         const auto [end, error] = std::from_chars(begin, t.data() + t.size(), value);
-        need(error == std::errc() && end == t.data() + t.size(),
-             std::string(what) + " '" + std::string(t) + "' is not a number");
-        need(std::isfinite(value), std::string(what) + " '" + std::string(t) + "' is not finite");
+        if (error != std::errc() || end != t.data() + t.size())
+            fail(std::string(what) + " '" + std::string(t) + "' is not a number");
+        if (!std::isfinite(value))
+            fail(std::string(what) + " '" + std::string(t) + "' is not finite");
         return value;
     }
     long long integer(std::size_t k, const char *what) const {
-        need(k < tokens_.size(), std::string("missing ") + what);
+        if (k >= tokens_.size()) fail(std::string("missing ") + what);
         long long value = 0;
         const std::string_view t = tokens_[k];
         const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
-        need(error == std::errc() && end == t.data() + t.size(),
-             std::string(what) + " '" + std::string(t) + "' is not an integer");
+        if (error != std::errc() || end != t.data() + t.size())
+            fail(std::string(what) + " '" + std::string(t) + "' is not an integer");
         return value;
     }
 
@@ -91,6 +93,20 @@ private:
     std::size_t position_ = 0, number_ = 0;
     std::vector<std::string_view> tokens_;
 };
+
+// Tokens first..end of the current line as they stand in the file ("" when none).
+std::string verbatim(const std::vector<std::string_view> &tokens, std::size_t first) {
+    if (first >= tokens.size()) return "";
+    const char *begin = tokens[first].data();
+    return std::string(begin, tokens.back().data() + tokens.back().size() - begin);
+}
+
+// Keeps one vertex's extras, the list growing only once some vertex has any.
+void keep_extras(FileInfo *info, std::size_t vertex, std::string extras) {
+    if (!info || (extras.empty() && info->vertex_extras.empty())) return;
+    info->vertex_extras.resize(vertex + 1);
+    info->vertex_extras[vertex] = std::move(extras);
+}
 
 // Appends the fan triangulation of a polygon, checking its indices against vertex_count.
 template <class Fail>
@@ -109,14 +125,21 @@ void add_polygon(MeshData &data, const std::vector<long long> &corners, long lon
 
 constexpr long long kMostElements = 0x7fffffffLL; // the library's limit (int indices)
 
-MeshData read_off(const std::string &path, const std::string &text) {
+MeshData read_off(const std::string &path, const std::string &text, FileInfo *info) {
     Lines lines(path, text);
     lines.need(lines.next(), "empty file");
     const std::string_view magic = lines.tokens()[0];
     lines.need(magic.size() >= 3 && magic.substr(magic.size() - 3) == "OFF",
                "not an OFF file (no OFF header)");
-    lines.need(magic.find('n') == std::string_view::npos && magic != "4OFF",
+    lines.need(magic.find('n') == std::string_view::npos &&
+                   magic.find('4') == std::string_view::npos,
                "only 3D OFF is supported");
+    // [ST][C][N]OFF: a vertex line is x y z, then the normal (N), colour (C), texture (ST).
+    const bool normals = magic.find('N') != std::string_view::npos;
+    if (info) {
+        info->off_keyword = std::string(magic);
+        info->vertex_normals = normals;
+    }
     std::size_t counts_at = 1;
     if (lines.tokens().size() == 1) {
         lines.need(lines.next(), "missing vertex and face counts");
@@ -136,56 +159,104 @@ MeshData read_off(const std::string &path, const std::string &text) {
     MeshData data;
     data.xyz.reserve(3 * static_cast<std::size_t>(nv));
     for (long long v = 0; v < nv; ++v) {
-        lines.need(lines.next(), "the file ends after " + std::to_string(v) + " of " +
-                                     std::to_string(nv) + " vertices");
+        if (!lines.next())
+            lines.fail("the file ends after " + std::to_string(v) + " of " + std::to_string(nv) +
+                       " vertices");
         for (std::size_t k = 0; k < 3; ++k)
             data.xyz.push_back(lines.real(k, "coordinate"));
+        keep_extras(info, static_cast<std::size_t>(v), verbatim(lines.tokens(), normals ? 6 : 3));
     }
     std::vector<long long> corners;
+    bool face_colours = false;
     for (long long f = 0; f < nf; ++f) {
-        lines.need(lines.next(), "the file ends after " + std::to_string(f) + " of " +
-                                     std::to_string(nf) + " faces");
+        if (!lines.next())
+            lines.fail("the file ends after " + std::to_string(f) + " of " + std::to_string(nf) +
+                       " faces");
         const long long k = lines.integer(0, "corner count");
-        lines.need(k >= 3 && k < static_cast<long long>(lines.tokens().size()),
-                   "face " + std::to_string(f) + " declares " + std::to_string(k) +
+        if (k < 3 || k >= static_cast<long long>(lines.tokens().size()))
+            lines.fail("face " + std::to_string(f) + " declares " + std::to_string(k) +
                        " corners but its line holds " + std::to_string(lines.tokens().size() - 1) +
                        " values");
         corners.clear();
         for (long long c = 1; c <= k; ++c)
             corners.push_back(lines.integer(static_cast<std::size_t>(c), "vertex index"));
+        face_colours = face_colours || lines.tokens().size() > static_cast<std::size_t>(k) + 1;
         add_polygon(data, corners, nv, [&](const std::string &what) {
             lines.fail("face " + std::to_string(f) + ": " + what);
         });
     }
+    if (info && face_colours) info->dropped.push_back("face colours");
     return data;
 }
 
-MeshData read_obj(const std::string &path, const std::string &text) {
+// A corner's number in a v/vt/vn list (1-based, negative relative to count), or -1 for none;
+// failure(message) on a bad one (the message built only then).
+template <class Failure>
+long long obj_index(std::string_view token, long long count, const char *what, Failure &&failure) {
+    if (token.empty()) return -1;
+    long long index = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), index);
+    if (error != std::errc() || end != token.data() + token.size())
+        failure("face corner '" + std::string(token) + "' is not a " + what + " index");
+    if (index == 0) failure(std::string(what) + " index 0 (OBJ counts from 1)");
+    return index > 0 ? index - 1 : count + index;
+}
+
+MeshData read_obj(const std::string &path, const std::string &text, FileInfo *info) {
     Lines lines(path, text);
     MeshData data;
-    std::vector<long long> corners;
+    std::vector<long long> corners, textures;
+    long long texture_count = 0;
+    auto failure = [&](const std::string &what) { lines.fail(what); };
     while (lines.next()) {
-        const std::string_view kind = lines.tokens()[0];
+        const std::vector<std::string_view> &tokens = lines.tokens();
+        const std::string_view kind = tokens[0];
         if (kind == "v") {
             for (std::size_t k = 1; k <= 3; ++k)
                 data.xyz.push_back(lines.real(k, "coordinate"));
+            keep_extras(info, data.vertex_count() - 1, verbatim(tokens, 4));
+        } else if (kind == "vt") {
+            ++texture_count;
+            if (info) info->texture_lines.push_back(verbatim(tokens, 0));
+        } else if (kind == "vn") {
+            if (info) info->vertex_normals = true;
         } else if (kind == "f") {
             corners.clear();
+            textures.clear();
             const long long count = static_cast<long long>(data.vertex_count());
-            for (std::size_t k = 1; k < lines.tokens().size(); ++k) {
-                // v, v/vt, v//vn or v/vt/vn: the vertex is the first number; negative is relative.
-                const std::string_view t = lines.tokens()[k];
-                long long index = 0;
-                const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), index);
-                lines.need(error == std::errc() && (end == t.data() + t.size() || *end == '/'),
-                           "face corner '" + std::string(t) + "' is not a vertex index");
-                lines.need(index != 0, "vertex index 0 (OBJ counts from 1)");
-                corners.push_back(index > 0 ? index - 1 : count + index);
+            for (std::size_t k = 1; k < tokens.size(); ++k) {
+                // v, v/vt, v//vn or v/vt/vn; negative is relative.
+                const std::string_view t = tokens[k];
+                const std::size_t slash = std::min(t.find('/'), t.size());
+                const std::size_t second = std::min(t.find('/', slash + 1), t.size());
+                if (slash == 0)
+                    failure("face corner '" + std::string(t) + "' is not a vertex index");
+                corners.push_back(obj_index(t.substr(0, slash), count, "vertex", failure));
+                const std::string_view texture =
+                    slash < t.size() ? t.substr(slash + 1, second - slash - 1) : "";
+                const long long vt = obj_index(texture, texture_count, "texture", failure);
+                if (!texture.empty() && (vt < 0 || vt >= texture_count))
+                    failure("texture index " + std::string(texture) + " is outside the " +
+                            std::to_string(texture_count) + " vt lines before it");
+                textures.push_back(vt);
             }
+            const std::size_t before = data.triangle_count();
             add_polygon(data, corners, count, [&](const std::string &what) { lines.fail(what); });
+            if (!info) continue;
+            const bool any =
+                std::any_of(textures.begin(), textures.end(), [](long long vt) { return vt >= 0; });
+            if (!any && info->corner_texcoords.empty()) continue;
+            info->corner_texcoords.resize(3 * before, -1);
+            for (std::size_t k = 1; k + 1 < textures.size(); ++k) // the fan add_polygon made
+                for (long long vt : {textures[0], textures[k], textures[k + 1]})
+                    info->corner_texcoords.push_back(static_cast<int>(vt));
+        } else if (info) {
+            // mtllib, usemtl, o, g, s, l, ...: written back before the same triangle.
+            info->other_lines.emplace_back(data.triangle_count(), verbatim(tokens, 0));
         }
-        // vt, vn, o, g, s, usemtl, mtllib, l, ...: not geometry the library uses.
     }
+    if (info && !info->corner_texcoords.empty())
+        info->corner_texcoords.resize(data.triangles.size(), -1);
     return data;
 }
 
@@ -222,7 +293,7 @@ std::size_t scalar_bytes(Scalar s) {
 }
 
 struct Property {
-    std::string name;
+    std::string name, type_name; // type_name: the value type as the header spells it
     bool list = false;
     Scalar count{}, value{};
 };
@@ -238,10 +309,11 @@ class BinaryReader {
 public:
     BinaryReader(const std::string &path, std::string_view bytes, bool big_endian)
         : path_(path), bytes_(bytes), swap_(big_endian) {}
-    double value(Scalar s, const std::string &element) {
+    // element i of e is being read (for the message only).
+    double value(Scalar s, const Element &e, long long i) {
         const std::size_t n = scalar_bytes(s);
         if (position_ + n > bytes_.size())
-            fail(path_, element, "the file ends inside the binary data");
+            fail(path_, e.name + " " + std::to_string(i), "the file ends inside the binary data");
         unsigned char raw[8];
         std::memcpy(raw, bytes_.data() + position_, n);
         position_ += n;
@@ -305,6 +377,7 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
             } else {
                 header.need(t.size() == 3 && scalar_of(t[1], p.value), "unknown property type");
                 p.name = std::string(t[2]);
+                p.type_name = std::string(t[1]);
             }
             elements.back().properties.push_back(p);
         }
@@ -332,6 +405,7 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
     Lines lines(path, std::string_view(text).substr(body));
     BinaryReader binary(path, std::string_view(text).substr(body), format == "binary_big_endian");
     std::vector<long long> corners;
+    std::vector<int> property_slot; // per vertex property: its FileInfo entry, or -1
     for (const Element &e : elements) {
         const bool vertices = e.name == "vertex", faces = e.name == "face";
         int xyz[3] = {-1, -1, -1}, indices = -1;
@@ -347,19 +421,38 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                 fail(path, "header", "element vertex has no x, y and z");
             vertex_count = e.count;
             data.xyz.resize(3 * static_cast<std::size_t>(e.count));
-            if (info)
-                for (const Property &p : e.properties)
-                    if (!p.list && !(p.name == "x" || p.name == "y" || p.name == "z"))
-                        info->vertex_properties[p.name].assign(static_cast<std::size_t>(e.count),
-                                                               0.0);
+            if (info) {
+                property_slot.assign(e.properties.size(), -1);
+                for (std::size_t k = 0; k < e.properties.size(); ++k) {
+                    const Property &p = e.properties[k];
+                    if (p.list) {
+                        info->dropped.push_back("vertex list property " + p.name);
+                    } else if (!(p.name == "x" || p.name == "y" || p.name == "z")) {
+                        property_slot[k] = static_cast<int>(info->vertex_properties.size());
+                        info->vertex_properties.push_back(
+                            {p.name, p.type_name,
+                             std::vector<double>(static_cast<std::size_t>(e.count), 0.0)});
+                        info->vertex_normals = info->vertex_normals || p.name == "nx";
+                    }
+                }
+            }
+        } else if (info && e.count > 0) {
+            if (faces) {
+                for (std::size_t k = 0; k < e.properties.size(); ++k)
+                    if (static_cast<int>(k) != indices)
+                        info->dropped.push_back("face property " + e.properties[k].name);
+            } else {
+                info->dropped.push_back("element " + e.name);
+            }
         }
         if (faces && indices < 0) fail(path, "header", "element face has no vertex_indices");
         if (faces && vertex_count < 0) fail(path, "header", "faces come before the vertices");
         // A binary element without properties holds no bytes, whatever its count says.
         if (!ascii && e.properties.empty()) continue;
         for (long long i = 0; i < e.count; ++i) {
-            const std::string where = e.name + " " + std::to_string(i);
-            if (ascii && !lines.next()) fail(path, where, "the file ends before this element");
+            // Built only for a message: this runs once per element of the file.
+            auto where = [&] { return e.name + " " + std::to_string(i); };
+            if (ascii && !lines.next()) fail(path, where(), "the file ends before this element");
             std::size_t token = 0;
             for (std::size_t k = 0; k < e.properties.size(); ++k) {
                 const Property &p = e.properties[k];
@@ -367,12 +460,12 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                 long long items = 1;
                 if (p.list) {
                     const double n = ascii ? static_cast<double>(lines.integer(token++, "count"))
-                                           : binary.value(p.count, where);
+                                           : binary.value(p.count, e, i);
                     const std::size_t least = ascii ? 1 : scalar_bytes(p.value);
                     const std::size_t left =
                         ascii ? lines.tokens().size() - token : binary.remaining() / least;
                     if (n < 0 || n > static_cast<double>(left))
-                        fail(path, where,
+                        fail(path, where(),
                              "list count " + std::to_string(n) + " is more than the file holds");
                     items = static_cast<long long>(n);
                     if (wanted) corners.clear();
@@ -385,7 +478,7 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                                     : static_cast<double>(lines.integer(token, "value"));
                         ++token;
                     } else {
-                        value = binary.value(p.value, where);
+                        value = binary.value(p.value, e, i);
                     }
                     if (wanted) {
                         corners.push_back(value == std::floor(value) && std::abs(value) < 9e18
@@ -395,17 +488,18 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                     bool coordinate = false;
                     for (int c = 0; c < 3; ++c)
                         if (vertices && static_cast<int>(k) == xyz[c]) {
-                            if (!std::isfinite(value)) fail(path, where, "coordinate not finite");
+                            if (!std::isfinite(value)) fail(path, where(), "coordinate not finite");
                             data.xyz[3 * static_cast<std::size_t>(i) + c] = value;
                             coordinate = true;
                         }
-                    if (vertices && !coordinate && !p.list && info)
-                        info->vertex_properties[p.name][static_cast<std::size_t>(i)] = value;
+                    if (vertices && !coordinate && info && property_slot[k] >= 0)
+                        info->vertex_properties[property_slot[k]]
+                            .values[static_cast<std::size_t>(i)] = value;
                 }
             }
             if (faces)
                 add_polygon(data, corners, vertex_count,
-                            [&](const std::string &what) { fail(path, where, what); });
+                            [&](const std::string &what) { fail(path, where(), what); });
         }
     }
     if (vertex_count < 0) fail(path, "header", "no vertex element");
@@ -471,6 +565,21 @@ void append_number(std::string &out, double x) {
     out.append(buffer, error == std::errc() ? end : buffer);
 }
 
+void append_index(std::string &out, std::uint64_t i) {
+    char buffer[24];
+    out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, i).ptr);
+}
+
+// A face line's "3 a b c" (OFF, PLY).
+void append_triangle(std::string &out, const std::uint32_t *corners) {
+    out += '3';
+    for (int k = 0; k < 3; ++k) {
+        out += ' ';
+        append_index(out, corners[k]);
+    }
+    out += '\n';
+}
+
 // Three numbers separated by spaces (a vertex or a normal), each the shortest exact decimal.
 void append_triple(std::string &out, const double *x) {
     for (int k = 0; k < 3; ++k) {
@@ -479,38 +588,217 @@ void append_triple(std::string &out, const double *x) {
     }
 }
 
-std::string ascii_body(const MeshData &data, const char *vertex_prefix, const char *face_prefix,
-                       std::uint32_t base) {
-    std::string out;
-    out.reserve(40 * data.vertex_count() + 24 * data.triangle_count());
-    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
-        out += vertex_prefix;
-        append_triple(out, &data.xyz[3 * v]);
-        out += '\n';
-    }
-    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
-        out += face_prefix;
-        for (int k = 0; k < 3; ++k) {
-            if (k) out += ' ';
-            out += std::to_string(data.triangles[3 * t + k] + base);
-        }
-        out += '\n';
-    }
-    return out;
+// Twice the area vector of triangle t, (p1 - p0) x (p2 - p0).
+std::array<double, 3> area_vector(const MeshData &data, std::size_t t) {
+    const double *p[3];
+    for (int k = 0; k < 3; ++k)
+        p[k] = &data.xyz[3 * data.triangles[3 * t + k]];
+    return {(p[1][1] - p[0][1]) * (p[2][2] - p[0][2]) - (p[1][2] - p[0][2]) * (p[2][1] - p[0][1]),
+            (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]) - (p[1][0] - p[0][0]) * (p[2][2] - p[0][2]),
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])};
+}
+
+// n scaled to unit length (zero stays zero).
+std::array<double, 3> unit(const std::array<double, 3> &n) {
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(length > 0)) return {0.0, 0.0, 0.0};
+    return {n[0] / length, n[1] / length, n[2] / length};
 }
 
 // The unit normal of triangle t (zero for a degenerate one).
 std::array<double, 3> face_normal(const MeshData &data, std::size_t t) {
-    const double *p[3];
-    for (int k = 0; k < 3; ++k)
-        p[k] = &data.xyz[3 * data.triangles[3 * t + k]];
-    const double n[3] = {
-        (p[1][1] - p[0][1]) * (p[2][2] - p[0][2]) - (p[1][2] - p[0][2]) * (p[2][1] - p[0][1]),
-        (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]) - (p[1][0] - p[0][0]) * (p[2][2] - p[0][2]),
-        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])};
-    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (!(length > 0)) return {0.0, 0.0, 0.0};
-    return {n[0] / length, n[1] / length, n[2] / length};
+    return unit(area_vector(data, t));
+}
+
+// The area-weighted unit normal of every vertex, 3 per vertex (zero where no face has area).
+std::vector<double> vertex_normals(const MeshData &data) {
+    std::vector<double> normals(data.xyz.size(), 0.0);
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        const std::array<double, 3> n = area_vector(data, t);
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 3; ++c)
+                normals[3 * data.triangles[3 * t + k] + c] += n[c];
+    }
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        const std::array<double, 3> n =
+            unit({normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]});
+        std::copy(n.begin(), n.end(), &normals[3 * v]);
+    }
+    return normals;
+}
+
+// The attributes that fit data written as extension (read from that format, same counts).
+const FileInfo *fitting(const FileInfo *a, const MeshData &data, const std::string &extension) {
+    if (a == nullptr || a->format != extension) return nullptr;
+    for (const VertexProperty &p : a->vertex_properties)
+        if (p.values.size() != data.vertex_count()) return nullptr;
+    if (!a->vertex_extras.empty() && a->vertex_extras.size() != data.vertex_count()) return nullptr;
+    if (!a->corner_texcoords.empty() && a->corner_texcoords.size() != data.triangles.size())
+        return nullptr;
+    return a;
+}
+
+std::string off_text(const MeshData &data, const FileInfo *a) {
+    std::string out = (a && !a->off_keyword.empty() ? a->off_keyword : std::string("OFF")) + "\n" +
+                      std::to_string(data.vertex_count()) + " " +
+                      std::to_string(data.triangle_count()) + " 0\n";
+    out.reserve(out.size() + 40 * data.vertex_count() + 24 * data.triangle_count());
+    const std::vector<double> normals =
+        a && a->vertex_normals ? vertex_normals(data) : std::vector<double>();
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        append_triple(out, &data.xyz[3 * v]);
+        if (!normals.empty()) {
+            out += ' ';
+            append_triple(out, &normals[3 * v]);
+        }
+        if (a && !a->vertex_extras.empty() && !a->vertex_extras[v].empty())
+            out += ' ' + a->vertex_extras[v];
+        out += '\n';
+    }
+    for (std::size_t t = 0; t < data.triangle_count(); ++t)
+        append_triangle(out, &data.triangles[3 * t]);
+    return out;
+}
+
+std::string obj_text(const MeshData &data, const FileInfo *a) {
+    std::string out;
+    out.reserve(40 * data.vertex_count() + 24 * data.triangle_count());
+    std::size_t other = 0; // the next of a's other lines to write
+    auto others_until = [&](std::size_t triangle) {
+        for (; a && other < a->other_lines.size() && a->other_lines[other].first <= triangle;
+             ++other)
+            out += a->other_lines[other].second + '\n';
+    };
+    others_until(0);
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        out += "v ";
+        append_triple(out, &data.xyz[3 * v]);
+        if (a && !a->vertex_extras.empty() && !a->vertex_extras[v].empty())
+            out += ' ' + a->vertex_extras[v];
+        out += '\n';
+    }
+    const bool textures = a && !a->corner_texcoords.empty();
+    if (a)
+        for (const std::string &line : a->texture_lines)
+            out += line + '\n';
+    const bool normals = a && a->vertex_normals;
+    if (normals) {
+        const std::vector<double> n = vertex_normals(data);
+        for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+            out += "vn ";
+            append_triple(out, &n[3 * v]);
+            out += '\n';
+        }
+    }
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        others_until(t);
+        out += 'f';
+        for (int k = 0; k < 3; ++k) {
+            const std::uint64_t vertex = data.triangles[3 * t + k] + std::uint64_t(1);
+            out += ' ';
+            append_index(out, vertex);
+            const int vt = textures ? a->corner_texcoords[3 * t + k] : -1;
+            if (vt >= 0) {
+                out += '/';
+                append_index(out, static_cast<std::uint64_t>(vt) + 1);
+            }
+            if (normals) {
+                out += vt >= 0 ? "/" : "//";
+                append_index(out, vertex);
+            }
+        }
+        out += '\n';
+    }
+    others_until(static_cast<std::size_t>(-1));
+    return out;
+}
+
+// A PLY value of type s, ASCII: integers as integers, floats as the shortest decimal that
+// reads back to the same float (or double).
+void append_ply_value(std::string &out, Scalar s, double x) {
+    char buffer[32];
+    std::to_chars_result r{};
+    if (s == Scalar::Float32)
+        r = std::to_chars(buffer, buffer + sizeof buffer, static_cast<float>(x));
+    else if (s == Scalar::Float64)
+        r = std::to_chars(buffer, buffer + sizeof buffer, x);
+    else
+        r = std::to_chars(buffer, buffer + sizeof buffer, static_cast<long long>(x));
+    out.append(buffer, r.ec == std::errc() ? r.ptr : buffer);
+}
+
+// A PLY value of type s, little-endian binary.
+void append_ply_bytes(std::string &out, Scalar s, double x) {
+    unsigned char raw[8];
+    auto put = [&](auto value) {
+        std::memcpy(raw, &value, sizeof value);
+        out.append(reinterpret_cast<const char *>(raw), sizeof value); // little-endian hosts
+    };
+    switch (s) {
+    case Scalar::Int8: put(static_cast<std::int8_t>(x)); break;
+    case Scalar::UInt8: put(static_cast<std::uint8_t>(x)); break;
+    case Scalar::Int16: put(static_cast<std::int16_t>(x)); break;
+    case Scalar::UInt16: put(static_cast<std::uint16_t>(x)); break;
+    case Scalar::Int32: put(static_cast<std::int32_t>(x)); break;
+    case Scalar::UInt32: put(static_cast<std::uint32_t>(x)); break;
+    case Scalar::Float32: put(static_cast<float>(x)); break;
+    case Scalar::Float64: put(x); break;
+    }
+}
+
+// PLY: x y z as doubles, then the file's other vertex properties in their own types (the
+// normal recomputed), faces as a uchar count and int indices.
+std::string ply_file(const MeshData &data, bool binary, const FileInfo *a) {
+    std::vector<const VertexProperty *> properties;
+    std::vector<Scalar> types;
+    if (a)
+        for (const VertexProperty &p : a->vertex_properties) {
+            properties.push_back(&p);
+            types.emplace_back();
+            scalar_of(p.type, types.back());
+        }
+    std::string out = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
+                      " 1.0\nelement vertex " + std::to_string(data.vertex_count()) +
+                      "\nproperty double x\nproperty double y\nproperty double z\n";
+    for (const VertexProperty *p : properties)
+        out += "property " + p->type + " " + p->name + "\n";
+    out += "element face " + std::to_string(data.triangle_count()) +
+           "\nproperty list uchar int vertex_indices\nend_header\n";
+    out.reserve(out.size() +
+                (binary ? 24 + 4 * properties.size() : 40 + 8 * properties.size()) *
+                    data.vertex_count() +
+                (binary ? 13 : 24) * data.triangle_count());
+    const std::vector<double> normals =
+        a && a->vertex_normals ? vertex_normals(data) : std::vector<double>();
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        if (binary)
+            out.append(reinterpret_cast<const char *>(&data.xyz[3 * v]), 24);
+        else
+            append_triple(out, &data.xyz[3 * v]);
+        for (std::size_t k = 0; k < properties.size(); ++k) {
+            const std::string &name = properties[k]->name;
+            double x = properties[k]->values[v];
+            if (!normals.empty() && name.size() == 2 && name[0] == 'n' && name[1] >= 'x' &&
+                name[1] <= 'z')
+                x = normals[3 * v + static_cast<std::size_t>(name[1] - 'x')];
+            if (binary) {
+                append_ply_bytes(out, types[k], x);
+            } else {
+                out += ' ';
+                append_ply_value(out, types[k], x);
+            }
+        }
+        if (!binary) out += '\n';
+    }
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        if (binary) {
+            out += '\3';
+            out.append(reinterpret_cast<const char *>(&data.triangles[3 * t]), 12);
+            continue;
+        }
+        append_triangle(out, &data.triangles[3 * t]);
+    }
+    return out;
 }
 
 std::string stl_text(const MeshData &data) {
@@ -530,26 +818,6 @@ std::string stl_text(const MeshData &data) {
     return out + "endsolid meshdenoise\n";
 }
 
-// Binary little-endian PLY: doubles for the coordinates, a uchar count and int indices.
-std::string ply_binary(const MeshData &data) {
-    std::string out = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                      std::to_string(data.vertex_count()) +
-                      "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
-                      std::to_string(data.triangle_count()) +
-                      "\nproperty list uchar int vertex_indices\nend_header\n";
-    const std::size_t header = out.size();
-    out.resize(header + 24 * data.vertex_count() + 13 * data.triangle_count());
-    char *at = &out[header];
-    std::memcpy(at, data.xyz.data(), 24 * data.vertex_count()); // little-endian hosts
-    at += 24 * data.vertex_count();
-    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
-        *at++ = 3;
-        std::memcpy(at, &data.triangles[3 * t], 12);
-        at += 12;
-    }
-    return out;
-}
-
 std::string stl_bytes(const MeshData &data) {
     std::string out(84 + 50 * data.triangle_count(), '\0');
     const std::uint32_t count = static_cast<std::uint32_t>(data.triangle_count());
@@ -559,13 +827,9 @@ std::string stl_bytes(const MeshData &data) {
         const double *p[3];
         for (int k = 0; k < 3; ++k)
             p[k] = &data.xyz[3 * data.triangles[3 * t + k]];
-        double n[3] = {
-            (p[1][1] - p[0][1]) * (p[2][2] - p[0][2]) - (p[1][2] - p[0][2]) * (p[2][1] - p[0][1]),
-            (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]) - (p[1][0] - p[0][0]) * (p[2][2] - p[0][2]),
-            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])};
-        const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        const std::array<double, 3> n = face_normal(data, t);
         for (int k = 0; k < 3; ++k)
-            record[k] = length > 0 ? static_cast<float>(n[k] / length) : 0.0f;
+            record[k] = static_cast<float>(n[k]);
         for (int c = 0; c < 3; ++c)
             for (int k = 0; k < 3; ++k)
                 record[3 + 3 * c + k] = static_cast<float>(p[c][k]);
@@ -583,8 +847,9 @@ bool has_own_format(const std::string &extension) {
 MeshData parse_mesh(const std::string &text, const std::string &extension, const std::string &name,
                     FileInfo *info) {
     if (info) *info = FileInfo();
-    return extension == "off"   ? read_off(name, text)
-           : extension == "obj" ? read_obj(name, text)
+    if (info) info->format = extension;
+    return extension == "off"   ? read_off(name, text, info)
+           : extension == "obj" ? read_obj(name, text, info)
            : extension == "ply" ? read_ply(name, text, info)
                                 : read_stl(name, text, info);
 }
@@ -593,22 +858,50 @@ bool has_binary_form(const std::string &extension) {
     return extension == "ply" || extension == "stl";
 }
 
-std::string format_mesh(const MeshData &data, const std::string &extension, bool binary) {
+std::string format_mesh(const MeshData &data, const std::string &extension, bool binary,
+                        const FileInfo *attributes) {
     if (binary && !has_binary_form(extension))
         throw std::runtime_error("." + extension + " has no binary form (PLY and STL have)");
-    if (extension == "ply" && binary) return ply_binary(data);
-    if (extension == "stl") return binary ? stl_bytes(data) : stl_text(data);
-    if (extension == "off")
-        return "OFF\n" + std::to_string(data.vertex_count()) + " " +
-               std::to_string(data.triangle_count()) + " 0\n" + ascii_body(data, "", "3 ", 0);
-    if (extension == "obj") return ascii_body(data, "v ", "f ", 1);
-    if (extension == "ply")
-        return "ply\nformat ascii 1.0\nelement vertex " + std::to_string(data.vertex_count()) +
-               "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
-               std::to_string(data.triangle_count()) +
-               "\nproperty list uchar int vertex_indices\nend_header\n" +
-               ascii_body(data, "", "3 ", 0);
-    return stl_bytes(data);
+    const FileInfo *a = fitting(attributes, data, extension);
+    if (extension == "ply") return ply_file(data, binary, a);
+    if (extension == "off") return off_text(data, a);
+    if (extension == "obj") return obj_text(data, a);
+    return binary || extension != "stl" ? stl_bytes(data) : stl_text(data);
+}
+
+const VertexProperty *FileInfo::property(const std::string &name) const {
+    for (const VertexProperty &p : vertex_properties)
+        if (p.name == name) return &p;
+    return nullptr;
+}
+
+std::string attributes_left_out(const std::string &path, const MeshData &data,
+                                const FileInfo &attributes) {
+    std::vector<std::string> lost = attributes.dropped;
+    const bool any = !attributes.vertex_properties.empty() || !attributes.vertex_extras.empty() ||
+                     attributes.vertex_normals || !attributes.texture_lines.empty() ||
+                     !attributes.other_lines.empty();
+    const std::string extension = lower_extension(path);
+    if (any && !fitting(&attributes, data, extension)) {
+        const std::string why = attributes.format != extension
+                                    ? "." + extension + " is not the input's format"
+                                    : "the vertex or triangle count changed";
+        std::string what;
+        for (const VertexProperty &p : attributes.vertex_properties)
+            what += (what.empty() ? "" : ", ") + p.name;
+        if (!attributes.vertex_extras.empty())
+            what += what.empty() ? "vertex colours" : ", colours";
+        if (!attributes.texture_lines.empty())
+            what += what.empty() ? "texture coordinates" : ", texture coordinates";
+        if (!attributes.other_lines.empty())
+            what += what.empty() ? "groups and materials" : ", groups and materials";
+        if (what.empty()) what = "normals";
+        lost.push_back(what + " (" + why + ")");
+    }
+    std::string out;
+    for (const std::string &item : lost)
+        out += (out.empty() ? "" : "; ") + item;
+    return out;
 }
 
 } // namespace mdn::tools

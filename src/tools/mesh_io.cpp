@@ -135,10 +135,11 @@ std::string cannot_write_mesh(const std::string &path) {
     return "";
 }
 
-void write_mesh(const std::string &path, const MeshData &data, std::optional<bool> binary) {
+void write_mesh(const std::string &path, const MeshData &data, std::optional<bool> binary,
+                const FileInfo *attributes) {
     const std::string ext = lower_extension(path);
     if (has_own_format(ext))
-        replace_file(path, format_mesh(data, ext, binary.value_or(ext == "stl")));
+        replace_file(path, format_mesh(data, ext, binary.value_or(ext == "stl"), attributes));
     else
         write_with_openmesh(path, data);
 }

@@ -338,14 +338,15 @@ struct Outcome {
     mdn::tools::FileInfo file;   // what the input file held besides the mesh
     std::vector<double> weights; // --vertex-weights, one per vertex
     double seconds = 0.0;
+    double read_seconds = 0.0, write_seconds = 0.0; // the input file, the -o output
     double noise_sigma = 0.0; // the library's estimate on the input (mdn_mesh_estimate_noise)
     ProgressState progress;
 };
 
 // --vertex-weights: a vertex property of the input PLY, else a text file of numbers.
 std::vector<double> vertex_weights(const Request &r, const Outcome &o) {
-    const auto property = o.file.vertex_properties.find(r.vertex_weights);
-    if (property != o.file.vertex_properties.end()) return property->second;
+    if (const mdn::tools::VertexProperty *property = o.file.property(r.vertex_weights))
+        return property->values;
     std::ifstream in(r.vertex_weights);
     if (!in)
         fail("--vertex-weights: '" + r.vertex_weights +
@@ -391,7 +392,10 @@ Outcome run(const Request &r) {
 
     Outcome o;
     try {
+        const auto reading = std::chrono::steady_clock::now();
         o.clean = r.shape.empty() ? mdn::tools::read_mesh(r.input, &o.file) : generate(r.shape);
+        o.read_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - reading).count();
         if (!r.vertex_weights.empty()) o.weights = vertex_weights(r, o);
         for (int k = 0; k < r.subdivisions; ++k)
             mdn::tools::subdivide_midpoints(o.clean);
@@ -407,14 +411,20 @@ Outcome run(const Request &r) {
     const std::optional<bool> binary = r.binary_output ? r.binary_output
                                        : o.file.binary ? std::optional<bool>(true)
                                                        : std::nullopt;
+    // The file's other data (colours, texture coordinates, scalar properties) go with the mesh
+    // into every output that can hold them; a note names what cannot.
     auto write = [&](const std::string &path, const MeshData &data) {
         if (path.empty()) return;
         try {
             const bool can = mdn::tools::has_binary_form(mdn::tools::lower_extension(path));
-            mdn::tools::write_mesh(path, data, can ? binary : std::nullopt);
+            mdn::tools::write_mesh(path, data, can ? binary : std::nullopt, &o.file);
         } catch (const std::exception &e) {
             fail(e.what(), kOutput);
         }
+        const std::string left_out = mdn::tools::attributes_left_out(path, data, o.file);
+        if (!left_out.empty() && !r.quiet)
+            std::fprintf(stderr, "meshdenoise: note: %s: not written: %s\n", path.c_str(),
+                         left_out.c_str());
     };
     write(r.clean_output, o.clean);
     write(r.noisy_output, o.noisy);
@@ -435,7 +445,10 @@ Outcome run(const Request &r) {
 
     o.result = o.noisy;
     check(mdn_mesh_get_vertices(mesh.mesh, o.result.xyz.data(), o.result.vertex_count()), kDenoise);
+    const auto writing = std::chrono::steady_clock::now();
     write(r.output, o.result);
+    o.write_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - writing).count();
     return o;
 }
 
@@ -448,6 +461,7 @@ void print_tsv(const Request &r, const Outcome &o) {
                 vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
     for (const auto &[stage, stage_seconds] : o.progress.stage_seconds)
         std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
+    std::printf("\tread_seconds=%.4f\twrite_seconds=%.4f", o.read_seconds, o.write_seconds);
     std::printf("\tnoise_sigma=%.6g\tnoise_sigma_edges=%.4f", o.noise_sigma,
                 o.noise_sigma / mdn::tools::mean_edge_length(o.noisy));
     if (r.noise_level > 0) {
@@ -475,6 +489,8 @@ void print_summary(const Request &r, const Outcome &o) {
         std::printf("%s%s %.3f", i ? ", " : "", o.progress.stage_seconds[i].first.c_str(),
                     o.progress.stage_seconds[i].second);
     std::printf(")\n");
+    if (!r.input.empty() || !r.output.empty())
+        std::printf("file seconds      read %.3f, write %.3f\n", o.read_seconds, o.write_seconds);
     std::printf("noise estimate    %.6g  (%.3f mean edge lengths of the input)\n", o.noise_sigma,
                 o.noise_sigma / mdn::tools::mean_edge_length(o.noisy));
     if (std::isfinite(vs_input.volume_ratio))
