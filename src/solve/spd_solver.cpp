@@ -93,15 +93,18 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
                      [&](Eigen::Index row) { z.row(row) = inverse_diagonal_[row] * r.row(row); });
     };
 
-    // The copies and the subtraction are serial (0.1 s each at 1.66M rows): a beat after each.
-    Block x = guess, r, z, p, q;
-    heartbeat();
+    // Row by row in parallel: fresh memory is first touched here, and its page faults made the
+    // serial copies the longest silence of a 1.66M-vertex solve.
+    auto rows = [&](Block &out, auto &&row_of) {
+        out.resize(n, k);
+        parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = row_of(row); });
+    };
+    Block x, r, z, p, q;
+    rows(x, [&](Eigen::Index row) { return guess.row(row); });
     product(x, q);
-    r = B - q;
-    heartbeat();
+    rows(r, [&](Eigen::Index row) { return B.row(row) - q.row(row); });
     precondition(r, z);
-    p = z;
-    heartbeat();
+    rows(p, [&](Eigen::Index row) { return z.row(row); });
     Eigen::VectorXd rz = column_dots(r, z, threads_);
     const Eigen::VectorXd initial = column_dots(r, r, threads_).cwiseSqrt();
     // A column stops when its residual has fallen by the tolerance (or is zero to rounding

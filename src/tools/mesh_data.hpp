@@ -78,9 +78,9 @@ MeshData parse_mesh(const std::string &text, const std::string &extension, const
                     FileInfo *info = nullptr);
 std::string format_mesh(const MeshData &data, const std::string &extension, bool binary,
                         const FileInfo *attributes = nullptr);
-// Whether write_mesh(path, data, ..., &attributes) writes them back (same format, same vertex
-// count); else what it leaves out, in words, for a note.
-std::string attributes_left_out(const std::string &path, const MeshData &data,
+// What write_mesh(path, data, ..., &attributes) leaves out of them for a path with that
+// extension, in words for a note ("" when it writes them all: same format, same counts).
+std::string attributes_left_out(const std::string &extension, const MeshData &data,
                                 const FileInfo &attributes);
 // The lower-case extension of path, without the dot ("" for none).
 std::string lower_extension(const std::string &path);

@@ -875,13 +875,12 @@ const VertexProperty *FileInfo::property(const std::string &name) const {
     return nullptr;
 }
 
-std::string attributes_left_out(const std::string &path, const MeshData &data,
+std::string attributes_left_out(const std::string &extension, const MeshData &data,
                                 const FileInfo &attributes) {
     std::vector<std::string> lost = attributes.dropped;
     const bool any = !attributes.vertex_properties.empty() || !attributes.vertex_extras.empty() ||
                      attributes.vertex_normals || !attributes.texture_lines.empty() ||
                      !attributes.other_lines.empty();
-    const std::string extension = lower_extension(path);
     if (any && !fitting(&attributes, data, extension)) {
         const std::string why = attributes.format != extension
                                     ? "." + extension + " is not the input's format"

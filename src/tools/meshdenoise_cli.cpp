@@ -421,7 +421,8 @@ Outcome run(const Request &r) {
         } catch (const std::exception &e) {
             fail(e.what(), kOutput);
         }
-        const std::string left_out = mdn::tools::attributes_left_out(path, data, o.file);
+        const std::string left_out =
+            mdn::tools::attributes_left_out(mdn::tools::lower_extension(path), data, o.file);
         if (!left_out.empty() && !r.quiet)
             std::fprintf(stderr, "meshdenoise: note: %s: not written: %s\n", path.c_str(),
                          left_out.c_str());
