@@ -24,6 +24,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     const TeamScope team(resolve_threads(method.threads));
     const PulseScope pulse(progress);
     const Points normalized = frame->apply(mesh.positions);
+    heartbeat(); // the serial preparation above takes 0.1-0.2 s at 1.66M vertices
     Points result;
     method.run(mesh, normalized, fixed, progress, result);
     for (std::size_t v = 0; v < weights.size(); ++v)

@@ -29,7 +29,9 @@ PoissonReconstruction::PoissonReconstruction(
     // K's pattern: column v holds the corners of the triangles around v (v among them).
     const Adjacency &vf = mesh.topology.vertex_faces;
     std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
+    heartbeat(); // the index arrays and the column lists are serial allocations: 0.1 s each
     std::vector<std::vector<int>> columns(static_cast<std::size_t>(n));
+    heartbeat();
     parallel_for(threads_, n, [&](int v) {
         std::vector<int> &rows = columns[v];
         for (int s = vf.begin(v); s < vf.end(v); ++s)
