@@ -2,6 +2,7 @@
 // errors), on small meshes made in code.
 #include "support.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -472,6 +473,39 @@ void test_progress_and_cancellation(void **) {
     }
 }
 
+// A callback that runs library loops itself (another mesh's noise estimate) is not re-entered
+// by the heartbeat of those loops: the progress of one call never nests.
+struct Nesting {
+    mdn_mesh *other = nullptr;
+    int depth = 0, deepest = 0, calls = 0;
+};
+
+int nested_work(void *user, double, const char *) {
+    auto *n = static_cast<Nesting *>(user);
+    n->deepest = std::max(n->deepest, ++n->depth);
+    if (n->calls++ == 0) {
+        // Long enough for a heartbeat to be due inside the estimate's loops.
+        std::this_thread::sleep_for(std::chrono::milliseconds(150));
+        double sigma = 0.0;
+        mdn_mesh_estimate_noise(n->other, &sigma);
+    }
+    --n->depth;
+    return 0;
+}
+
+void test_progress_callback_is_never_reentered(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(3, 1.0), 0.2, 2);
+    Nesting nesting;
+    nesting.other = test::create(test::noisy(mdn::tools::icosphere(6, 1.0), 0.2, 3));
+    mdn_mesh *mesh = test::create(m);
+    assert_int_equal(mdn_denoise(mesh, nullptr, nested_work, &nesting), MDN_OK);
+    print_message("%d calls, deepest nesting %d\n", nesting.calls, nesting.deepest);
+    assert_int_equal(nesting.deepest, 1);
+    assert_true(nesting.calls >= 3);
+    mdn_mesh_destroy(mesh);
+    mdn_mesh_destroy(nesting.other);
+}
+
 // mdn_mesh_set_vertices (c-api.md, "Additions: embedding"): new positions for the same
 // triangles; a denoise afterwards is bit-identical to one on a freshly created mesh, even when
 // the new positions change the internal locality order; failures leave the mesh unchanged.
@@ -624,6 +658,7 @@ int main() {
         cmocka_unit_test(test_params_set_get),
         cmocka_unit_test(test_every_method_denoises),
         cmocka_unit_test(test_progress_and_cancellation),
+        cmocka_unit_test(test_progress_callback_is_never_reentered),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),
         cmocka_unit_test(test_vertex_weights),

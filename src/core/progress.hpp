@@ -41,14 +41,19 @@ public:
         call();
     }
 
+    // Not while the callback runs: a callback that runs library loops itself (another mesh's
+    // noise estimate) would otherwise be re-entered from them.
     void beat() override {
-        if (callback_ != nullptr && Clock::now() - last_call_ >= kHeartbeat) call();
+        if (callback_ != nullptr && !calling_ && Clock::now() - last_call_ >= kHeartbeat) call();
     }
 
 private:
     void call() {
+        calling_ = true;
+        const int answer = callback_(user_, last_, stage_);
+        calling_ = false;
         last_call_ = Clock::now();
-        if (callback_(user_, last_, stage_) != 0)
+        if (answer != 0)
             throw Error(MDN_ERROR_CANCELLED,
                         std::string("cancelled by the progress callback during ") + stage_);
     }
@@ -58,6 +63,7 @@ private:
     double begin_ = 0.0, end_ = 1.0, last_ = 0.0;
     const char *stage_ = "prepare"; // before the method's first report
     Clock::time_point last_call_ = Clock::now();
+    bool calling_ = false;
 };
 
 } // namespace mdn
