@@ -227,14 +227,25 @@ void test_cancellation_at_every_stage(void **) {
         seen[2] = seen[2] || stage == "solve";
     }
     assert_true(seen[0] && seen[1] && seen[2]);
+    // Heartbeats are timed, so another run may make a few calls fewer: a run that ends before
+    // call k is fine (it had nothing to cancel there), and most must be cancelled.
+    int cancelled = 0;
     for (int k = 0; k < calls; ++k) {
         mdn_mesh_destroy(mesh);
         mesh = test::create(noisy);
         CancelAt c;
         c.cancel_on = k;
-        assert_int_equal(mdn_denoise(mesh, p, cancel_at, &c), MDN_ERROR_CANCELLED);
+        const mdn_status status = mdn_denoise(mesh, p, cancel_at, &c);
+        if (status == MDN_OK) {
+            assert_true(c.call <= k);
+            continue;
+        }
+        assert_int_equal(status, MDN_ERROR_CANCELLED);
         assert_true(test::bit_identical(test::fetch(mesh, noisy), noisy));
+        ++cancelled;
     }
+    print_message("cancelled at %d of %d calls\n", cancelled, calls);
+    assert_true(cancelled >= calls * 3 / 4);
     mdn_mesh_destroy(mesh);
     mdn_params_destroy(p);
 }
@@ -270,13 +281,18 @@ void test_box_volume_kept(void **) {
     mdn_params_destroy(p);
 }
 
+// Rounds counted as entries into the "solve" stage: the reports within a stage, heartbeats
+// included (repeated whenever 0.1 s passes, so their number depends on the machine), do not count.
 struct RoundCount {
     int solves = 0;
+    std::string stage;
 };
 
 int count_rounds(void *user, double fraction, const char *stage) {
     (void)fraction;
-    if (std::string(stage) == "solve") ++static_cast<RoundCount *>(user)->solves;
+    auto *count = static_cast<RoundCount *>(user);
+    if (std::string(stage) == "solve" && count->stage != "solve") ++count->solves;
+    count->stage = stage;
     return 0;
 }
 
@@ -285,7 +301,7 @@ int rounds_of(const MeshData &m, const mdn_params *p) {
     RoundCount count;
     assert_int_equal(mdn_denoise(mesh, p, count_rounds, &count), MDN_OK);
     mdn_mesh_destroy(mesh);
-    return count.solves / 2; // "solve" is reported at the start and the end of a round
+    return count.solves;
 }
 
 // Adaptive rounds go on while they remove noise: one for a clean sphere, more for a noisy one,
