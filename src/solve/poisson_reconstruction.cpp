@@ -6,6 +6,26 @@
 
 namespace mdn {
 
+namespace {
+
+// Sets pattern to the square pattern whose column j holds the sorted rows columns[j] (values
+// left unset), in place (no copy of a large matrix); the lists are freed as they are copied.
+void compress_pattern(int size, std::vector<std::vector<int>> &columns, int threads,
+                      SparseMatrix &pattern) {
+    std::vector<int> outer(static_cast<std::size_t>(size) + 1, 0);
+    for (int j = 0; j < size; ++j)
+        outer[j + 1] = outer[j] + static_cast<int>(columns[j].size());
+    pattern.resize(size, size);
+    pattern.resizeNonZeros(outer[size]);
+    std::copy(outer.begin(), outer.end(), pattern.outerIndexPtr());
+    parallel_for(threads, size, [&](int j) {
+        std::copy(columns[j].begin(), columns[j].end(), pattern.innerIndexPtr() + outer[j]);
+        std::vector<int>().swap(columns[j]);
+    });
+}
+
+} // namespace
+
 PoissonReconstruction::PoissonReconstruction(
     const Mesh &mesh, const std::vector<std::uint8_t> &fixed, const Points &fixed_positions,
     double barycenter_weight, PoissonFormulation formulation, const SolverSettings &solver)
@@ -28,7 +48,6 @@ PoissonReconstruction::PoissonReconstruction(
 
     // K's pattern: column v holds the corners of the triangles around v (v among them).
     const Adjacency &vf = mesh.topology.vertex_faces;
-    std::vector<int> outer(static_cast<std::size_t>(n) + 1, 0);
     heartbeat(); // the index arrays and the column lists are serial allocations: 0.1 s each
     std::vector<std::vector<int>> columns(static_cast<std::size_t>(n));
     heartbeat();
@@ -40,15 +59,7 @@ PoissonReconstruction::PoissonReconstruction(
         std::sort(rows.begin(), rows.end());
         rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
     });
-    for (int v = 0; v < n; ++v)
-        outer[v + 1] = outer[v] + static_cast<int>(columns[v].size());
-    stiffness_.resize(n, n);
-    stiffness_.resizeNonZeros(outer[n]);
-    std::copy(outer.begin(), outer.end(), stiffness_.outerIndexPtr());
-    parallel_for(threads_, n, [&](int v) {
-        std::copy(columns[v].begin(), columns[v].end(), stiffness_.innerIndexPtr() + outer[v]);
-        std::vector<int>().swap(columns[v]);
-    });
+    compress_pattern(n, columns, threads_, stiffness_);
 
     // The normal matrix's pattern: the free rows each column's sums reach, and the diagonal.
     const int unknowns = static_cast<int>(free_vertex_.size());
@@ -60,17 +71,7 @@ PoissonReconstruction::PoissonReconstruction(
         normal_column_rows(j, mark, normal_columns[j]);
         std::sort(normal_columns[j].begin(), normal_columns[j].end());
     });
-    std::vector<int> normal_outer(static_cast<std::size_t>(unknowns) + 1, 0);
-    for (int j = 0; j < unknowns; ++j)
-        normal_outer[j + 1] = normal_outer[j] + static_cast<int>(normal_columns[j].size());
-    normal_.resize(unknowns, unknowns);
-    normal_.resizeNonZeros(normal_outer[unknowns]);
-    std::copy(normal_outer.begin(), normal_outer.end(), normal_.outerIndexPtr());
-    parallel_for(threads_, unknowns, [&](int j) {
-        std::copy(normal_columns[j].begin(), normal_columns[j].end(),
-                  normal_.innerIndexPtr() + normal_outer[j]);
-        std::vector<int>().swap(normal_columns[j]);
-    });
+    compress_pattern(unknowns, normal_columns, threads_, normal_);
 }
 
 void PoissonReconstruction::normal_column_rows(int j, std::vector<int> &mark,

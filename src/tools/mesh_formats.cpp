@@ -627,6 +627,18 @@ std::vector<double> vertex_normals(const MeshData &data) {
     return normals;
 }
 
+// list + separator + item, or item alone for an empty list.
+void append_item(std::string &list, const std::string &item, const char *separator) {
+    if (!list.empty()) list += separator;
+    list += item;
+}
+
+// A vertex line's extras (OBJ colours, OFF colour and texture columns), if a holds any.
+void append_extras(std::string &out, const FileInfo *a, std::size_t v) {
+    if (a && !a->vertex_extras.empty() && !a->vertex_extras[v].empty())
+        out += ' ' + a->vertex_extras[v];
+}
+
 // The attributes that fit data written as extension (read from that format, same counts).
 const FileInfo *fitting(const FileInfo *a, const MeshData &data, const std::string &extension) {
     if (a == nullptr || a->format != extension) return nullptr;
@@ -651,8 +663,7 @@ std::string off_text(const MeshData &data, const FileInfo *a) {
             out += ' ';
             append_triple(out, &normals[3 * v]);
         }
-        if (a && !a->vertex_extras.empty() && !a->vertex_extras[v].empty())
-            out += ' ' + a->vertex_extras[v];
+        append_extras(out, a, v);
         out += '\n';
     }
     for (std::size_t t = 0; t < data.triangle_count(); ++t)
@@ -673,8 +684,7 @@ std::string obj_text(const MeshData &data, const FileInfo *a) {
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         out += "v ";
         append_triple(out, &data.xyz[3 * v]);
-        if (a && !a->vertex_extras.empty() && !a->vertex_extras[v].empty())
-            out += ' ' + a->vertex_extras[v];
+        append_extras(out, a, v);
         out += '\n';
     }
     const bool textures = a && !a->corner_texcoords.empty();
@@ -887,19 +897,16 @@ std::string attributes_left_out(const std::string &extension, const MeshData &da
                                     : "the vertex or triangle count changed";
         std::string what;
         for (const VertexProperty &p : attributes.vertex_properties)
-            what += (what.empty() ? "" : ", ") + p.name;
-        if (!attributes.vertex_extras.empty())
-            what += what.empty() ? "vertex colours" : ", colours";
-        if (!attributes.texture_lines.empty())
-            what += what.empty() ? "texture coordinates" : ", texture coordinates";
-        if (!attributes.other_lines.empty())
-            what += what.empty() ? "groups and materials" : ", groups and materials";
+            append_item(what, p.name, ", ");
+        if (!attributes.vertex_extras.empty()) append_item(what, "vertex colours", ", ");
+        if (!attributes.texture_lines.empty()) append_item(what, "texture coordinates", ", ");
+        if (!attributes.other_lines.empty()) append_item(what, "groups and materials", ", ");
         if (what.empty()) what = "normals";
         lost.push_back(what + " (" + why + ")");
     }
     std::string out;
     for (const std::string &item : lost)
-        out += (out.empty() ? "" : "; ") + item;
+        append_item(out, item, "; ");
     return out;
 }
 
