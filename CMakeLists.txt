@@ -1,5 +1,17 @@
-cmake_minimum_required(VERSION 3.25)
-project(meshdenoise VERSION 0.1.0 LANGUAGES C CXX
+# 3.18 is the oldest CMake this build was run with (Debian 11's); newer ones up to 3.25 get
+# their own policies. Ubuntu 22.04 ships 3.22.
+cmake_minimum_required(VERSION 3.18...3.25)
+# One version, the header's (MDN_VERSION_MAJOR/MINOR/PATCH): the SONAME, the CMake package
+# version file, pkg-config and the Debian packages follow it.
+file(STRINGS include/meshdenoise/meshdenoise.h mdn_version_lines
+     REGEX "^#define MDN_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$")
+foreach(line ${mdn_version_lines})
+  string(REGEX REPLACE "^#define MDN_VERSION_([A-Z]+) ([0-9]+)$" "\\1;\\2" part "${line}")
+  list(GET part 0 key)
+  list(GET part 1 mdn_version_${key})
+endforeach()
+project(meshdenoise VERSION ${mdn_version_MAJOR}.${mdn_version_MINOR}.${mdn_version_PATCH}
+        LANGUAGES C CXX
         DESCRIPTION "Triangle-mesh denoising by diffusing the gradient field (Wu, Xu, Xia 2011)")
 
 include(GNUInstallDirs)
@@ -91,21 +103,30 @@ if(MDN_BUILD_TOOLS)
 endif()
 
 # ---- install and packaging ---------------------------------------------------------------------
+# Components, so that packagers can split the install (scripts/build_deb.sh): runtime (the shared
+# object), development (headers, archive, the .so link, pkg-config and CMake files), tools,
+# evaluation, documentation.
 install(TARGETS meshdenoise meshdenoise_static EXPORT meshdenoiseTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/meshdenoise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
+                NAMELINK_COMPONENT development
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
+install(DIRECTORY include/meshdenoise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        COMPONENT development)
 install(EXPORT meshdenoiseTargets NAMESPACE meshdenoise::
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise COMPONENT development)
+install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        COMPONENT documentation)
 configure_package_config_file(cmake/meshdenoiseConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+# README, "Compatibility": within a major version (0 included) releases only add, so a request
+# for 0.1 is met by any 0.y >= 0.1 and by no 1.x (whose SONAME differs).
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise COMPONENT development)
 # Relocatable: the prefix is found relative to the .pc file, so installing with --prefix works.
 file(RELATIVE_PATH MDN_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file(pkgconfig/meshdenoise.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc @ONLY)
@@ -113,7 +134,7 @@ configure_file(pkgconfig/meshdenoise.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoi
 configure_file(pkgconfig/meshdenoise-uninstalled.pc.in
                ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-uninstalled.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT development)
 
 # ---- fuzzing (scripts/fuzz.sh configures clang and the sanitizer flags) ------------------------
 if(MDN_BUILD_FUZZER)

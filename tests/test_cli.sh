@@ -35,6 +35,21 @@ done
 check "OMP_NUM_THREADS is not read: nothing printed for a bad value" bash -c "OMP_NUM_THREADS=abc '$cli' --generate sphere --add-noise 0.2 -q 2>'$work/omp' && [ ! -s '$work/omp' ]"
 check "paper preset" "$cli" --generate box --add-noise 0.2 --method gradient-nlm --preset paper -q
 check "help shows bounds" grep -q 'default 0.5, in \[1e-06, 1\]' "$work/help"
+check "help lines fit 80 columns" bash -c "! sed -n '1,/^methods/p' '$work/help' | grep -q '.\{80\}'"
+
+# The man page is written from the same tables: every parameter of every method, the options,
+# the version, and troff that groff renders without a warning.
+"$cli" --man-page >"$work/man"
+"$cli" --parameters-markdown | sed -n 's/^| `\([a-z_0-9]*\)`.*/\1/p' | sort -u >"$work/parameters"
+check "the parameter table has parameters" test "$(wc -l <"$work/parameters")" -gt 20
+missing=$(while read -r p; do grep -q -- "--$p" <(sed 's/\\-/-/g' "$work/man") || echo "$p"; done <"$work/parameters")
+check "man page lists every parameter" test -z "$missing"
+check "man page lists --vertex-weights" grep -q 'vertex\\-weights' "$work/man"
+check "man page names the version" grep -q "^\.TH MESHDENOISE 1 .*meshdenoise $("$cli" --version | cut -d' ' -f2)" "$work/man"
+if command -v groff >/dev/null; then
+  check "groff renders the man page without warnings" \
+    bash -c "groff -man -Tutf8 -ww -z '$work/man' 2>&1 | (! grep .)"
+fi
 
 check "generate and write OFF" "$cli" --generate sphere --add-noise 0.2 --seed 3 --method taubin -o "$work/a.off" -q
 for ext in obj ply stl off; do

@@ -13,7 +13,24 @@ add_executable(meshdenoise_cli meshdenoise_cli.cpp)
 set_target_properties(meshdenoise_cli PROPERTIES OUTPUT_NAME meshdenoise)
 target_compile_options(meshdenoise_cli PRIVATE ${MDN_WARNINGS})
 target_link_libraries(meshdenoise_cli PRIVATE mdn_tools meshdenoise)
-install(TARGETS meshdenoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Installed outside the loader's directories (a --prefix of one's own), the CLI finds the library
+# relative to itself, so the prefix can move; a system prefix gets no rpath (Debian's policy).
+if(NOT "${CMAKE_INSTALL_FULL_LIBDIR}" IN_LIST CMAKE_PLATFORM_IMPLICIT_LINK_DIRECTORIES)
+  file(RELATIVE_PATH mdn_bin_to_lib ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+  set_target_properties(meshdenoise_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${mdn_bin_to_lib}")
+endif()
+install(TARGETS meshdenoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
+
+# The man page is the CLI's own --man-page: the options and the library's parameter table.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:meshdenoise_cli>;--man-page"
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_command_output.cmake
+  DEPENDS meshdenoise_cli ${PROJECT_SOURCE_DIR}/cmake/write_command_output.cmake
+  COMMENT "Writing the man page meshdenoise.1" VERBATIM)
+add_custom_target(meshdenoise_man_page ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1
+        DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT tools)
 
 # The evaluation tool: the CLI's metrics plus the point-to-surface distance through CGAL's AABB
 # tree; it does not link the library at all. CGAL's AABB_tree package is GPL: it is linked into this executable only, never into
@@ -24,7 +41,8 @@ if(CGAL_FOUND)
   set_target_properties(meshdenoise_eval PROPERTIES OUTPUT_NAME meshdenoise-eval)
   target_compile_options(meshdenoise_eval PRIVATE ${MDN_WARNINGS})
   target_link_libraries(meshdenoise_eval PRIVATE mdn_tools CGAL::CGAL)
-  install(TARGETS meshdenoise_eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # Its own component: the Debian packages leave this GPL-linked binary out (scripts/build_deb.sh).
+  install(TARGETS meshdenoise_eval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT evaluation)
 else()
   message(STATUS "CGAL not found: meshdenoise-eval is not built (apt-get install libcgal-dev)")
 endif()

@@ -86,38 +86,87 @@ template <class Visit> void for_each_method(Visit &&visit) {
     }
 }
 
+// The command line's own options, for --help and the man page alike.
+struct OptionDoc {
+    const char *flags, *meaning;
+};
+const OptionDoc kOptions[] = {
+    {"-o, --output FILE", "write the denoised mesh"},
+    {"--method NAME", "the denoiser (default: the library's, see below)"},
+    {"--preset NAME", "start from a named preset of the method (e.g. paper)"},
+    {"--subdivide K", "first split every triangle into 4, K times (scaling tests)"},
+    {"--add-noise LEVEL", "first add Gaussian noise, sigma = LEVEL x mean edge length"},
+    {"--noise-direction D", "isotropic (default: sigma per coordinate) or normal (along the "
+                            "vertex normals, like a scanner's depth noise)"},
+    {"--seed S", "seed of --add-noise (default 1)"},
+    {"--noisy-output FILE", "also write the noisy mesh"},
+    {"--clean-output FILE", "also write the mesh before noise (the reference for "
+                            "meshdenoise-eval)"},
+    {"--generate SHAPE", "use a mesh made in code: box (sharp edges), sphere, torus"},
+    {"-q, --quiet", "no progress bar"},
+    {"--tsv", "print the summary as one line of tab-separated key=value"},
+    {"--binary, --ascii", "the outputs' encoding for PLY and STL (default: the input's, else "
+                          "binary STL and text PLY); OFF and OBJ are text"},
+    {"--vertex-weights SRC", "per-vertex weights in [0, 1] (0 holds a vertex, 1 frees it): a "
+                             "vertex property of the input PLY (e.g. confidence), or a text file "
+                             "with one number per vertex"},
+    {"--version", "the library's version"},
+    {"--man-page", "print this manual as a man page (troff)"},
+    {"-h, --help", "this help"},
+};
+const char kSynopsis[] = "meshdenoise INPUT [-o OUTPUT] [options] [--PARAMETER VALUE ...]\n"
+                         "meshdenoise --generate SHAPE [-o OUTPUT] [options]";
+const char kDescription[] =
+    "Denoises a triangle mesh (OBJ, OFF, PLY, STL by extension) and prints a summary.";
+const char kExitCodes[] = "0 done, 2 usage (options, parameters), 3 input (reading or "
+                          "validating the mesh), 4 output (an output that cannot be written; "
+                          "checked before any work), 5 denoise (the library's error)";
+
+// Prints text wrapped at 79 columns, every line after the first indented by `indent`.
+void print_wrapped(const std::string &text, std::size_t column, std::size_t indent) {
+    std::size_t at = 0;
+    while (at < text.size()) {
+        std::size_t end = text.find(' ', at);
+        if (end == std::string::npos) end = text.size();
+        const std::size_t word = end - at;
+        if (column > indent && column + 1 + word > 79) {
+            std::printf("\n%*s", static_cast<int>(indent), "");
+            column = indent;
+        } else if (column > indent) {
+            std::printf(" ");
+            ++column;
+        }
+        std::printf("%.*s", static_cast<int>(word), text.c_str() + at);
+        column += word;
+        at = end + 1;
+    }
+    std::printf("\n");
+}
+
 void print_help() {
-    std::printf(
-        "usage: meshdenoise INPUT [-o OUTPUT] [options] [--PARAMETER VALUE ...]\n"
-        "       meshdenoise --generate SHAPE [-o OUTPUT] [options]\n\n"
-        "Denoises a triangle mesh (OBJ, OFF, PLY, STL by extension) and prints a summary.\n\n"
-        "options:\n"
-        "  -o, --output FILE     write the denoised mesh\n"
-        "  --method NAME         the denoiser (default: the library's, %s)\n"
-        "  --preset NAME         start from a named preset of the method (e.g. paper)\n"
-        "  --subdivide K         first split every triangle into 4, K times (scaling tests)\n"
-        "  --add-noise LEVEL     first add Gaussian noise, sigma = LEVEL x mean edge length\n"
-        "  --noise-direction D   isotropic (default: sigma per coordinate) or normal (along the\n"
-        "                        vertex normals, like a scanner's depth noise)\n"
-        "  --seed S              seed of --add-noise (default 1)\n"
-        "  --noisy-output FILE   also write the noisy mesh\n"
-        "  --clean-output FILE   also write the mesh before noise (the reference for "
-        "meshdenoise-eval)\n"
-        "  --generate SHAPE      use a mesh made in code: box (sharp edges), sphere, torus\n"
-        "  -q, --quiet           no progress bar\n"
-        "  --tsv                 print the summary as one line of tab-separated key=value\n"
-        "  --binary, --ascii     the outputs' encoding for PLY and STL (default: the input's,\n"
-        "                        else binary STL and text PLY); OFF and OBJ are text\n"
-        "  --vertex-weights SRC  per-vertex weights in [0, 1] (0 holds a vertex, 1 frees it):\n"
-        "                        a vertex property of the input PLY (e.g. confidence), or a\n"
-        "                        text file with one number per vertex\n"
-        "  --version             the library's version\n"
-        "  -h, --help            this help\n\n"
-        "exit codes: 0 done, 2 usage (options, parameters), 3 input (reading or validating\n"
-        "the mesh), 4 output (an output that cannot be written; checked before any work),\n"
-        "5 denoise (the library's error)\n\n"
-        "methods and their parameters (--name value; defaults and bounds from the library):\n",
-        mdn_method_name(mdn_default_method()));
+    std::printf("usage: ");
+    for (const char *line = kSynopsis; *line;) {
+        const char *end = std::strchr(line, '\n');
+        const int length = end ? static_cast<int>(end - line) : static_cast<int>(std::strlen(line));
+        std::printf("%s%.*s\n", line == kSynopsis ? "" : "       ", length, line);
+        line += length + (end ? 1 : 0);
+    }
+    std::printf("\n");
+    print_wrapped(kDescription, 0, 0);
+    std::printf("\noptions:\n");
+    for (const OptionDoc &option : kOptions) {
+        std::printf("  %-21s", option.flags);
+        const std::size_t width = std::strlen(option.flags);
+        if (width > 21) std::printf("\n%23s", ""); // a long flag: its meaning on the next line
+        print_wrapped(option.meaning, 23, 23);
+    }
+    std::printf("\nexit codes:");
+    print_wrapped(kExitCodes, 11, 0);
+    std::printf("\n");
+    print_wrapped(std::string("methods and their parameters (--name value; bounds and defaults "
+                              "from the library; default: the library's, ") +
+                      mdn_method_name(mdn_default_method()) + "):",
+                  0, 0);
     for_each_method([](const MethodInfo &method) {
         std::printf("\n  %s\n", method.name);
         for (const ParamInfo &p : method.params) {
@@ -134,6 +183,73 @@ void print_help() {
         for (const char *preset : method.presets)
             std::printf("    preset: %s\n", preset);
     });
+}
+
+std::string number(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+// Text for a troff line: a leading dot or quote would start a request, a backslash an escape,
+// and '-' must be \- to stay a minus (a flag) in every renderer.
+std::string troff(const std::string &text) {
+    std::string out;
+    for (char c : text) {
+        if (c == '\\')
+            out += "\\e";
+        else if (c == '-')
+            out += "\\-";
+        else
+            out += c;
+    }
+    if (!out.empty() && (out[0] == '.' || out[0] == '\'')) out.insert(0, "\\&");
+    return out;
+}
+
+// The manual as a man(7) page: the same options, exit codes and parameter table as --help
+// (CMake writes it to meshdenoise.1 at build time and installs it under share/man/man1).
+void print_man_page() {
+    std::printf(".TH MESHDENOISE 1 \"\" \"meshdenoise %s\" \"User Commands\"\n",
+                mdn_version_string());
+    std::printf(".SH NAME\nmeshdenoise \\- denoise a triangle mesh (gradient-field NLM, Taubin, "
+                "Laplacian, bilateral)\n.SH SYNOPSIS\n");
+    for (const char *line = kSynopsis; *line;) {
+        const char *end = std::strchr(line, '\n');
+        const std::string text(line, end ? end : line + std::strlen(line));
+        std::printf(".B %s\n.br\n", troff(text).c_str());
+        line += text.size() + (end ? 1 : 0);
+    }
+    std::printf(".SH DESCRIPTION\n%s\n.PP\nThe default method is \\fB%s\\fR. Every parameter "
+                "of a method is a flag \\fB\\-\\-name value\\fR; the table below is the "
+                "library's own.\n.SH OPTIONS\n",
+                troff(kDescription).c_str(), mdn_method_name(mdn_default_method()));
+    for (const OptionDoc &option : kOptions)
+        std::printf(".TP\n.B %s\n%s\n", troff(option.flags).c_str(), troff(option.meaning).c_str());
+    std::printf(".SH PARAMETERS\n");
+    for_each_method([](const MethodInfo &method) {
+        std::printf(".SS %s\n", method.name);
+        for (const ParamInfo &p : method.params) {
+            std::printf(".TP\n.BI \"\\-\\-%s \" %s\n", troff(p.name).c_str(), type_name(p.type));
+            if (p.type == MDN_PARAM_CHOICE) {
+                std::printf("default %s, one of", p.options[static_cast<size_t>(p.default_value)]);
+                for (const char *option : p.options)
+                    std::printf(" %s", troff(option).c_str());
+                std::printf(".\n");
+            } else {
+                std::printf("default %s, in [%s, %s].\n", troff(number(p.default_value)).c_str(),
+                            troff(number(p.lo)).c_str(), troff(number(p.hi)).c_str());
+            }
+            std::printf("%s\n", troff(p.description).c_str());
+        }
+        for (const char *preset : method.presets)
+            std::printf(".TP\n.B \\-\\-preset %s\na named preset of %s.\n", troff(preset).c_str(),
+                        method.name);
+    });
+    std::printf(".SH EXIT STATUS\n%s.\n.SH SEE ALSO\nThe README (share/doc/meshdenoise/README.md) "
+                "describes the methods, the C API "
+                "and the bindings.\n",
+                troff(kExitCodes).c_str());
 }
 
 // The parameter table as Markdown, for README (tests/check_readme.sh keeps the two equal).
@@ -279,6 +395,9 @@ Request parse(int argc, char **argv) {
             std::exit(0);
         } else if (arg == "--version") {
             std::printf("meshdenoise %s\n", mdn_version_string());
+            std::exit(0);
+        } else if (arg == "--man-page") {
+            print_man_page();
             std::exit(0);
         } else if (arg == "--parameters-markdown") {
             print_markdown();

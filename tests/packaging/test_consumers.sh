@@ -1,22 +1,55 @@
 #!/usr/bin/env bash
-# Installs the build into a temporary prefix, then builds and runs (a) a C program with
-# pkg-config, (b) a C++17 program on the C++ header and (c) a CMake project with find_package(meshdenoise), both on the installed copy.
+# Builds and runs, against an installed copy of the library: (a) a C program with pkg-config,
+# (b) a C++17 program on the C++ header, (c) a CMake project with find_package(meshdenoise 0.1),
+# shared and static; checks that the package version file refuses what the compatibility policy
+# says it must (README, "Compatibility"), and that the CLI, its man page and the documents are
+# installed.
+# Usage: test_consumers.sh BUILD PREFIX HERE   install the build tree into PREFIX (cmake --install)
+#        test_consumers.sh --system WORK HERE  the copy under /usr (the Debian packages), which
+#                                              pkg-config and CMake find with no hints
 set -euo pipefail
-build=$1 prefix=$2 here=$3
-rm -rf "$prefix" "$prefix-consumer"
-cmake --install "$build" --prefix "$prefix" >/dev/null
-export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig:${PKG_CONFIG_PATH:-}"
+if [ "$1" = "--system" ]; then
+  prefix=/usr work=$2 here=$3
+  rm -rf "$work"
+  cmake_hints=()
+  docdir=/usr/share/doc/libmeshdenoise-dev
+else
+  build=$1 prefix=$2 here=$3
+  work=$prefix-consumer
+  rm -rf "$prefix" "$work"
+  cmake --install "$build" --prefix "$prefix" >/dev/null
+  export PKG_CONFIG_PATH="$prefix/lib/pkgconfig:$prefix/lib/x86_64-linux-gnu/pkgconfig:${PKG_CONFIG_PATH:-}"
+  cmake_hints=(-DCMAKE_PREFIX_PATH="$prefix")
+  docdir=$prefix/share/doc/meshdenoise
+fi
+fail() { echo "FAIL: $*" >&2; exit 1; }
 libdir=$(pkg-config --variable=libdir meshdenoise)
-test -f "$libdir/libmeshdenoise.so.0.1.0" && test -L "$libdir/libmeshdenoise.so.0"
-test -f "$libdir/libmeshdenoise.a" && test -x "$prefix/bin/meshdenoise"
+version=$(pkg-config --modversion meshdenoise)
+test -f "$libdir/libmeshdenoise.so.$version" && test -L "$libdir/libmeshdenoise.so.0" ||
+  fail "no libmeshdenoise.so.$version with its SONAME link in $libdir"
+test -f "$libdir/libmeshdenoise.a" || fail "no libmeshdenoise.a in $libdir"
+[ "$("$prefix/bin/meshdenoise" --version)" = "meshdenoise $version" ] ||
+  fail "$prefix/bin/meshdenoise --version does not say $version"
+man=$(find "$prefix/share/man/man1" -name 'meshdenoise.1*' | head -n 1)
+[ -n "$man" ] || fail "no man page under $prefix/share/man/man1"
+case "$man" in *.gz) page=$(gzip -dc "$man") ;; *) page=$(cat "$man") ;; esac
+grep -q '^\.SH PARAMETERS' <<<"$page" && grep -q 'patch_similarity' <<<"$page" ||
+  fail "the man page lacks the parameter table"
+for doc in copyright README.md CHANGELOG.md; do
+  name=$doc
+  [ "$doc" = copyright ] && [ "$prefix" != /usr ] && name=LICENSE
+  test -f "$docdir/$name" || test -f "$docdir/$name.gz" || fail "no $docdir/$name"
+done
 
-mkdir -p "$prefix-consumer"
+mkdir -p "$work"
+rpath=()
+[ "$prefix" != /usr ] && rpath=(-Wl,-rpath,"$libdir")
 # shellcheck disable=SC2046
-cc -std=c11 -Wall -Wextra -pedantic -Werror "$here/consumer.c" -o "$prefix-consumer/pc" \
-   $(pkg-config --cflags --libs meshdenoise) -lm -Wl,-rpath,"$libdir"
-"$prefix-consumer/pc"
+cc -std=c11 -Wall -Wextra -pedantic -Werror "$here/consumer.c" -o "$work/pc" \
+   $(pkg-config --cflags --libs meshdenoise) -lm "${rpath[@]}"
+"$work/pc"
 # The C++ header from the installed copy: a C++17 consumer through pkg-config.
-cat >"$prefix-consumer/cpp.cpp" <<'CPP'
+cat >"$work/cpp.cpp" <<'CPP'
 #include <meshdenoise/meshdenoise.hpp>
 #include <cstdio>
 int main() {
@@ -29,17 +62,28 @@ int main() {
 }
 CPP
 # shellcheck disable=SC2046
-c++ -std=c++17 -Wall -Wextra -pedantic -Werror "$prefix-consumer/cpp.cpp" -o "$prefix-consumer/cpp" \
-   $(pkg-config --cflags --libs meshdenoise) -Wl,-rpath,"$libdir"
-"$prefix-consumer/cpp"
+c++ -std=c++17 -Wall -Wextra -pedantic -Werror "$work/cpp.cpp" -o "$work/cpp" \
+   $(pkg-config --cflags --libs meshdenoise) "${rpath[@]}"
+"$work/cpp"
 
-cmake -S "$here/cmake_consumer" -B "$prefix-consumer/cmake" -DCMAKE_PREFIX_PATH="$prefix" \
+cmake -S "$here/cmake_consumer" -B "$work/cmake" "${cmake_hints[@]}" \
       -DCMAKE_BUILD_RPATH="$libdir" >/dev/null
-cmake --build "$prefix-consumer/cmake" >/dev/null
-"$prefix-consumer/cmake/consumer"
-"$prefix-consumer/cmake/consumer_static"
+cmake --build "$work/cmake" >/dev/null
+"$work/cmake/consumer"
+"$work/cmake/consumer_static"
 # ldd's output through a variable: under pipefail, `ldd | grep -q` fails when grep exits first
 # and ldd gets SIGPIPE.
-loaded=$(ldd "$prefix-consumer/cmake/consumer")
-grep -q "$libdir/libmeshdenoise.so.0" <<<"$loaded"
-echo "install consumers ok"
+loaded=$(ldd "$work/cmake/consumer")
+grep -q "$libdir/libmeshdenoise.so.0" <<<"$loaded" || fail "the consumer does not load $libdir"
+
+# The version file: SameMajorVersion. An older or equal request of the same major is met; a
+# newer minor and another major are not.
+IFS=. read -r major minor _ <<<"$version"
+configure() { cmake -S "$here/cmake_consumer" -B "$work/version-$1" "${cmake_hints[@]}" \
+                    -DMDN_REQUIRED_VERSION="$1" >"$work/version-$1.log" 2>&1; }
+configure "$major.0" || fail "find_package(meshdenoise $major.0) refused $version"
+for refused in "$major.$((minor + 1))" "$((major + 1)).0"; do
+  if configure "$refused"; then fail "find_package(meshdenoise $refused) accepted $version"; fi
+  grep -q "meshdenoise" "$work/version-$refused.log" || fail "no reason given for $refused"
+done
+echo "install consumers ok ($prefix, version $version)"
