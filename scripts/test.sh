@@ -8,6 +8,8 @@
 #     memcheck on the C API tests (scripts/sanitize.sh);
 #  4. ThreadSanitizer over the concurrency tests (scripts/tsan.sh);
 #  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
+#  6. shipping: the ABI against its baseline (scripts/check_abi.sh), the Debian packages built,
+#     installed with apt-get and consumed from /usr (scripts/build_deb.sh --install-test; root);
 # then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,6 +24,13 @@ if [ "$status" -eq 0 ]; then
   "$root/scripts/tsan.sh"
   "$root/scripts/fuzz.sh"
   echo "sanitizers, valgrind and fuzzing: clean"
+  "$root/scripts/check_abi.sh"
+  if [ "$(id -u)" -eq 0 ]; then
+    "$root/scripts/build_deb.sh" --install-test
+  else
+    echo "note: not root: the Debian packages are built but not installed"
+    "$root/scripts/build_deb.sh"
+  fi
 fi
 echo "---- CTest summary (build/ctest.log) ----"
 grep -E "tests passed|tests failed|The following tests FAILED|^\s+[0-9]+ - " "$root/build/ctest.log" || true

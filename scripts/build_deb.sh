@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# Debian packages of meshdenoise, built with dpkg-deb from CMake's install components
+# (README, "Linking"):
+#   libmeshdenoise0      the shared object (component runtime)
+#   libmeshdenoise-dev   headers, archive, the .so link, pkg-config and CMake files, README and
+#                        CHANGELOG (component development + documentation)
+#   meshdenoise-tools    the CLI and its man page (component tools)
+# meshdenoise-eval (component evaluation, linked with CGAL's GPL packages) is left out.
+# Dependencies come from dpkg-shlibdeps. Builds build-deb/ (prefix /usr, Debian's multiarch
+# library directory) and writes dist/*.deb.
+# Usage: scripts/build_deb.sh                 build the packages
+#        scripts/build_deb.sh --install-test  also apt-get install them, run the install-consumer
+#                                             test against /usr, then remove them (root only)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build-deb dist=$root/dist
+stage=$build/stage
+for tool in dpkg-deb dpkg-shlibdeps fakeroot; do
+  command -v "$tool" >/dev/null && continue
+  [ "$(id -u)" -eq 0 ] || { echo "build_deb: needs dpkg-dev and fakeroot (apt-get install dpkg-dev fakeroot)" >&2; exit 1; }
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends dpkg-dev fakeroot >/dev/null
+done
+arch=$(dpkg --print-architecture) multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
+      -DCMAKE_INSTALL_LIBDIR="lib/$multiarch" -DMDN_BUILD_TESTS=OFF >/dev/null
+cmake --build "$build" -j"$(nproc)" --target meshdenoise meshdenoise_static meshdenoise_cli \
+      meshdenoise_man_page
+version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
+
+rm -rf "$stage" && mkdir -p "$stage" "$dist"
+install_component() { # install_component PACKAGE COMPONENT...
+  local package=$1
+  shift
+  for component in "$@"; do
+    DESTDIR="$stage/$package" cmake --install "$build" --component "$component" >/dev/null
+  done
+}
+install_component libmeshdenoise0 runtime
+install_component libmeshdenoise-dev development documentation
+install_component meshdenoise-tools tools
+# Debian's places: documents under the package's own name, man pages compressed, no licence
+# copy beside the copyright file.
+dev_doc=$stage/libmeshdenoise-dev/usr/share/doc
+mv "$dev_doc/meshdenoise" "$dev_doc/libmeshdenoise-dev" && rm "$dev_doc/libmeshdenoise-dev/LICENSE"
+gzip -9n "$stage/meshdenoise-tools/usr/share/man/man1/meshdenoise.1"
+strip --strip-unneeded "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version" \
+      "$stage/meshdenoise-tools/usr/bin/meshdenoise"
+
+# Dependencies of the binaries: dpkg-shlibdeps reads a debian/control and, for our own
+# library (not installed from a package), a shlibs.local line.
+mkdir -p "$build/debian"
+printf 'Source: meshdenoise\n\nPackage: meshdenoise-tools\nArchitecture: any\n' >"$build/debian/control"
+printf 'libmeshdenoise 0 libmeshdenoise0 (>= %s)\n' "$version" >"$build/debian/shlibs.local"
+depends() { # depends BINARY... : the Depends line of those binaries
+  (cd "$build" && dpkg-shlibdeps -O -l"$stage/libmeshdenoise0/usr/lib/$multiarch" "$@" 2>/dev/null) |
+    sed -n 's/^shlibs:Depends=//p'
+}
+
+package() { # package NAME SECTION DEPENDS SUMMARY DESCRIPTION
+  local name=$1 dir=$stage/$1
+  mkdir -p "$dir/DEBIAN" "$dir/usr/share/doc/$name"
+  {
+    echo "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/"
+    echo "Upstream-Name: meshdenoise"
+    echo
+    echo "Files: *"
+    echo "License: BSD-3-Clause"
+    sed 's/^$/./; s/^/ /' "$root/LICENSE"
+  } >"$dir/usr/share/doc/$name/copyright"
+  cat >"$dir/DEBIAN/control" <<EOF
+Package: $name
+Version: $version
+Architecture: $arch
+Section: $2
+Priority: optional
+Maintainer: meshdenoise developers <meshdenoise@example.org>
+Installed-Size: $(du -sk "$dir" | cut -f1)
+Depends: $3
+Description: $4
+$(fold -s -w 78 <<<"$5" | sed 's/ *$//; s/^/ /')
+EOF
+  find "$dir" -type d -exec chmod 755 {} +
+  fakeroot dpkg-deb --build -Zxz "$dir" "$dist/${name}_${version}_$arch.deb" >/dev/null
+  echo "built $dist/${name}_${version}_$arch.deb ($(du -k "$dist/${name}_${version}_$arch.deb" | cut -f1) KiB)"
+}
+about="meshdenoise removes scanner noise from triangle meshes while keeping sharp features and \
+volume: gradient-field non-local means (Wu, Xu and Xia 2011) with Poisson reconstruction, and \
+the methods it is compared with (bilateral, vertex NLM, Taubin, Laplacian)."
+# The shared library package runs ldconfig and tells dependents' dpkg-shlibdeps its name.
+mkdir -p "$stage/libmeshdenoise0/DEBIAN"
+echo "activate-noawait ldconfig" >"$stage/libmeshdenoise0/DEBIAN/triggers"
+echo "libmeshdenoise 0 libmeshdenoise0 (>= $version)" >"$stage/libmeshdenoise0/DEBIAN/shlibs"
+package libmeshdenoise0 libs \
+  "$(depends "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version")" \
+  "mesh denoising library (gradient-field NLM): shared library" \
+  "$about This package holds the shared library (C ABI, SONAME libmeshdenoise.so.0)."
+package libmeshdenoise-dev libdevel "libmeshdenoise0 (= $version)" \
+  "mesh denoising library (gradient-field NLM): development files" \
+  "$about This package holds the C and C++ headers, the static archive, pkg-config and CMake files."
+package meshdenoise-tools graphics "$(depends "$stage/meshdenoise-tools/usr/bin/meshdenoise")" \
+  "mesh denoising library (gradient-field NLM): command-line tool" \
+  "$about This package holds the meshdenoise command (OBJ, OFF, PLY, STL) and its manual."
+
+[ "${1:-}" = "--install-test" ] || exit 0
+[ "$(id -u)" -eq 0 ] || { echo "build_deb: --install-test installs packages: run as root" >&2; exit 1; }
+packages=(libmeshdenoise0 libmeshdenoise-dev meshdenoise-tools)
+remove() { DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq "${packages[@]}" >/dev/null 2>&1 || true; }
+trap remove EXIT
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+  "$dist/libmeshdenoise0_${version}_$arch.deb" "$dist/libmeshdenoise-dev_${version}_$arch.deb" \
+  "$dist/meshdenoise-tools_${version}_$arch.deb" >/dev/null
+dpkg-query -W "${packages[@]}"
+"$root/tests/packaging/test_consumers.sh" --system "$build/consumers" "$root/tests/packaging"
