@@ -1,21 +1,26 @@
 """ctypes declarations of the C API (include/meshdenoise/meshdenoise.h) and the library loader.
 
-The shared library is looked up, in this order:
+The shared library has a file name per platform (library_names()): ``libmeshdenoise.so.0`` on
+Linux and other ELF systems, ``libmeshdenoise.0.dylib`` or ``libmeshdenoise.dylib`` on macOS,
+``meshdenoise.dll`` on Windows. It is looked up, in this order:
 
-1. the environment variable ``MESHDENOISE_LIBRARY``: the full path of the ``.so`` to load;
-2. the installation prefix that contains this package: when the package lives in
+1. the environment variable ``MESHDENOISE_LIBRARY``: the full path of the library to load;
+2. a copy inside this package's directory, which is where a wheel built by
+   scripts/build_wheel.sh carries its self-contained library;
+3. the installation prefix that contains this package: when the package lives in
    ``<prefix>/lib/python3.X/site-packages/meshdenoise`` (or ``dist-packages``; ``<prefix>`` may
    also be ``<P>/local``, where Debian's pip puts ``--prefix P`` installs, and then ``<P>`` is
    tried too), ``<prefix>/lib/``, ``<prefix>/lib64/`` and ``<prefix>/lib/<multiarch>/`` are
-   searched for ``libmeshdenoise.so.0``;
-3. the system loader: ``libmeshdenoise.so.0`` (LD_LIBRARY_PATH, ld.so.cache), then
-   ``ctypes.util.find_library("meshdenoise")``.
+   searched;
+4. the system loader with each file name (LD_LIBRARY_PATH, ld.so.cache; DYLD_LIBRARY_PATH; PATH),
+   then ``ctypes.util.find_library("meshdenoise")``.
 """
 
 import ctypes
 import ctypes.util
 import glob
 import os
+import sys
 import threading
 
 from . import _errors
@@ -24,7 +29,17 @@ from . import _errors
 EXPECTED_MAJOR = 0
 MINIMUM_MINOR = 1
 
-SONAME = "libmeshdenoise.so.0"
+
+def library_names(platform):
+    """The library's file names on the platform named like sys.platform, preferred first."""
+    if platform == "win32":
+        return ["meshdenoise.dll"]
+    if platform == "darwin":  # the versioned install name first, as on ELF systems the SONAME
+        return ["libmeshdenoise.0.dylib", "libmeshdenoise.dylib"]
+    return ["libmeshdenoise.so.0"]
+
+
+LIBRARY_NAMES = library_names(sys.platform)
 
 # mdn_scalar, mdn_index, mdn_param_type (frozen C enum values).
 FLOAT32 = 0
@@ -102,10 +117,18 @@ _lib = None
 _lib_path = None
 
 
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+
+
+def _bundled_candidates():
+    """A library copied into the package's directory (a wheel's)."""
+    paths = (os.path.join(_PACKAGE_DIR, name) for name in LIBRARY_NAMES)
+    return [path for path in paths if os.path.isfile(path)]
+
+
 def _prefix_candidates():
     """Libraries of the prefix this package is installed in, if it is installed in one."""
-    package = os.path.dirname(os.path.abspath(__file__))
-    site = os.path.dirname(package)  # <prefix>/lib/python3.X/site-packages
+    site = os.path.dirname(_PACKAGE_DIR)  # <prefix>/lib/python3.X/site-packages
     version = os.path.dirname(site)
     if (os.path.basename(site) not in ("site-packages", "dist-packages")
             or not os.path.basename(version).startswith("python")):
@@ -117,7 +140,8 @@ def _prefix_candidates():
     found = []
     for directory in prefixes:
         for pattern in ("lib", "lib64", os.path.join("lib", "*-linux-gnu")):
-            found.extend(sorted(glob.glob(os.path.join(directory, pattern, SONAME))))
+            for name in LIBRARY_NAMES:
+                found.extend(sorted(glob.glob(os.path.join(directory, pattern, name))))
     return found
 
 
@@ -127,8 +151,9 @@ def _candidates():
     if env:
         # An explicit choice: no fallback, so a wrong path is an error and not a silent swap.
         return [("MESHDENOISE_LIBRARY", env)]
-    result = [("installation prefix", path) for path in _prefix_candidates()]
-    result.append(("system loader", SONAME))
+    result = [("bundled with the package", path) for path in _bundled_candidates()]
+    result += [("installation prefix", path) for path in _prefix_candidates()]
+    result += [("system loader", name) for name in LIBRARY_NAMES]
     found = ctypes.util.find_library("meshdenoise")
     if found:
         result.append(("ctypes.util.find_library", found))
@@ -163,7 +188,7 @@ def _load():
                 % (path, lib.mdn_version_string().decode(), EXPECTED_MAJOR, MINIMUM_MINOR))
         return lib, path
     raise ImportError("cannot load libmeshdenoise; set MESHDENOISE_LIBRARY to the full path of "
-                      "libmeshdenoise.so.0. Tried:\n  " + "\n  ".join(errors))
+                      "%s. Tried:\n  %s" % (LIBRARY_NAMES[0], "\n  ".join(errors)))
 
 
 def lib():

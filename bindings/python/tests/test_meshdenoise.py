@@ -191,6 +191,39 @@ class LibraryTest(unittest.TestCase):
         self.assertLess(sphere_error(result), sphere_error(NOISY))
 
 
+class LoaderTest(unittest.TestCase):
+    def test_library_names_per_platform(self):
+        from meshdenoise import _capi
+        self.assertEqual(_capi.library_names("win32"), ["meshdenoise.dll"])
+        self.assertEqual(_capi.library_names("darwin"),
+                         ["libmeshdenoise.0.dylib", "libmeshdenoise.dylib"])
+        for platform in ("linux", "freebsd14", "sunos5"):
+            self.assertEqual(_capi.library_names(platform), ["libmeshdenoise.so.0"], platform)
+        self.assertEqual(_capi.LIBRARY_NAMES, _capi.library_names(sys.platform))
+
+    def test_a_copy_inside_the_package_comes_first(self):
+        # A copy of the package with the library next to its modules (a wheel's layout) loads
+        # that copy rather than the prefix's or the system's, MESHDENOISE_LIBRARY unset.
+        from meshdenoise import _capi
+        loaded = meshdenoise.library_path()
+        if not os.path.isfile(loaded):
+            self.skipTest("the library was loaded by name (%s), not from a file" % loaded)
+        package = os.path.dirname(os.path.abspath(meshdenoise.__file__))
+        with tempfile.TemporaryDirectory() as folder:
+            copy = os.path.join(folder, "meshdenoise")
+            shutil.copytree(package, copy, ignore=shutil.ignore_patterns("__pycache__"))
+            bundled = os.path.join(copy, _capi.LIBRARY_NAMES[0])
+            if not os.path.exists(bundled):
+                shutil.copyfile(loaded, bundled)
+            env = {k: v for k, v in os.environ.items() if k != "MESHDENOISE_LIBRARY"}
+            env["PYTHONPATH"] = folder
+            done = subprocess.run([sys.executable, "-c", "import meshdenoise; "
+                                   "print(meshdenoise.library_path())"], env=env, cwd=folder,
+                                  capture_output=True, text=True, timeout=60)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(done.stdout.strip(), bundled)
+
+
 class RoundTripTest(unittest.TestCase):
     def test_lists(self):
         with meshdenoise.Mesh(NOISY, SPHERE_TRIANGLES) as mesh:
