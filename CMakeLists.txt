@@ -58,14 +58,23 @@ endif()
 set(MDN_PRIVATE_DEPS Threads::Threads $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
 add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
-set_target_properties(meshdenoise PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
-# Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out).
-target_link_options(meshdenoise PRIVATE
-  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map"
-  "LINKER:--no-undefined")
-target_link_libraries(meshdenoise PRIVATE ${MDN_PRIVATE_DEPS})
+# The same shared object linked with the C++ runtime inside (-static-libstdc++ -static-libgcc),
+# so that it needs nothing but glibc: the copy scripts/build_wheel.sh puts into the Python wheel
+# (bundled/ in the build tree; not installed). Another link of the objects, not another compile.
+add_library(meshdenoise_bundled SHARED $<TARGET_OBJECTS:mdn_objects>)
+set_target_properties(meshdenoise_bundled PROPERTIES OUTPUT_NAME meshdenoise
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bundled)
+target_link_options(meshdenoise_bundled PRIVATE -static-libstdc++ -static-libgcc)
+foreach(target meshdenoise meshdenoise_bundled)
+  set_target_properties(${target} PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
+  # Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out).
+  target_link_options(${target} PRIVATE
+    "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map"
+    "LINKER:--no-undefined")
+  target_link_libraries(${target} PRIVATE ${MDN_PRIVATE_DEPS})
+endforeach()
 
 add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)

@@ -61,6 +61,13 @@ if(mdn_pythons)
                    ${CMAKE_CURRENT_SOURCE_DIR}/python ${mdn_library} ${mdn_pythons})
   set_tests_properties(python_install PROPERTIES TIMEOUT 180 LABELS bindings
                        ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  # scripts/build_wheel.sh on this build tree (Debian's python3 packs it), then pip install
+  # --no-index of the wheel into a fresh venv of each interpreter and the unit tests there.
+  add_test(NAME python_wheel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/check_wheel.sh
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/python-wheel
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python ${mdn_pythons})
+  set_tests_properties(python_wheel PROPERTIES TIMEOUT 300 LABELS bindings)
 endif()
 
 # ---- Rust --------------------------------------------------------------------------------------
@@ -80,8 +87,9 @@ add_test(NAME c_example
                  ${CMAKE_CURRENT_SOURCE_DIR}/c/denoise_off.c ${CMAKE_C_COMPILER})
 set_tests_properties(c_example PROPERTIES TIMEOUT 120 LABELS bindings)
 
-# cmake --install on the build tree rewrites its install_manifest.txt: one at a time.
-foreach(test python_install rust_binding c_example)
+# cmake --install on the build tree rewrites its install_manifest.txt, and python_wheel runs
+# cmake --build on it (for meshdenoise_bundled, current unless the sources changed): one at a time.
+foreach(test python_install python_wheel rust_binding c_example)
   if(TEST ${test})
     set_tests_properties(${test} PROPERTIES RESOURCE_LOCK build_tree_install)
   endif()
