@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Runs the Rust workspace's tests and its OFF example, first against the build tree's library
-# (MESHDENOISE_LIB_DIR), then against a copy installed with cmake --install: once more through
-# MESHDENOISE_LIB_DIR, and once through pkg-config alone. Each binary carries an rpath (set by
-# build.rs), so nothing needs LD_LIBRARY_PATH; ldd checks which library the example loads.
+# (MESHDENOISE_LIB_DIR; the tests also with the `static` feature), then against a copy installed
+# with cmake --install: once more through MESHDENOISE_LIB_DIR, and once through pkg-config alone.
+# Each binary carries an rpath (set by build.rs), so nothing needs LD_LIBRARY_PATH; ldd checks
+# which library the example loads. Last, a throwaway dependent crate (a path dependency on
+# meshdenoise) is run with cargo run, found through pkg-config at build time and nothing at run
+# time: linked dynamically (it must map the installed library) and with its `static` feature
+# (it must not depend on libmeshdenoise, whether started by cargo or by hand).
 # Usage: check_rust.sh CARGO CMAKE BUILD_DIR BUILT_LIB_DIR WORK_DIR RUST_SOURCE_DIR
 set -euo pipefail
 cargo=$1 cmake=$2 build=$3 built_libdir=$4 work=$5 source=$6
@@ -53,6 +57,7 @@ example() { # example LABEL EXPECTED_LIBDIR [cargo environment...]
 
 echo "== against the build tree: $built_libdir"
 MESHDENOISE_LIB_DIR="$built_libdir" "$cargo" test --offline
+MESHDENOISE_LIB_DIR="$built_libdir" "$cargo" test --offline -q -p meshdenoise --features static
 example build "$built_libdir" MESHDENOISE_LIB_DIR="$built_libdir"
 
 echo "== against an installed copy"
@@ -65,4 +70,63 @@ example installed "$libdir" MESHDENOISE_LIB_DIR="$libdir"
 
 echo "== found through pkg-config only"
 example pkg-config "$work/prefix/lib" PKG_CONFIG_PATH="$PKG_CONFIG_PATH"
+
+echo "== a dependent crate, run by cargo run with no library path set"
+dependent=$work/dependent
+rm -rf "$dependent"
+mkdir -p "$dependent/src"
+cat >"$dependent/Cargo.toml" <<EOF
+[package]
+name = "meshdenoise-dependent"
+version = "0.0.0"
+edition = "2021"
+publish = false
+
+[features]
+static = ["meshdenoise/static"]
+
+[dependencies]
+meshdenoise = { path = "$source/meshdenoise" }
+
+[workspace]
+EOF
+# Denoises a tetrahedron, then prints the libmeshdenoise files mapped into the process.
+cat >"$dependent/src/main.rs" <<'EOF'
+use meshdenoise::Method;
+
+fn main() {
+    let vertices = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, -1.0, -1.0]];
+    let triangles = [[0, 1, 2], [0, 3, 1], [1, 3, 2], [0, 2, 3]];
+    let smooth = meshdenoise::denoise(&vertices, &triangles, Method::Taubin).expect("denoise");
+    assert!(smooth.len() == 4 && smooth != vertices);
+    let maps = std::fs::read_to_string("/proc/self/maps").expect("/proc/self/maps");
+    let mut mapped: Vec<&str> = maps
+        .lines()
+        .filter_map(|line| line.split_whitespace().nth(5))
+        .filter(|path| path.contains("libmeshdenoise"))
+        .collect();
+    mapped.dedup();
+    println!("denoised; mapped: [{}]", mapped.join(" "));
+}
+EOF
+run_dependent() { # run_dependent [cargo run arguments...]: prints the dependent's output
+  (cd "$dependent" && "$cargo" run --offline -q "$@")
+}
+installed=$(realpath "$libdir/libmeshdenoise.so.0")
+out=$(run_dependent)
+echo "dynamic: $out"
+[ "$out" = "denoised; mapped: [$installed]" ] ||
+  { echo "FAIL: the dynamic dependent did not run on $installed" >&2; exit 1; }
+out=$(run_dependent --features static)
+echo "static: $out"
+[ "$out" = "denoised; mapped: []" ] ||
+  { echo "FAIL: the static dependent mapped a shared libmeshdenoise" >&2; exit 1; }
+binary=$CARGO_TARGET_DIR/debug/meshdenoise-dependent
+needed=$(ldd "$binary")
+if grep -q libmeshdenoise <<<"$needed"; then
+  echo "FAIL: the static dependent depends on libmeshdenoise: $needed" >&2
+  exit 1
+fi
+[ "$("$binary")" = "denoised; mapped: []" ] || { echo "FAIL: $binary alone" >&2; exit 1; }
+echo "dependent crate ok (dynamic through cargo run; static standalone)"
 echo "rust binding ok"
