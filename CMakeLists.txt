@@ -43,7 +43,8 @@ if(MDN_WITH_CHOLMOD)
   pkg_check_modules(CHOLMOD REQUIRED IMPORTED_TARGET cholmod)
 endif()
 
-set(MDN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+option(MDN_WARNINGS_AS_ERRORS "Fail the build on a compiler warning (the clang builds of the tests)" OFF)
+set(MDN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow $<$<BOOL:${MDN_WARNINGS_AS_ERRORS}>:-Werror>)
 
 # ---- the library: one object library, packaged as shared and static --------------------------
 file(GLOB_RECURSE MDN_CORE_SOURCES CONFIGURE_DEPENDS

@@ -1,6 +1,7 @@
 #include "core/locality.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 
@@ -24,18 +25,33 @@ public:
         lo_ = p.colwise().minCoeff().transpose();
         const Vec3 extent = p.colwise().maxCoeff().transpose() - lo_;
         const double largest = extent.maxCoeff();
-        scale_ = largest > 0 ? ((1 << 21) - 1) / largest : 0.0;
+        const double cells = (1 << 21) - 1;
+        // A tiny (subnormal) extent would make the scale infinite, and inf or NaN is no
+        // integer: the offsets are then first multiplied, exactly, by a power of two that
+        // brings the extent to 2^-512 (2^+-1023 is the most a double holds).
+        if (largest > 0 && !std::isfinite(cells / largest))
+            unit_ = std::ldexp(1.0, -512 - std::ilogb(largest));
+        scale_ = largest > 0 ? cells / (largest * unit_) : 0.0;
     }
     std::uint64_t operator()(const Vec3 &x) const {
         std::uint64_t code = 0;
         for (int k = 0; k < 3; ++k)
-            code |= spread_bits(static_cast<std::uint64_t>((x[k] - lo_[k]) * scale_)) << k;
+            code |= spread_bits(cell((x[k] - lo_[k]) * unit_ * scale_)) << k;
         return code;
     }
 
 private:
+    // The cell of an offset. A face centre of coordinates near the largest double overflows to
+    // +-inf: it lands in the last or the first cell (a cast would be undefined behaviour).
+    static std::uint64_t cell(double offset) {
+        constexpr std::uint64_t last = (1 << 21) - 1;
+        return offset >= static_cast<double>(last) ? last
+               : offset > 0.0                      ? static_cast<std::uint64_t>(offset)
+                                                   : 0;
+    }
+
     Vec3 lo_;
-    double scale_;
+    double unit_ = 1.0, scale_;
 };
 
 // Indices 0..n-1 sorted by key, ties by index (deterministic).

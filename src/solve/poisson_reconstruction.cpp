@@ -163,9 +163,12 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
                                   const SpdSolver::IterationReport &report) const {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     const int unknowns = static_cast<int>(free_vertex_.size());
+    // Every write to the fresh n x 3 result runs in parallel loops (with their heartbeat): a
+    // serial pass over it page-faulted for 0.25 s at 1.66M vertices without a progress report.
     out.resize(n, 3);
-    for (int v = 0; v < n; ++v)
+    parallel_for(threads_, n, [&](int v) {
         if (fixed_index_[v] >= 0) out.row(v) = fixed_positions_.row(fixed_index_[v]);
+    });
     if (unknowns == 0) return;
     const int *outer = stiffness_.outerIndexPtr(), *inner = stiffness_.innerIndexPtr();
     const double *k = stiffness_.valuePtr();
@@ -201,8 +204,7 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
         guess.row(j) = anchor.row(vj);
     });
     const Eigen::MatrixXd x = solver_.solve(rhs, guess, report);
-    for (int j = 0; j < unknowns; ++j)
-        out.row(free_vertex_[j]) = x.row(j);
+    parallel_for(threads_, unknowns, [&](int j) { out.row(free_vertex_[j]) = x.row(j); });
 }
 
 } // namespace mdn

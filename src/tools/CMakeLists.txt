@@ -6,8 +6,11 @@ add_library(mdn_tools STATIC mesh_data.cpp mesh_formats.cpp mesh_io.cpp)
 target_include_directories(mdn_tools PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mdn_tools PRIVATE ${MDN_WARNINGS})
 target_link_libraries(mdn_tools PUBLIC OpenMeshCore)
-# GCC 12 reports a false maybe-uninitialized inside OpenMesh's property vectors.
-set_source_files_properties(mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# GCC 12 reports a false maybe-uninitialized inside OpenMesh's property vectors (clang has no
+# such warning, nor the option).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(mesh_io.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 
 add_executable(meshdenoise_cli meshdenoise_cli.cpp)
 set_target_properties(meshdenoise_cli PROPERTIES OUTPUT_NAME meshdenoise)
