@@ -59,17 +59,37 @@ set(MDN_PRIVATE_DEPS Threads::Threads $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::C
 add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
 set_target_properties(meshdenoise PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
-# Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out).
-target_link_options(meshdenoise PRIVATE
-  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map"
-  "LINKER:--no-undefined")
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(WIN32)
+  # meshdenoise.dll, as an MSVC build names it and ctypes.util.find_library looks for it; the
+  # header's __declspec(dllexport) selects the exports (once a symbol is marked, the linker
+  # exports no other), and a DLL cannot link with undefined symbols anyway.
+  set_target_properties(meshdenoise PROPERTIES PREFIX "")
+else()
+  # Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out),
+  # where the linker takes a GNU version script (not Apple's ld: there visibility alone decides).
+  include(CheckLinkerFlag)
+  set(mdn_exports_map ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
+  check_linker_flag(CXX "LINKER:--version-script=${mdn_exports_map}" MDN_LINKER_VERSION_SCRIPT)
+  check_linker_flag(CXX "LINKER:--no-undefined" MDN_LINKER_NO_UNDEFINED)
+  if(MDN_LINKER_VERSION_SCRIPT)
+    set_target_properties(meshdenoise PROPERTIES LINK_DEPENDS ${mdn_exports_map})
+    target_link_options(meshdenoise PRIVATE "LINKER:--version-script=${mdn_exports_map}")
+  endif()
+  if(MDN_LINKER_NO_UNDEFINED)
+    target_link_options(meshdenoise PRIVATE "LINKER:--no-undefined")
+  endif()
+endif()
 target_link_libraries(meshdenoise PRIVATE ${MDN_PRIVATE_DEPS})
 
 add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)
-set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+# libmeshdenoise.a beside the shared library; MSVC's meshdenoise.lib is the DLL's import library.
+if(NOT MSVC)
+  set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+endif()
+# On Windows a caller of the archive must not declare the functions dllimport (the header).
+target_compile_definitions(meshdenoise_static INTERFACE MDN_STATIC)
 target_link_libraries(meshdenoise_static PUBLIC ${MDN_PRIVATE_DEPS})
 
 foreach(target meshdenoise meshdenoise_static)
@@ -134,7 +154,8 @@ if(MDN_BUILD_TESTS)
   # The library again with its fault points armed-able (core/fault_injection.hpp), for tests only.
   add_library(meshdenoise_faults STATIC ${MDN_CORE_SOURCES})
   target_include_directories(meshdenoise_faults PUBLIC include src)
-  target_compile_definitions(meshdenoise_faults PUBLIC MDN_FAULT_INJECTION PRIVATE MDN_BUILDING_LIBRARY)
+  target_compile_definitions(meshdenoise_faults PUBLIC MDN_FAULT_INJECTION MDN_STATIC
+                                             PRIVATE MDN_BUILDING_LIBRARY)
   target_compile_options(meshdenoise_faults PRIVATE ${MDN_WARNINGS})
   target_link_libraries(meshdenoise_faults PUBLIC Eigen3::Eigen ${MDN_PRIVATE_DEPS})
   enable_testing()
