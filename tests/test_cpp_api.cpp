@@ -29,9 +29,10 @@ struct Shape {
 // A bumpy torus grid: deterministic "noise" without any helper library.
 Shape torus(int nu, int nv) {
     Shape s;
+    const double pi = std::acos(-1.0); // M_PI is POSIX, not C++
     for (int i = 0; i < nu; ++i)
         for (int j = 0; j < nv; ++j) {
-            const double a = 2 * M_PI * i / nu, b = 2 * M_PI * j / nv;
+            const double a = 2 * pi * i / nu, b = 2 * pi * j / nv;
             const double r = 0.4 + 0.01 * std::sin(37.0 * i + 11.0 * j);
             s.xyz.insert(s.xyz.end(), {(1 + r * std::cos(b)) * std::cos(a),
                                        (1 + r * std::cos(b)) * std::sin(a), r * std::sin(b)});

@@ -9,10 +9,20 @@
 #include <chrono>
 #include <thread>
 
+#if defined(_WIN32)
+#ifndef NOMINMAX // libstdc++ defines it on MinGW: std::max, not windows.h's macro
+#define NOMINMAX
+#endif
+#define WIN32_LEAN_AND_MEAN
+#include <windows.h>
+// windows.h first: tlhelp32.h needs its types.
+#include <tlhelp32.h>
+#else
 #include <dirent.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#endif
 
 using test::MeshData;
 
@@ -239,8 +249,20 @@ constexpr int kSanitizerThreads = 1;
 constexpr int kSanitizerThreads = 0;
 #endif
 
-// The threads of this process now (/proc/self/task).
+// The threads of this process now (Linux: /proc/self/task; Windows: a snapshot of the system's
+// threads).
 int process_threads() {
+#if defined(_WIN32)
+    const HANDLE snapshot = CreateToolhelp32Snapshot(TH32CS_SNAPTHREAD, 0);
+    if (snapshot == INVALID_HANDLE_VALUE) return -1;
+    THREADENTRY32 entry;
+    entry.dwSize = sizeof entry;
+    int count = 0;
+    for (BOOL more = Thread32First(snapshot, &entry); more; more = Thread32Next(snapshot, &entry))
+        count += entry.th32OwnerProcessID == GetCurrentProcessId();
+    CloseHandle(snapshot);
+    return count;
+#else
     DIR *dir = opendir("/proc/self/task");
     if (!dir) return -1;
     int count = 0;
@@ -248,6 +270,7 @@ int process_threads() {
         count += entry->d_name[0] != '.';
     closedir(dir);
     return count;
+#endif
 }
 
 // threads = 1024 on a machine with fewer processors runs one thread per processor (no more
@@ -285,6 +308,7 @@ void test_threads_capped_at_processors(void **) {
     }
 }
 
+#if !defined(_WIN32)
 // A process that may not create threads (RLIMIT_NPROC reached; as root, after dropping to an
 // unprivileged user, since the limit does not bind root) still denoises: the call runs on the
 // calling thread and gives the same result. Before issue #13, libgomp killed the process.
@@ -326,6 +350,7 @@ void test_thread_creation_failure_is_survived(void **) {
     assert_true(WIFEXITED(status));
     assert_int_equal(WEXITSTATUS(status), 0);
 }
+#endif
 
 // Hostile shapes cannot make the work super-linear (issue #13: k triangles on one edge built
 // k^2 face-neighbour pairs; a hub vertex or a fan of slivers filled every window): the
@@ -333,17 +358,18 @@ void test_thread_creation_failure_is_survived(void **) {
 // is counted, not timed (times are in bench/hostile.py).
 void test_hostile_shapes_stay_linear(void **) {
     const int pages = 5000;
+    const double pi = std::acos(-1.0);
     MeshData book; // `pages` triangles on the edge (0, 1)
     book.xyz = {0, 0, 0, 1, 0, 0};
     for (int p = 0; p < pages; ++p) {
-        const double a = 2.0 * M_PI * p / pages;
+        const double a = 2.0 * pi * p / pages;
         book.xyz.insert(book.xyz.end(), {0.5, std::cos(a), std::sin(a)});
         book.triangles.insert(book.triangles.end(), {0, 1, static_cast<std::uint32_t>(p + 2)});
     }
     MeshData fan; // a hub of valence `pages` inside a disc of slivers
     fan.xyz = {0, 0, 0};
     for (int p = 0; p < pages; ++p) {
-        const double a = 2.0 * M_PI * p / pages;
+        const double a = 2.0 * pi * p / pages;
         fan.xyz.insert(fan.xyz.end(), {std::cos(a), std::sin(a), 0.01 * std::sin(7 * a)});
         fan.triangles.insert(fan.triangles.end(),
                              {0, static_cast<std::uint32_t>(p + 1),
@@ -388,7 +414,10 @@ int main() {
         cmocka_unit_test(test_concurrent_handles),
         cmocka_unit_test(test_hostile_shapes_stay_linear),
         cmocka_unit_test(test_threads_capped_at_processors),
+// Windows has no limit on a process's threads to set (nor fork).
+#if !defined(_WIN32)
         cmocka_unit_test(test_thread_creation_failure_is_survived),
+#endif
     };
     // scripts/tsan.sh runs one test at a time.
     if (const char *filter = std::getenv("MDN_TEST_FILTER")) cmocka_set_test_filter(filter);
