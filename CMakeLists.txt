@@ -7,6 +7,13 @@ include(CMakePackageConfigHelpers)
 
 option(MDN_BUILD_TOOLS "Build the meshdenoise command-line tools" ON)
 option(MDN_BUILD_TESTS "Build the test suite" ON)
+# A cross build runs its tests on the target (CMAKE_CROSSCOMPILING_EMULATOR, e.g. wine): the
+# test programs and the C example, not the tests of the host's tools, interpreters and packaging.
+if(CMAKE_CROSSCOMPILING)
+  option(MDN_TESTS_TARGET_ONLY "Build only the tests that run on the target machine" ON)
+else()
+  option(MDN_TESTS_TARGET_ONLY "Build only the tests that run on the target machine" OFF)
+endif()
 option(MDN_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for the factorisation (GPL parts: off by default)" OFF)
 option(MDN_BUILD_FUZZER "Build the libFuzzer target (clang; scripts/fuzz.sh)" OFF)
 

@@ -3,6 +3,20 @@
 # prefixes of their own under this directory's binary dir (never the prefix that
 # test_install_consumers uses). Included from the top level inside if(MDN_BUILD_TESTS).
 
+if(MDN_TESTS_TARGET_ONLY)
+  # The C example built here (the host's test builds it against an installed copy with
+  # pkg-config) and run on the target through the emulator, with the host test's checks.
+  add_executable(denoise_off c/denoise_off.c)
+  set_target_properties(denoise_off PROPERTIES C_STANDARD 11 C_EXTENSIONS OFF)
+  target_compile_options(denoise_off PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_link_libraries(denoise_off PRIVATE meshdenoise)
+  add_test(NAME c_example
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/c/run_c_example.sh ${CMAKE_CURRENT_BINARY_DIR}/c-example
+                   ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:denoise_off>)
+  set_tests_properties(c_example PROPERTIES TIMEOUT 120 LABELS bindings)
+  return()
+endif()
+
 set(mdn_library $<TARGET_FILE:meshdenoise>)
 set(mdn_library_dir $<TARGET_FILE_DIR:meshdenoise>)
 

@@ -5,6 +5,17 @@ if(NOT TARGET cmocka::cmocka)
                         INTERFACE_INCLUDE_DIRECTORIES "${CMOCKA_INCLUDE_DIR}")
 endif()
 
+# Of the tools, the cmocka tests need the generated shapes, the noise and the metrics
+# (src/tools/mesh_data.cpp, no OpenMesh): without the tools, that file alone.
+if(TARGET mdn_tools)
+  set(mdn_test_tools mdn_tools)
+else()
+  add_library(mdn_test_shapes STATIC ${PROJECT_SOURCE_DIR}/src/tools/mesh_data.cpp)
+  target_include_directories(mdn_test_shapes PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(mdn_test_shapes PRIVATE ${MDN_WARNINGS})
+  set(mdn_test_tools mdn_test_shapes)
+endif()
+
 # cmocka tests: one executable per concern.
 function(mdn_add_cmocka_test name)
   cmake_parse_arguments(ARG "" "LIBRARY" "" ${ARGN})
@@ -13,7 +24,7 @@ function(mdn_add_cmocka_test name)
   endif()
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${MDN_WARNINGS})
-  target_link_libraries(${name} PRIVATE mdn_tools mdn_internal ${ARG_LIBRARY} cmocka::cmocka)
+  target_link_libraries(${name} PRIVATE ${mdn_test_tools} mdn_internal ${ARG_LIBRARY} cmocka::cmocka)
   # Real meshes (scripts/fetch_data.sh) make some tests stronger; absent, those tests skip.
   target_compile_definitions(${name} PRIVATE MDN_DATA_DIR="${PROJECT_SOURCE_DIR}/.cache/data/meshes")
   add_test(NAME ${name} COMMAND ${name})
@@ -21,11 +32,13 @@ endfunction()
 
 mdn_add_cmocka_test(test_api)
 mdn_add_cmocka_test(test_smoothing)
-mdn_add_cmocka_test(test_gradient_nlm)
 mdn_add_cmocka_test(test_comparison_methods)
 mdn_add_cmocka_test(test_robustness)
 mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
+if(TARGET mdn_tools) # one test reads a mesh file
+  mdn_add_cmocka_test(test_gradient_nlm)
+endif()
 
 # The C++ header as an application sees it: the public include directory and the shared library
 # only, strict warnings.
@@ -47,13 +60,20 @@ add_library(test_header_cxx17 OBJECT test_header_cxx17.cpp)
 target_compile_options(test_header_cxx17 PRIVATE -Wall -Wextra -pedantic -Werror)
 target_include_directories(test_header_cxx17 PRIVATE ${PROJECT_SOURCE_DIR}/include)
 
-# The shared object exports only mdn_* and carries the SONAME.
+# The shared library exports only mdn_* and carries the SONAME (a DLL: links no MinGW runtime).
 add_test(NAME test_exports
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:meshdenoise>)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:meshdenoise>
+                 ${CMAKE_OBJDUMP})
+
+if(MDN_TESTS_TARGET_ONLY)
+  return()
+endif()
 
 # The command-line tool: help, formats, errors.
-add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
-         $<TARGET_FILE:meshdenoise_cli>)
+if(TARGET meshdenoise_cli)
+  add_test(NAME test_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_cli.sh
+           $<TARGET_FILE:meshdenoise_cli>)
+endif()
 
 # Install into a temporary prefix; build a pkg-config C consumer and a find_package consumer.
 add_test(NAME test_install_consumers
@@ -65,10 +85,12 @@ add_test(NAME test_install_consumers
 set_tests_properties(test_install_consumers PROPERTIES RESOURCE_LOCK build_tree_install)
 
 # README's parameter table and C example stay true.
-add_test(NAME test_readme
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
-                 $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
-                 $<TARGET_FILE_DIR:meshdenoise>)
+if(TARGET meshdenoise_cli)
+  add_test(NAME test_readme
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
+                   $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
+                   $<TARGET_FILE_DIR:meshdenoise>)
+endif()
 
 # The committed .clang-format is applied to every C/C++ file.
 add_test(NAME test_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
