@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Cross-builds the library for 64-bit Windows with Debian's mingw-w64 into build-windows/:
+# meshdenoise.dll with its import library, the static archive, the C example and the cmocka
+# tests (no tools: they need OpenMesh). Where wine is installed, runs the test suite of the cross
+# build under it: the C example, the cmocka tests, the DLL's exports. Debian has no cmocka for
+# MinGW: it is built from Debian's source package (apt-get source, through an apt configuration
+# of the script's own). As root it installs the Debian packages it needs; otherwise it prints
+# the apt-get command. Exits non-zero on any failure.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$root/build-windows
+jobs=$(nproc)
+
+# ---- Debian packages -----------------------------------------------------------------------------
+# dpkg-dev: apt-get source unpacks with dpkg-source. wine: the wrapper that runs wine64's loader.
+build_packages=(cmake make dpkg-dev libeigen3-dev g++-mingw-w64-x86-64-posix
+                gcc-mingw-w64-x86-64-posix)
+wine_packages=(wine wine64)
+missing_of() {
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
+mapfile -t missing < <(missing_of "${build_packages[@]}" "${wine_packages[@]}")
+if [ ${#missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ]; then
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+elif [ ${#missing[@]} -gt 0 ]; then
+  mapfile -t missing_build < <(missing_of "${build_packages[@]}")
+  if [ ${#missing_build[@]} -gt 0 ]; then
+    echo "missing Debian packages; run as root: apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "without wine the build is not tested; as root: apt-get install ${missing[*]}" >&2
+fi
+
+# ---- cmocka for MinGW, from Debian's source package ----------------------------------------------
+cmocka=$build/cmocka
+if [ ! -f "$cmocka/prefix/lib/cmake/cmocka/cmocka-config.cmake" ]; then
+  rm -rf "$cmocka"
+  mkdir -p "$cmocka/apt/lists/partial" "$cmocka/apt/cache" "$cmocka/source"
+  # A deb-src entry in a sources list of our own: the system's apt configuration is untouched.
+  codename=$(sed -n "s/^VERSION_CODENAME=//p" /etc/os-release)
+  echo "deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg]" \
+       "${MDN_DEBIAN_MIRROR:-http://deb.debian.org/debian} $codename main" >"$cmocka/apt/sources.list"
+  apt_options=(-o "Dir::Etc::SourceList=$cmocka/apt/sources.list"
+               -o "Dir::Etc::SourceParts=$cmocka/apt/sources.list.d"
+               -o "Dir::State::Lists=$cmocka/apt/lists" -o "Dir::Cache=$cmocka/apt/cache"
+               -o "APT::Sandbox::User=$(id -un)")
+  apt-get "${apt_options[@]}" update -qq
+  (cd "$cmocka/source" && apt-get "${apt_options[@]}" source -qq cmocka)
+  source_dir=$(find "$cmocka/source" -mindepth 1 -maxdepth 1 -type d -name 'cmocka-*')
+  echo "cmocka: $(basename "$source_dir") from Debian's source package"
+  cmake -S "$source_dir" -B "$cmocka/build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/mingw-w64.cmake" \
+        -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$cmocka/prefix" \
+        -DWITH_EXAMPLES=OFF -DUNIT_TESTING=OFF >/dev/null
+  cmake --build "$cmocka/build" -j"$jobs" >/dev/null
+  cmake --install "$cmocka/build" >/dev/null
+  # cmocka 1.1.5's cmocka-config.cmake names the import library cmocka.dll.a; its build writes
+  # libcmocka.dll.a.
+  cp "$cmocka/prefix/lib/libcmocka.dll.a" "$cmocka/prefix/lib/cmocka.dll.a"
+fi
+
+# ---- the library, the C example and the tests ----------------------------------------------------
+wine=$(command -v wine || true)
+# Every program and the DLLs in one directory: Windows finds a program's DLLs beside it.
+cmake -S "$root" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/mingw-w64.cmake" \
+      -DCMAKE_BUILD_TYPE=Release -DMDN_BUILD_TOOLS=OFF -DMDN_TESTS_TARGET_ONLY=ON \
+      -Dcmocka_DIR="$cmocka/prefix/lib/cmake/cmocka" \
+      -DCMAKE_RUNTIME_OUTPUT_DIRECTORY="$build/bin" \
+      ${wine:+-DCMAKE_CROSSCOMPILING_EMULATOR="$wine"} >/dev/null
+cmake --build "$build" -j"$jobs"
+cp "$cmocka/prefix/bin/cmocka.dll" "$build/bin/"
+echo "built (bytes):"
+for file in "$build/bin/meshdenoise.dll" "$build/libmeshdenoise.dll.a" "$build/libmeshdenoise.a" \
+            "$build"/bin/*.exe; do
+  printf '  %9d  %s\n' "$(stat -c %s "$file")" "${file#"$root"/}"
+done
+# The programs need only the DLLs beside them and Windows' own: the MinGW runtime DLLs
+# (libstdc++-6, libgcc_s_seh-1, libwinpthread-1) are linked in, and only their names start "lib".
+for program in "$build"/bin/*.exe; do
+  imported=$(x86_64-w64-mingw32-objdump -p "$program" | awk '/DLL Name:/ {print $3}' | sort)
+  runtime=$(grep -iE '^lib' <<<"$imported" || true)
+  [ -z "$runtime" ] || { echo "FAIL: $(basename "$program") imports $runtime" >&2; exit 1; }
+done
+echo "denoise_off.exe imports: $(x86_64-w64-mingw32-objdump -p "$build/bin/denoise_off.exe" |
+                                 awk '/DLL Name:/ {printf "%s ", $3}')"
+
+# ---- under wine ----------------------------------------------------------------------------------
+if [ -z "$wine" ]; then
+  echo "wine is not installed: nothing was run"
+  exit 0
+fi
+export WINEPREFIX=$build/wine WINEDEBUG=-all WINEARCH=win64
+# No Mono or Gecko installer prompts, and no X display: the tests are console programs.
+export WINEDLLOVERRIDES="mscoree,mshtml="
+unset DISPLAY WAYLAND_DISPLAY
+if [ ! -d "$WINEPREFIX" ]; then
+  echo "creating the wine prefix $WINEPREFIX"
+  start=$(date +%s)
+  "$wine" wineboot --init
+  wineserver --wait
+  echo "wine prefix created in $(($(date +%s) - start)) s"
+fi
+ctest --test-dir "$build" --output-on-failure -j"$jobs"
