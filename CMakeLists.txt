@@ -19,6 +19,13 @@ include(CMakePackageConfigHelpers)
 
 option(MDN_BUILD_TOOLS "Build the meshdenoise command-line tools" ON)
 option(MDN_BUILD_TESTS "Build the test suite" ON)
+# A cross build runs its tests on the target (CMAKE_CROSSCOMPILING_EMULATOR, e.g. wine): the
+# test programs and the C example, not the tests of the host's tools, interpreters and packaging.
+if(CMAKE_CROSSCOMPILING)
+  option(MDN_TESTS_TARGET_ONLY "Build only the tests that run on the target machine" ON)
+else()
+  option(MDN_TESTS_TARGET_ONLY "Build only the tests that run on the target machine" OFF)
+endif()
 option(MDN_WITH_CHOLMOD "Use SuiteSparse CHOLMOD for the factorisation (GPL parts: off by default)" OFF)
 option(MDN_BUILD_FUZZER "Build the libFuzzer target (clang; scripts/fuzz.sh)" OFF)
 
@@ -71,27 +78,52 @@ endif()
 set(MDN_PRIVATE_DEPS Threads::Threads $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
 add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
-# The same shared object linked with the C++ runtime inside (-static-libstdc++ -static-libgcc),
-# so that it needs nothing but glibc: the copy scripts/build_wheel.sh puts into the Python wheel
-# (bundled/ in the build tree; not installed). Another link of the objects, not another compile.
-add_library(meshdenoise_bundled SHARED $<TARGET_OBJECTS:mdn_objects>)
-set_target_properties(meshdenoise_bundled PROPERTIES OUTPUT_NAME meshdenoise
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bundled)
-target_link_options(meshdenoise_bundled PRIVATE -static-libstdc++ -static-libgcc)
-foreach(target meshdenoise meshdenoise_bundled)
+set(mdn_shared_targets meshdenoise)
+if(NOT WIN32)
+  # The same shared object linked with the C++ runtime inside (-static-libstdc++ -static-libgcc),
+  # so that it needs nothing but glibc: the copy scripts/build_wheel.sh puts into the Python
+  # wheel (bundled/ in the build tree; not installed). Another link of the objects, not another
+  # compile. (On Windows the DLL itself carries the runtime: cmake/mingw-w64.cmake.)
+  add_library(meshdenoise_bundled SHARED $<TARGET_OBJECTS:mdn_objects>)
+  set_target_properties(meshdenoise_bundled PROPERTIES OUTPUT_NAME meshdenoise
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bundled)
+  target_link_options(meshdenoise_bundled PRIVATE -static-libstdc++ -static-libgcc)
+  list(APPEND mdn_shared_targets meshdenoise_bundled)
+  # Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out),
+  # where the linker takes a GNU version script (not Apple's ld: there visibility alone decides).
+  include(CheckLinkerFlag)
+  set(mdn_exports_map ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
+  check_linker_flag(CXX "LINKER:--version-script=${mdn_exports_map}" MDN_LINKER_VERSION_SCRIPT)
+  check_linker_flag(CXX "LINKER:--no-undefined" MDN_LINKER_NO_UNDEFINED)
+endif()
+foreach(target ${mdn_shared_targets})
   set_target_properties(${target} PROPERTIES
-    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-    LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map)
-  # Only mdn_* leaves the shared object (libstdc++ template instances would otherwise leak out).
-  target_link_options(${target} PRIVATE
-    "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/api/exports.map"
-    "LINKER:--no-undefined")
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  if(WIN32)
+    # meshdenoise.dll, as an MSVC build names it and ctypes.util.find_library looks for it; the
+    # header's __declspec(dllexport) selects the exports (once a symbol is marked, the linker
+    # exports no other), and a DLL cannot link with undefined symbols anyway.
+    set_target_properties(${target} PROPERTIES PREFIX "")
+  else()
+    if(MDN_LINKER_VERSION_SCRIPT)
+      set_target_properties(${target} PROPERTIES LINK_DEPENDS ${mdn_exports_map})
+      target_link_options(${target} PRIVATE "LINKER:--version-script=${mdn_exports_map}")
+    endif()
+    if(MDN_LINKER_NO_UNDEFINED)
+      target_link_options(${target} PRIVATE "LINKER:--no-undefined")
+    endif()
+  endif()
   target_link_libraries(${target} PRIVATE ${MDN_PRIVATE_DEPS})
 endforeach()
 
 add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)
-set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+# libmeshdenoise.a beside the shared library; MSVC's meshdenoise.lib is the DLL's import library.
+if(NOT MSVC)
+  set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+endif()
+# On Windows a caller of the archive must not declare the functions dllimport (the header).
+target_compile_definitions(meshdenoise_static INTERFACE MDN_STATIC)
 target_link_libraries(meshdenoise_static PUBLIC ${MDN_PRIVATE_DEPS})
 
 foreach(target meshdenoise meshdenoise_static)
@@ -165,7 +197,8 @@ if(MDN_BUILD_TESTS)
   # The library again with its fault points armed-able (core/fault_injection.hpp), for tests only.
   add_library(meshdenoise_faults STATIC ${MDN_CORE_SOURCES})
   target_include_directories(meshdenoise_faults PUBLIC include src)
-  target_compile_definitions(meshdenoise_faults PUBLIC MDN_FAULT_INJECTION PRIVATE MDN_BUILDING_LIBRARY)
+  target_compile_definitions(meshdenoise_faults PUBLIC MDN_FAULT_INJECTION MDN_STATIC
+                                             PRIVATE MDN_BUILDING_LIBRARY)
   target_compile_options(meshdenoise_faults PRIVATE ${MDN_WARNINGS})
   target_link_libraries(meshdenoise_faults PUBLIC Eigen3::Eigen ${MDN_PRIVATE_DEPS})
   enable_testing()

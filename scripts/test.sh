@@ -8,8 +8,10 @@
 #     memcheck on the C API tests (scripts/sanitize.sh);
 #  4. ThreadSanitizer over the concurrency tests (scripts/tsan.sh);
 #  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
-#  6. shipping: the ABI against its baseline (scripts/check_abi.sh), the Debian packages built,
-#     installed with apt-get and consumed from /usr (scripts/build_deb.sh --install-test; root);
+#  6. shipping: the Windows cross build (mingw-w64) and its tests under wine
+#     (scripts/cross_windows.sh), the ABI against its baseline (scripts/check_abi.sh), the Debian
+#     packages built, installed with apt-get and consumed from /usr (scripts/build_deb.sh
+#     --install-test; root);
 # then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -24,6 +26,7 @@ if [ "$status" -eq 0 ]; then
   "$root/scripts/tsan.sh"
   "$root/scripts/fuzz.sh"
   echo "sanitizers, valgrind and fuzzing: clean"
+  "$root/scripts/cross_windows.sh"
   "$root/scripts/check_abi.sh"
   if [ "$(id -u)" -eq 0 ]; then
     "$root/scripts/build_deb.sh" --install-test
