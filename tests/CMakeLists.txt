@@ -25,6 +25,7 @@ mdn_add_cmocka_test(test_gradient_nlm)
 mdn_add_cmocka_test(test_comparison_methods)
 mdn_add_cmocka_test(test_robustness)
 mdn_add_cmocka_test(test_components)
+mdn_add_cmocka_test(test_tiles)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
 
 # The C++ header as an application sees it: the public include directory and the shared library

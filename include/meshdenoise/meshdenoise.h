@@ -326,6 +326,97 @@ MDN_API mdn_status mdn_mesh_set_vertices(mdn_mesh *mesh, const double *xyz, size
 MDN_API mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_scalar scalar,
                                                  size_t stride_bytes, size_t vertex_count);
 
+/* ------------------------------------------------------------------------------------------ */
+/* Tiled denoising (appended in 0.1): a mesh too large for one process, denoised as overlapping */
+/* tiles that any process can run with mdn_mesh_create() and mdn_denoise(), then stitched.     */
+/* ------------------------------------------------------------------------------------------ */
+
+/* A plan of tiles. Each tile is a core of the mesh's vertices, which the tile writes back, and a
+ * halo: the vertices within halo_width mean edge lengths of the core along the edges, the width
+ * the method's support over all its rounds needs (README, "Scale beyond one machine"). The
+ * halo's outer rim is held (weight 0); the core and the rest of the halo move. The cores
+ * partition the vertices (each vertex is the core of exactly one tile): consecutive blocks of
+ * the mesh's Morton order. Tiles are self-contained: a tile's vertex indices, triangles (in
+ * tile-local indices), weights and parameters are all a run needs. The plan does not refer to
+ * the mesh afterwards. */
+typedef struct mdn_tiling mdn_tiling;
+
+/* Plans the tiles of mesh for a denoise with params (NULL: the default method's defaults; only
+ * gradient-nlm can be tiled today) with at most tile_vertices core vertices per tile.
+ * halo_width in mean edge lengths of the whole mesh; 0 = derived from the method's parameters.
+ * Tiles share the whole mesh's figures: the lengths of the tile's parameters are scaled to the
+ * whole mesh's mean edge length, and an adaptive run (iterations 0) is given one round count
+ * for all tiles, the one the adaptive rule chooses on the middle tile (a calibration denoise of
+ * that tile, reported to progress, which may cancel it). A mesh that fits one tile gives one
+ * tile: the whole mesh, no halo, the parameters unchanged. The mesh's weights
+ * (mdn_mesh_set_vertex_weights) carry over to the tiles. Errors: MDN_ERROR_INVALID_ARGUMENT
+ * for NULL mesh or out, tile_vertices 0, a negative or non-finite halo_width, or a method that
+ * cannot be tiled; MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. On failure *out is NULL. */
+MDN_API mdn_status mdn_tiling_create(const mdn_mesh *mesh, const mdn_params *params,
+                                     size_t tile_vertices, double halo_width,
+                                     mdn_progress_fn progress, void *user, mdn_tiling **out);
+
+/* Releases a plan. NULL is a no-op. */
+MDN_API void mdn_tiling_destroy(mdn_tiling *tiling);
+
+/* Number of tiles (0 for NULL). */
+MDN_API size_t mdn_tiling_count(const mdn_tiling *tiling);
+
+/* The halo width the plan used, in mean edge lengths of the whole mesh (0 for NULL or a
+ * single tile). */
+MDN_API double mdn_tiling_halo_width(const mdn_tiling *tiling);
+
+/* The sizes of tile number tile: its vertices (core and halo), its core vertices (the first
+ * core_count of its vertices) and its triangles. Any output pointer may be NULL.
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL tiling or tile >= mdn_tiling_count(). */
+MDN_API mdn_status mdn_tiling_tile_size(const mdn_tiling *tiling, size_t tile, size_t *vertex_count,
+                                        size_t *core_count, size_t *triangle_count);
+
+/* The tile's vertices as indices into the mesh (the caller's numbering), core first. capacity
+ * is the number of indices vertices has room for (at least the tile's vertex count).
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for NULL, a bad tile or a too small capacity (vertices is
+ * then untouched). */
+MDN_API mdn_status mdn_tiling_tile_vertices(const mdn_tiling *tiling, size_t tile,
+                                            uint32_t *vertices, size_t capacity);
+
+/* The tile's triangles, 3 tile-local indices each (into the tile's vertex list), every triangle
+ * of the mesh whose corners are all in the tile. triangle_capacity in triangles. Same errors as
+ * mdn_tiling_tile_vertices(). */
+MDN_API mdn_status mdn_tiling_tile_triangles(const mdn_tiling *tiling, size_t tile,
+                                             uint32_t *triangles, size_t triangle_capacity);
+
+/* The tile's vertex weights for mdn_mesh_set_vertex_weights(): the mesh's own (1 without), 0 on
+ * the halo's outer rim. Same errors as mdn_tiling_tile_vertices(). */
+MDN_API mdn_status mdn_tiling_tile_weights(const mdn_tiling *tiling, size_t tile, double *weights,
+                                           size_t capacity);
+
+/* A new parameter set for the tile's run (release with mdn_params_destroy()): the plan's, with
+ * the pinned round count and the lengths scaled to the whole mesh's mean edge length. Bindings
+ * copy it by name (mdn_params_count(), mdn_params_name(), mdn_params_get_double()) to run the
+ * tile elsewhere. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL or a bad tile;
+ * MDN_ERROR_OUT_OF_MEMORY. On failure *out is NULL. */
+MDN_API mdn_status mdn_tiling_tile_params(const mdn_tiling *tiling, size_t tile, mdn_params **out);
+
+/* Writes a denoised tile's core into the whole mesh's positions: tile_xyz holds the tile's
+ * tile_vertex_count vertices (3 packed doubles each, in the tile's order, as
+ * mdn_mesh_get_vertices() returns them for a mesh created from the tile's vertices); xyz holds
+ * the mesh's vertex_count vertices, of which the tile's core vertices are overwritten and
+ * nothing else. Stitching every tile gives the tiled result. Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL, a bad tile, tile_vertex_count other than the tile's,
+ * vertex_count other than the mesh's, or a non-finite coordinate (xyz is then untouched). */
+MDN_API mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, const double *tile_xyz,
+                                     size_t tile_vertex_count, double *xyz, size_t vertex_count);
+
+/* Denoises mesh as tiles of at most tile_vertices core vertices, one after the other in this
+ * thread, so the memory a denoise needs is one tile's (plus the plan); the result is what
+ * stitching all tiles of mdn_tiling_create(mesh, params, tile_vertices, 0, ...) gives. progress
+ * sees the plan, then each tile's run as one k-th of the call (stage as of mdn_denoise). All or
+ * nothing like mdn_denoise(): on any failure, cancellation included, the vertices are as they
+ * were; a tile's failure is reported as "tile K: " and its message. Errors as of
+ * mdn_tiling_create() and mdn_denoise(). */
+MDN_API mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t tile_vertices,
+                                     mdn_progress_fn progress, void *user);
+
 #ifdef __cplusplus
 }
 #endif

@@ -6,6 +6,7 @@
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -79,6 +80,17 @@ mdn_mesh prepared(const mdn::PositionBuffer &positions, const mdn::TriangleBuffe
     mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
     return {
         std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle), {}};
+}
+
+// The caller's weights in the mesh's internal order (empty: none).
+std::vector<double> internal_weights(const mdn_mesh &mesh) {
+    std::vector<double> weights;
+    if (!mesh.weights.empty()) {
+        weights.resize(mesh.weights.size());
+        for (std::size_t v = 0; v < weights.size(); ++v)
+            weights[v] = mesh.weights[static_cast<std::size_t>(mesh.original_vertex[v])];
+    }
+    return weights;
 }
 
 // A per-vertex argument must have one entry per vertex of the mesh.
@@ -374,13 +386,211 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
         const mdn::ParamSet defaults(mdn::default_method());
         const mdn::ParamSet &set = params ? params->set : defaults;
         mdn::Progress tracker(progress, user);
-        std::vector<double> weights; // in the internal vertex order
-        if (!mesh->weights.empty()) {
-            weights.resize(mesh->weights.size());
-            for (std::size_t v = 0; v < weights.size(); ++v)
-                weights[v] = mesh->weights[static_cast<std::size_t>(mesh->original_vertex[v])];
+        mdn::denoise(mesh->mesh, set.call(), internal_weights(*mesh), tracker);
+    });
+}
+
+} // extern "C"
+
+/* ---- tiles ---- */
+
+namespace {
+
+const mdn::Tile &tile_of(const mdn_tiling *tiling, std::size_t tile) {
+    require_not_null(tiling, "tiling");
+    if (tile >= tiling->plan.tiles.size())
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    "tile " + std::to_string(tile) + " does not exist; the plan has " +
+                        std::to_string(tiling->plan.tiles.size()) + " tiles");
+    return tiling->plan.tiles[tile];
+}
+
+void require_capacity(std::size_t capacity, std::size_t needed, const char *what) {
+    if (capacity < needed)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("the tile has ") + std::to_string(needed) + " " + what +
+                        "; the buffer has room for " + std::to_string(capacity));
+}
+
+const mdn::ParamSet &params_or_default(const mdn_params *params, const mdn::ParamSet &defaults) {
+    return params ? params->set : defaults;
+}
+
+// Reports of one tile's run as the k-th of `count` equal parts of the caller's progress.
+struct TileProgress {
+    mdn_progress_fn callback;
+    void *user;
+    std::size_t tile, count;
+    static int forward(void *self, double fraction, const char *stage) {
+        const TileProgress &p = *static_cast<const TileProgress *>(self);
+        return p.callback(p.user, (static_cast<double>(p.tile) + fraction) / p.count, stage);
+    }
+};
+
+// Writes a tile's core (rows in tile order) into positions (rows in internal order).
+void stitch_core(const mdn_tiling &tiling, const mdn::Tile &tile, const double *tile_xyz,
+                 double *xyz, bool caller_order) {
+    for (int i = 0; i < tile.core; ++i) {
+        const int v = tile.vertices[i];
+        const std::size_t row =
+            static_cast<std::size_t>(caller_order ? tiling.original_vertex[v] : v);
+        for (int k = 0; k < 3; ++k)
+            xyz[3 * row + k] = tile_xyz[3 * static_cast<std::size_t>(i) + k];
+    }
+}
+
+} // namespace
+
+extern "C" {
+
+mdn_status mdn_tiling_create(const mdn_mesh *mesh, const mdn_params *params, size_t tile_vertices,
+                             double halo_width, mdn_progress_fn progress, void *user,
+                             mdn_tiling **out) {
+    return guarded([&] {
+        require_not_null(out, "out");
+        *out = nullptr;
+        require_not_null(mesh, "mesh");
+        const mdn::ParamSet defaults(mdn::default_method());
+        const mdn::ParamSet &set = params_or_default(params, defaults);
+        mdn::Progress tracker(progress, user);
+        std::vector<double> weights = internal_weights(*mesh);
+        const int most = static_cast<int>(std::min<std::size_t>(tile_vertices, INT32_MAX));
+        mdn::TilePlan plan = mdn::plan_tiles(mesh->mesh, set, weights, most, halo_width, tracker);
+        *out = new mdn_tiling{set, std::move(plan), mesh->original_vertex, std::move(weights)};
+    });
+}
+
+void mdn_tiling_destroy(mdn_tiling *tiling) { delete tiling; }
+
+size_t mdn_tiling_count(const mdn_tiling *tiling) { return tiling ? tiling->plan.tiles.size() : 0; }
+
+double mdn_tiling_halo_width(const mdn_tiling *tiling) {
+    return tiling ? tiling->plan.halo_width : 0.0;
+}
+
+mdn_status mdn_tiling_tile_size(const mdn_tiling *tiling, size_t tile, size_t *vertex_count,
+                                size_t *core_count, size_t *triangle_count) {
+    return guarded([&] {
+        const mdn::Tile &t = tile_of(tiling, tile);
+        if (vertex_count) *vertex_count = t.vertices.size();
+        if (core_count) *core_count = static_cast<size_t>(t.core);
+        if (triangle_count) *triangle_count = t.triangles.size();
+    });
+}
+
+mdn_status mdn_tiling_tile_vertices(const mdn_tiling *tiling, size_t tile, uint32_t *vertices,
+                                    size_t capacity) {
+    return guarded([&] {
+        const mdn::Tile &t = tile_of(tiling, tile);
+        require_not_null(vertices, "vertices");
+        require_capacity(capacity, t.vertices.size(), "vertices");
+        for (std::size_t i = 0; i < t.vertices.size(); ++i)
+            vertices[i] = static_cast<uint32_t>(tiling->original_vertex[t.vertices[i]]);
+    });
+}
+
+mdn_status mdn_tiling_tile_triangles(const mdn_tiling *tiling, size_t tile, uint32_t *triangles,
+                                     size_t triangle_capacity) {
+    return guarded([&] {
+        const mdn::Tile &t = tile_of(tiling, tile);
+        require_not_null(triangles, "triangles");
+        require_capacity(triangle_capacity, t.triangles.size(), "triangles");
+        for (std::size_t f = 0; f < t.triangles.size(); ++f)
+            for (int k = 0; k < 3; ++k)
+                triangles[3 * f + k] = static_cast<uint32_t>(t.triangles[f][k]);
+    });
+}
+
+mdn_status mdn_tiling_tile_weights(const mdn_tiling *tiling, size_t tile, double *weights,
+                                   size_t capacity) {
+    return guarded([&] {
+        const mdn::Tile &t = tile_of(tiling, tile);
+        require_not_null(weights, "weights");
+        require_capacity(capacity, t.vertices.size(), "vertices");
+        const std::vector<double> w = mdn::tile_weights(t, tiling->weights);
+        std::copy(w.begin(), w.end(), weights);
+    });
+}
+
+mdn_status mdn_tiling_tile_params(const mdn_tiling *tiling, size_t tile, mdn_params **out) {
+    return guarded([&] {
+        require_not_null(out, "out");
+        *out = nullptr;
+        tile_of(tiling, tile);
+        *out = new mdn_params{mdn::tile_params(tiling->plan, tiling->params, tile)};
+    });
+}
+
+mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, const double *tile_xyz,
+                             size_t tile_vertex_count, double *xyz, size_t vertex_count) {
+    return guarded([&] {
+        const mdn::Tile &t = tile_of(tiling, tile);
+        require_not_null(tile_xyz, "tile_xyz");
+        require_not_null(xyz, "xyz");
+        if (tile_vertex_count != t.vertices.size())
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, "tile " + std::to_string(tile) + " has " +
+                                                        std::to_string(t.vertices.size()) +
+                                                        " vertices; got " +
+                                                        std::to_string(tile_vertex_count));
+        if (vertex_count != tiling->original_vertex.size())
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        "the mesh has " + std::to_string(tiling->original_vertex.size()) +
+                            " vertices; got " + std::to_string(vertex_count));
+        for (int i = 0; i < 3 * t.core; ++i)
+            if (!std::isfinite(tile_xyz[i]))
+                throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                            "coordinate " + std::to_string(i % 3) + " of tile vertex " +
+                                std::to_string(i / 3) + " is not finite");
+        stitch_core(*tiling, t, tile_xyz, xyz, true);
+    });
+}
+
+mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t tile_vertices,
+                             mdn_progress_fn progress, void *user) {
+    return guarded([&] {
+        require_not_null(mesh, "mesh");
+        const mdn::ParamSet defaults(mdn::default_method());
+        const mdn::ParamSet &set = params_or_default(params, defaults);
+        const std::vector<double> weights = internal_weights(*mesh);
+        const int most = static_cast<int>(std::min<std::size_t>(tile_vertices, INT32_MAX));
+        const std::size_t count = mdn::tile_cores(mesh->mesh, std::max(most, 1)).size() - 1;
+        mdn::TilePlan plan;
+        {
+            TileProgress share{progress, user, 0, count + 1};
+            mdn::Progress tracker(progress ? TileProgress::forward : nullptr, &share);
+            plan = mdn::plan_tiles(mesh->mesh, set, weights, most, 0.0, tracker);
         }
-        mdn::denoise(mesh->mesh, set.call(), weights, tracker);
+        const mdn_tiling tiling{set, std::move(plan), mesh->original_vertex, weights};
+        mdn::Points result = mesh->mesh.positions; // internal order; the mesh is kept until the end
+        std::vector<double> tile_xyz;
+        std::vector<std::uint32_t> triangles;
+        for (std::size_t k = 0; k < tiling.plan.tiles.size(); ++k) {
+            const mdn::Tile &tile = tiling.plan.tiles[k];
+            tile_xyz.resize(3 * tile.vertices.size());
+            for (std::size_t i = 0; i < tile.vertices.size(); ++i)
+                for (int c = 0; c < 3; ++c)
+                    tile_xyz[3 * i + c] = mesh->mesh.positions(tile.vertices[i], c);
+            triangles.resize(3 * tile.triangles.size());
+            for (std::size_t f = 0; f < tile.triangles.size(); ++f)
+                for (int c = 0; c < 3; ++c)
+                    triangles[3 * f + c] = static_cast<std::uint32_t>(tile.triangles[f][c]);
+            try {
+                // As a caller would run it: mdn_mesh_create, the tile's weights and parameters.
+                mdn_mesh piece = prepared({tile_xyz.data(), MDN_FLOAT64, 0, tile.vertices.size()},
+                                          {triangles.data(), MDN_UINT32, 0, tile.triangles.size()});
+                piece.weights = mdn::tile_weights(tile, tiling.weights);
+                TileProgress share{progress, user, k + 1, count + 1};
+                mdn::Progress tracker(progress ? TileProgress::forward : nullptr, &share);
+                mdn::denoise(piece.mesh, mdn::tile_params(tiling.plan, set, k).call(),
+                             internal_weights(piece), tracker);
+                mdn::export_positions(piece.mesh.positions, piece.original_vertex, tile_xyz.data(),
+                                      MDN_FLOAT64, 0, tile.vertices.size());
+            } catch (const Error &e) {
+                throw Error(e.status(), "tile " + std::to_string(k) + ": " + e.what());
+            }
+            stitch_core(tiling, tile, tile_xyz.data(), result.data(), false);
+        }
+        mesh->mesh.positions.swap(result); // the only write: all or nothing
     });
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "api/params.hpp"
+#include "api/tiled.hpp"
 #include "core/mesh.hpp"
 
 #include <vector>
@@ -17,4 +18,13 @@ struct mdn_mesh {
 
 struct mdn_params {
     mdn::ParamSet set;
+};
+
+// A tile plan of a mesh, and what its accessors need of the mesh: the caller's index of each
+// internal vertex and the weights (internal order, empty = none).
+struct mdn_tiling {
+    mdn::ParamSet params;
+    mdn::TilePlan plan;
+    std::vector<int> original_vertex;
+    std::vector<double> weights;
 };

@@ -27,6 +27,8 @@ public:
 
     // The method bound to these values, for core/denoise.hpp.
     MethodCall call() const { return spec_->bind(options_); }
+    // The values as the method's options struct (gradient_nlm::Options, ...).
+    const std::any &options() const { return options_; }
 
     // The spec of a parameter; throws Error(MDN_ERROR_INVALID_ARGUMENT) for an unknown name.
     const ParamSpec &lookup(const char *name) const;

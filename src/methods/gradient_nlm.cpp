@@ -120,7 +120,8 @@ public:
                                     (kRangeReference * mean_edge_length(mesh_, current)),
                                 kLeastRange, s_.normal_sigma);
         double noise = input_noise;
-        for (int it = 0; it < rounds; ++it) {
+        int it = 0;
+        for (; it < rounds; ++it) {
             // Adaptive: the count is not known in advance, so round k covers a quarter of what
             // is left, [1 - q^k, 1 - q^(k+1)) with q = 3/4 (the last one the rest): the rate of
             // the first rounds then predicts four, the typical count (bench/results/rounds.md),
@@ -141,9 +142,13 @@ public:
             // what further rounds remove is shape (organic detail erodes round by round), not
             // noise (geometry/noise_estimate.hpp).
             const double left = estimate_noise_sigma(mesh_, current, threads_);
-            if (!(left < s_.stop_ratio * noise)) break;
+            if (!(left < s_.stop_ratio * noise)) {
+                ++it;
+                break;
+            }
             noise = left;
         }
+        if (s_.rounds_taken) *s_.rounds_taken = it;
         out.swap(current);
     }
 

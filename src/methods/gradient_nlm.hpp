@@ -54,6 +54,9 @@ struct Options {
     // normal and the boundary curve, never across it.
     bool fix_boundary = false;
     int threads = 0; // most threads inside the call; 0 = what the runtime offers
+    // Not a parameter: where run() records the number of rounds it made, so that tiles can be
+    // given the count an adaptive run chooses (api/tiled.cpp); nullptr = not recorded.
+    int *rounds_taken = nullptr;
 };
 
 // input: n x 3 positions (normalised, core/normalization.hpp); fixed: the vertices that stay;

@@ -80,6 +80,13 @@ pub const MDN_PARAM_TYPE_MAX_ENUM: mdn_param_type = 0x7fffffff;
 
 // ---- denoising --------------------------------------------------------------------------------
 
+/// Opaque `struct mdn_tiling`: a plan of overlapping tiles.
+#[repr(C)]
+pub struct mdn_tiling {
+    _data: [u8; 0],
+    _marker: PhantomData<(*mut u8, PhantomPinned)>,
+}
+
 /// `typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);`
 /// Must not unwind: catch panics inside.
 pub type mdn_progress_fn = Option<
@@ -213,6 +220,64 @@ extern "C" {
     pub fn mdn_denoise(
         mesh: *mut mdn_mesh,
         params: *const mdn_params,
+        progress: mdn_progress_fn,
+        user: *mut c_void,
+    ) -> mdn_status;
+
+    pub fn mdn_tiling_create(
+        mesh: *const mdn_mesh,
+        params: *const mdn_params,
+        tile_vertices: usize,
+        halo_width: c_double,
+        progress: mdn_progress_fn,
+        user: *mut c_void,
+        out: *mut *mut mdn_tiling,
+    ) -> mdn_status;
+    pub fn mdn_tiling_destroy(tiling: *mut mdn_tiling);
+    pub fn mdn_tiling_count(tiling: *const mdn_tiling) -> usize;
+    pub fn mdn_tiling_halo_width(tiling: *const mdn_tiling) -> c_double;
+    pub fn mdn_tiling_tile_size(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        vertex_count: *mut usize,
+        core_count: *mut usize,
+        triangle_count: *mut usize,
+    ) -> mdn_status;
+    pub fn mdn_tiling_tile_vertices(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        vertices: *mut u32,
+        capacity: usize,
+    ) -> mdn_status;
+    pub fn mdn_tiling_tile_triangles(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        triangles: *mut u32,
+        triangle_capacity: usize,
+    ) -> mdn_status;
+    pub fn mdn_tiling_tile_weights(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        weights: *mut c_double,
+        capacity: usize,
+    ) -> mdn_status;
+    pub fn mdn_tiling_tile_params(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        out: *mut *mut mdn_params,
+    ) -> mdn_status;
+    pub fn mdn_tiling_stitch(
+        tiling: *const mdn_tiling,
+        tile: usize,
+        tile_xyz: *const c_double,
+        tile_vertex_count: usize,
+        xyz: *mut c_double,
+        vertex_count: usize,
+    ) -> mdn_status;
+    pub fn mdn_denoise_tiled(
+        mesh: *mut mdn_mesh,
+        params: *const mdn_params,
+        tile_vertices: usize,
         progress: mdn_progress_fn,
         user: *mut c_void,
     ) -> mdn_status;

@@ -1,0 +1,114 @@
+#include "api/tiled.hpp"
+
+#include "core/denoise.hpp"
+#include "geometry/measures.hpp"
+#include "methods/gradient_nlm.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace mdn {
+namespace {
+
+// Reach of one round beyond its search window: a face's gradient and its frame normal read the
+// faces sharing a vertex with it, about two edges from the window's edge.
+constexpr double kRoundReach = 2.0;
+// The descriptor's data: two rings around the face's corners.
+constexpr double kPatchRings = 2.0;
+// Where the Poisson solve's coupling to the held rim has died down (bench/results/tiles.md).
+constexpr double kSolveMargin = 4.0;
+// The parameters in mean edge lengths.
+constexpr const char *kLengths[] = {"search_radius", "patch_radius", "spread_floor"};
+
+const gradient_nlm::Options &options_of(const ParamSet &params) {
+    if (params.spec().id != MDN_METHOD_GRADIENT_NLM)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    std::string("tiled denoising supports method gradient-nlm, not ") +
+                        params.spec().name);
+    return std::any_cast<const gradient_nlm::Options &>(params.options());
+}
+
+double tile_mean_edge(const Tile &tile, const Points &positions) {
+    const Mesh mesh = tile_mesh(tile, positions);
+    return mean_edge_length(mesh, mesh.positions);
+}
+
+// The rounds the adaptive rule chooses on one tile.
+int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                      const Tile &tile, double length_scale, Progress &progress) {
+    Mesh piece = tile_mesh(tile, mesh.positions);
+    gradient_nlm::Options options = options_of(params);
+    options.search_radius *= length_scale;
+    options.patch_radius *= length_scale;
+    options.spread_floor *= length_scale;
+    int rounds = 0;
+    options.rounds_taken = &rounds;
+    denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
+    return rounds;
+}
+
+} // namespace
+
+double halo_width_for(const ParamSet &params, int rounds) {
+    const gradient_nlm::Options &o = options_of(params);
+    double per_round = o.search_radius + kRoundReach;
+    if (o.patch_similarity) per_round += o.patch_radius + kPatchRings;
+    return rounds * per_round + o.domain_smoothing + kSolveMargin;
+}
+
+TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                    int tile_vertices, double halo_width, Progress &progress) {
+    const gradient_nlm::Options &options = options_of(params);
+    if (tile_vertices < 1)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    "tile_vertices must be at least 1, got " + std::to_string(tile_vertices));
+    if (!(halo_width >= 0.0) || !std::isfinite(halo_width))
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    "halo_width must be finite and >= 0, got " + std::to_string(halo_width));
+    TilePlan plan;
+    const std::vector<int> cores = tile_cores(mesh, tile_vertices);
+    const std::size_t count = cores.size() - 1;
+    TileBuilder builder(mesh);
+    const double mean_edge = mean_edge_length(mesh, mesh.positions);
+    plan.rounds = options.iterations;
+    if (count == 1) { // the tile is the whole mesh: the whole-mesh run itself
+        plan.tiles.push_back(builder.build(cores[0], cores[1], 0.0));
+        plan.length_scale.push_back(1.0);
+        progress.report(1.0, "plan");
+        return plan;
+    }
+    if (plan.rounds == 0) {
+        const std::size_t middle = count / 2;
+        const Tile probe =
+            builder.build(cores[middle], cores[middle + 1], halo_width_for(params, 1) * mean_edge);
+        const double scale = mean_edge / tile_mean_edge(probe, mesh.positions);
+        plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
+    }
+    plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params, plan.rounds);
+    for (std::size_t k = 0; k < count; ++k) {
+        plan.tiles.push_back(builder.build(cores[k], cores[k + 1], plan.halo_width * mean_edge));
+        plan.length_scale.push_back(mean_edge / tile_mean_edge(plan.tiles.back(), mesh.positions));
+        progress.report(static_cast<double>(k + 1) / count, "plan");
+    }
+    return plan;
+}
+
+ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile) {
+    ParamSet result = params;
+    result.set_int("iterations", plan.rounds);
+    for (const char *name : kLengths)
+        result.set_double(name, params.value(name) * plan.length_scale[tile]);
+    return result;
+}
+
+std::vector<double> tile_weights(const Tile &tile, const std::vector<double> &weights) {
+    std::vector<double> result(tile.vertices.size(), 1.0);
+    if (!weights.empty())
+        for (std::size_t i = 0; i < result.size(); ++i)
+            result[i] = weights[static_cast<std::size_t>(tile.vertices[i])];
+    for (std::size_t i = result.size() - static_cast<std::size_t>(tile.rim); i < result.size(); ++i)
+        result[i] = 0.0;
+    return result;
+}
+
+} // namespace mdn

@@ -1,0 +1,47 @@
+// Tiled denoising (issue #16), the method's side of it: how wide a halo a method's support
+// needs, which parameters every tile must share so that tiles decide like the whole-mesh run,
+// and the plan that puts the tiles (core/tiling.hpp) and those parameters together.
+#pragma once
+
+#include "api/params.hpp"
+#include "core/progress.hpp"
+#include "core/tiling.hpp"
+
+#include <vector>
+
+namespace mdn {
+
+struct TilePlan {
+    std::vector<Tile> tiles;
+    // Per tile: the whole mesh's mean edge length over the tile's own. Lengths in mean edge
+    // lengths are multiplied by it, so each tile's windows have the whole-mesh run's size.
+    std::vector<double> length_scale;
+    int rounds = 0;          // the rounds every tile runs; 0 = adaptive (a single tile)
+    double halo_width = 0.0; // in mean edge lengths of the whole mesh
+};
+
+// The halo a run with params needs, in mean edge lengths, for `rounds` rounds: per round the
+// filter reads faces within search_radius (plus patch_radius and the descriptor's two rings
+// with patch_similarity), whose gradients and frame normals reach two more edges; the first
+// round's domain smoothing one edge per step; the Poisson solve couples the whole tile, but
+// its barycenter constraints damp that within a few edges (kSolveMargin, measured:
+// bench/results/tiles.md).
+double halo_width_for(const ParamSet &params, int rounds);
+
+// Plans the tiles of mesh (gradient-nlm only: MDN_ERROR_INVALID_ARGUMENT otherwise) with at
+// most tile_vertices core vertices each. halo_width: in mean edge lengths, 0 = halo_width_for
+// the planned rounds. weights: the caller's vertex weights in internal order, or empty. An
+// adaptive run (iterations 0) of more than one tile is given a fixed round count: the count
+// the adaptive rule chooses on the middle tile (a calibration run, reported to progress), so
+// that all tiles stop together.
+TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                    int tile_vertices, double halo_width, Progress &progress);
+
+// The parameters of the run of plan.tiles[tile]: params with the pinned rounds and its
+// lengths scaled by the tile's length_scale.
+ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile);
+
+// The weights of a tile's vertices: the caller's (1 without), 0 on the rim.
+std::vector<double> tile_weights(const Tile &tile, const std::vector<double> &weights);
+
+} // namespace mdn

@@ -1,0 +1,263 @@
+// Tiled denoising (mdn_tiling_*, mdn_denoise_tiled): the plan's invariants, accuracy against
+// the whole-mesh run, the stitch's validation and all-or-nothing failure.
+#include "support.hpp"
+
+#include <vector>
+
+using test::MeshData;
+
+namespace {
+
+// A noisy torus of 6000 vertices: closed, so the whole-mesh run corrects the volume, which the
+// tiles (open pieces) do not.
+MeshData noisy_torus() { return test::noisy(mdn::tools::torus(1.0, 0.4, 120, 50), 0.2, 3); }
+
+double mean_edge(const MeshData &m) {
+    double sum = 0.0;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = m.triangles[3 * t + k], b = m.triangles[3 * t + (k + 1) % 3];
+            double d2 = 0.0;
+            for (int c = 0; c < 3; ++c)
+                d2 += std::pow(m.xyz[3 * a + c] - m.xyz[3 * b + c], 2);
+            sum += std::sqrt(d2);
+        }
+    return sum / (3.0 * m.triangle_count());
+}
+
+struct Difference {
+    double mean, max;
+};
+
+Difference difference(const MeshData &a, const MeshData &b, double unit) {
+    Difference d{0.0, 0.0};
+    for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+        double d2 = 0.0;
+        for (int c = 0; c < 3; ++c)
+            d2 += std::pow(a.xyz[3 * v + c] - b.xyz[3 * v + c], 2);
+        d.mean += std::sqrt(d2) / unit;
+        d.max = std::max(d.max, std::sqrt(d2) / unit);
+    }
+    d.mean /= a.vertex_count();
+    return d;
+}
+
+mdn_tiling *plan(const mdn_mesh *mesh, const mdn_params *p, size_t tile_vertices) {
+    mdn_tiling *tiling = nullptr;
+    if (mdn_tiling_create(mesh, p, tile_vertices, 0.0, nullptr, nullptr, &tiling) != MDN_OK)
+        fail_msg("mdn_tiling_create: %s", mdn_last_error());
+    return tiling;
+}
+
+struct TileData {
+    std::vector<uint32_t> vertices, triangles;
+    std::vector<double> weights;
+    size_t core = 0;
+};
+
+TileData tile_data(const mdn_tiling *tiling, size_t tile) {
+    size_t count = 0, core = 0, faces = 0;
+    assert_int_equal(mdn_tiling_tile_size(tiling, tile, &count, &core, &faces), MDN_OK);
+    TileData d;
+    d.core = core;
+    d.vertices.resize(count);
+    d.weights.resize(count);
+    d.triangles.resize(3 * faces);
+    assert_int_equal(mdn_tiling_tile_vertices(tiling, tile, d.vertices.data(), count), MDN_OK);
+    assert_int_equal(mdn_tiling_tile_weights(tiling, tile, d.weights.data(), count), MDN_OK);
+    assert_int_equal(mdn_tiling_tile_triangles(tiling, tile, d.triangles.data(), faces), MDN_OK);
+    return d;
+}
+
+// Runs every tile the way a remote worker would (only public calls) and stitches the cores.
+MeshData run_tiles_by_hand(const MeshData &m, const mdn_tiling *tiling) {
+    MeshData out = m;
+    for (size_t k = 0; k < mdn_tiling_count(tiling); ++k) {
+        const TileData d = tile_data(tiling, k);
+        std::vector<double> xyz;
+        for (uint32_t v : d.vertices)
+            xyz.insert(xyz.end(), &m.xyz[3 * v], &m.xyz[3 * v] + 3);
+        mdn_mesh *piece = nullptr;
+        assert_int_equal(mdn_mesh_create(xyz.data(), d.vertices.size(), d.triangles.data(),
+                                         d.triangles.size() / 3, &piece),
+                         MDN_OK);
+        assert_int_equal(mdn_mesh_set_vertex_weights(piece, d.weights.data(), d.weights.size()),
+                         MDN_OK);
+        mdn_params *p = nullptr;
+        assert_int_equal(mdn_tiling_tile_params(tiling, k, &p), MDN_OK);
+        assert_int_equal(mdn_denoise(piece, p, nullptr, nullptr), MDN_OK);
+        assert_int_equal(mdn_mesh_get_vertices(piece, xyz.data(), d.vertices.size()), MDN_OK);
+        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), d.vertices.size(), out.xyz.data(),
+                                           out.vertex_count()),
+                         MDN_OK);
+        mdn_params_destroy(p);
+        mdn_mesh_destroy(piece);
+    }
+    return out;
+}
+
+void test_cores_partition_the_vertices(void **) {
+    const MeshData m = noisy_torus();
+    mdn_mesh *mesh = test::create(m);
+    mdn_tiling *tiling = plan(mesh, nullptr, 1000);
+    assert_int_equal(mdn_tiling_count(tiling), 6);
+    assert_true(mdn_tiling_halo_width(tiling) > 0.0);
+    std::vector<int> core_of(m.vertex_count(), 0);
+    for (size_t k = 0; k < mdn_tiling_count(tiling); ++k) {
+        const TileData d = tile_data(tiling, k);
+        assert_true(d.core <= 1000 && d.core < d.vertices.size()); // a halo
+        for (size_t i = 0; i < d.core; ++i)
+            ++core_of[d.vertices[i]];
+        for (uint32_t index : d.triangles)
+            assert_true(index < d.vertices.size());
+        // Weights: 1 in the core (the mesh has none), 0 on the rim, which is the halo's end.
+        for (size_t i = 0; i < d.core; ++i)
+            assert_true(d.weights[i] == 1.0);
+        assert_true(d.weights.back() == 0.0);
+    }
+    for (int count : core_of)
+        assert_int_equal(count, 1);
+    mdn_tiling_destroy(tiling);
+    mdn_tiling_destroy(nullptr);
+    mdn_mesh_destroy(mesh);
+}
+
+void test_tiled_matches_whole(void **) {
+    const MeshData m = noisy_torus();
+    const double unit = mean_edge(m);
+    for (long long iterations : {0LL, 2LL}) {
+        mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+        assert_int_equal(mdn_params_set_int(p, "iterations", iterations), MDN_OK);
+        const MeshData whole = test::denoise(m, p);
+        mdn_mesh *mesh = test::create(m);
+        assert_int_equal(mdn_denoise_tiled(mesh, p, 1500, nullptr, nullptr), MDN_OK);
+        const MeshData tiled = test::fetch(mesh, m);
+        const Difference d = difference(tiled, whole, unit);
+        print_message("iterations %lld: tiled vs whole %.4f mean, %.4f max mean edges\n",
+                      iterations, d.mean, d.max);
+        assert_true(d.mean < 0.02 && d.max < 0.25);
+        // Tiles run by hand through the public calls give the convenience's result exactly.
+        mdn_mesh *fresh = test::create(m);
+        mdn_tiling *tiling = plan(fresh, p, 1500);
+        assert_true(test::bit_identical(run_tiles_by_hand(m, tiling), tiled));
+        mdn_tiling_destroy(tiling);
+        mdn_mesh_destroy(fresh);
+        mdn_mesh_destroy(mesh);
+        mdn_params_destroy(p);
+    }
+}
+
+void test_one_tile_is_the_whole_run(void **) {
+    const MeshData m = noisy_torus();
+    const MeshData whole = test::denoise(m, nullptr);
+    mdn_mesh *mesh = test::create(m);
+    mdn_tiling *tiling = plan(mesh, nullptr, m.vertex_count());
+    assert_int_equal(mdn_tiling_count(tiling), 1);
+    assert_true(mdn_tiling_halo_width(tiling) == 0.0);
+    assert_int_equal(mdn_denoise_tiled(mesh, nullptr, m.vertex_count(), nullptr, nullptr), MDN_OK);
+    assert_true(test::bit_identical(test::fetch(mesh, m), whole));
+    mdn_tiling_destroy(tiling);
+    mdn_mesh_destroy(mesh);
+}
+
+void test_validation(void **) {
+    const MeshData m = noisy_torus();
+    mdn_mesh *mesh = test::create(m);
+    mdn_tiling *tiling = reinterpret_cast<mdn_tiling *>(0x1);
+    assert_int_equal(mdn_tiling_create(nullptr, nullptr, 100, 0, nullptr, nullptr, &tiling),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_null(tiling);
+    assert_int_equal(mdn_tiling_create(mesh, nullptr, 0, 0, nullptr, nullptr, &tiling),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_create(mesh, nullptr, 100, -1.0, nullptr, nullptr, &tiling),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    mdn_params *taubin = test::params(MDN_METHOD_TAUBIN);
+    assert_int_equal(mdn_tiling_create(mesh, taubin, 100, 0, nullptr, nullptr, &tiling),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "gradient-nlm"));
+    mdn_params_destroy(taubin);
+
+    tiling = plan(mesh, nullptr, 2000);
+    const size_t tiles = mdn_tiling_count(tiling);
+    const TileData d = tile_data(tiling, 1);
+    size_t count = 0;
+    assert_int_equal(mdn_tiling_tile_size(tiling, tiles, &count, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "does not exist"));
+    assert_int_equal(mdn_tiling_tile_size(nullptr, 0, &count, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    std::vector<uint32_t> small(d.vertices.size() - 1, 7);
+    assert_int_equal(mdn_tiling_tile_vertices(tiling, 1, small.data(), small.size()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(small[0] == 7); // untouched
+    assert_int_equal(mdn_tiling_tile_triangles(tiling, 1, nullptr, 10), MDN_ERROR_INVALID_ARGUMENT);
+    mdn_params *p = reinterpret_cast<mdn_params *>(0x1);
+    assert_int_equal(mdn_tiling_tile_params(tiling, tiles, &p), MDN_ERROR_INVALID_ARGUMENT);
+    assert_null(p);
+
+    std::vector<double> tile_xyz(3 * d.vertices.size(), 0.5), out = m.xyz;
+    assert_int_equal(mdn_tiling_stitch(tiling, 1, tile_xyz.data(), d.vertices.size() - 1,
+                                       out.data(), m.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_stitch(tiling, 1, tile_xyz.data(), d.vertices.size(), out.data(),
+                                       m.vertex_count() + 1),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_stitch(tiling, tiles, tile_xyz.data(), d.vertices.size(),
+                                       out.data(), m.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    tile_xyz[4] = NAN;
+    assert_int_equal(mdn_tiling_stitch(tiling, 1, tile_xyz.data(), d.vertices.size(), out.data(),
+                                       m.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(out == m.xyz); // every failed stitch left the output untouched
+    tile_xyz[4] = 0.5;
+    assert_int_equal(mdn_tiling_stitch(tiling, 1, tile_xyz.data(), d.vertices.size(), out.data(),
+                                       m.vertex_count()),
+                     MDN_OK);
+    for (size_t v = 0; v < m.vertex_count(); ++v) { // the core and nothing else
+        const bool core = std::find(d.vertices.begin(), d.vertices.begin() + d.core, v) !=
+                          d.vertices.begin() + d.core;
+        assert_true((out[3 * v] == 0.5) == core || m.xyz[3 * v] == 0.5);
+    }
+    assert_int_equal(mdn_denoise_tiled(nullptr, nullptr, 100, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    mdn_tiling_destroy(tiling);
+    mdn_mesh_destroy(mesh);
+}
+
+// Cancels once the run has reached `at` of its progress.
+int cancel_at(void *user, double fraction, const char *) {
+    return fraction >= *static_cast<const double *>(user) ? 1 : 0;
+}
+
+void test_cancelled_run_leaves_mesh_unchanged(void **) {
+    const MeshData m = noisy_torus();
+    for (double at : {0.1, 0.6, 0.95}) {
+        mdn_mesh *mesh = test::create(m);
+        assert_int_equal(mdn_denoise_tiled(mesh, nullptr, 1500, cancel_at, &at),
+                         MDN_ERROR_CANCELLED);
+        assert_true(test::bit_identical(test::fetch(mesh, m), m));
+        mdn_mesh_destroy(mesh);
+    }
+    // The plan's calibration can be cancelled too.
+    double at = 0.0;
+    mdn_mesh *mesh = test::create(m);
+    mdn_tiling *tiling = reinterpret_cast<mdn_tiling *>(0x1);
+    assert_int_equal(mdn_tiling_create(mesh, nullptr, 1500, 0, cancel_at, &at, &tiling),
+                     MDN_ERROR_CANCELLED);
+    assert_null(tiling);
+    mdn_mesh_destroy(mesh);
+}
+
+} // namespace
+
+int main() {
+    const CMUnitTest tests[] = {
+        cmocka_unit_test(test_cores_partition_the_vertices),
+        cmocka_unit_test(test_tiled_matches_whole),
+        cmocka_unit_test(test_one_tile_is_the_whole_run),
+        cmocka_unit_test(test_validation),
+        cmocka_unit_test(test_cancelled_run_leaves_mesh_unchanged),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
