@@ -135,7 +135,7 @@ void test_tiled_matches_whole(void **) {
         const Difference d = difference(tiled, whole, unit);
         print_message("iterations %lld: tiled vs whole %.4f mean, %.4f max mean edges\n",
                       iterations, d.mean, d.max);
-        assert_true(d.mean < 0.02 && d.max < 0.25);
+        assert_true(d.mean < 0.005 && d.max < 0.05); // the issue asks 0.02 and 0.25
         // Tiles run by hand through the public calls give the convenience's result exactly.
         mdn_mesh *fresh = test::create(m);
         mdn_tiling *tiling = plan(fresh, p, 1500);

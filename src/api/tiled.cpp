@@ -4,6 +4,7 @@
 #include "geometry/measures.hpp"
 #include "methods/gradient_nlm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -28,9 +29,29 @@ const gradient_nlm::Options &options_of(const ParamSet &params) {
     return std::any_cast<const gradient_nlm::Options &>(params.options());
 }
 
-double tile_mean_edge(const Tile &tile, const Points &positions) {
-    const Mesh mesh = tile_mesh(tile, positions);
-    return mean_edge_length(mesh, mesh.positions);
+// What the plan measures on each tile's own mesh.
+struct TileFacts {
+    double length_scale;              // the whole mesh's mean edge over the tile's
+    std::vector<std::uint8_t> folded; // gradient_nlm::domain_fold_checks of its core faces
+};
+
+TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const gradient_nlm::Options &options,
+                     const std::vector<double> &weights, double mean_edge) {
+    const Mesh piece = tile_mesh(tile, mesh.positions);
+    TileFacts facts{mean_edge / mean_edge_length(piece, piece.positions), {}};
+    if (options.domain_until_unfolded) {
+        VertexMask fixed = fixed_vertices(piece.topology, options.fix_boundary);
+        const std::vector<double> w = tile_weights(tile, weights);
+        for (std::size_t v = 0; v < w.size(); ++v)
+            if (w[v] == 0.0) fixed[v] = 1;
+        std::vector<std::uint8_t> counted(piece.triangles.size());
+        for (std::size_t t = 0; t < counted.size(); ++t)
+            for (int corner : piece.triangles[t])
+                if (corner < tile.core) counted[t] = 1;
+        facts.folded =
+            gradient_nlm::domain_fold_checks(piece, piece.positions, fixed, options, counted);
+    }
+    return facts;
 }
 
 // The rounds the adaptive rule chooses on one tile.
@@ -81,14 +102,23 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
         const std::size_t middle = count / 2;
         const Tile probe =
             builder.build(cores[middle], cores[middle + 1], halo_width_for(params, 1) * mean_edge);
-        const double scale = mean_edge / tile_mean_edge(probe, mesh.positions);
+        const double scale = tile_facts(mesh, probe, options, weights, mean_edge).length_scale;
         plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
     }
     plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params, plan.rounds);
+    std::vector<std::uint8_t> folded(static_cast<std::size_t>(options.domain_smoothing), 0);
     for (std::size_t k = 0; k < count; ++k) {
         plan.tiles.push_back(builder.build(cores[k], cores[k + 1], plan.halo_width * mean_edge));
-        plan.length_scale.push_back(mean_edge / tile_mean_edge(plan.tiles.back(), mesh.positions));
+        TileFacts facts = tile_facts(mesh, plan.tiles.back(), options, weights, mean_edge);
+        plan.length_scale.push_back(facts.length_scale);
+        for (std::size_t step = 0; step < facts.folded.size(); ++step)
+            folded[step] |= facts.folded[step];
         progress.report(static_cast<double>(k + 1) / count, "plan");
+    }
+    plan.domain_steps = options.domain_smoothing;
+    if (options.domain_until_unfolded) {
+        const auto first_unfolded = std::find(folded.begin(), folded.end(), 0);
+        plan.domain_steps = static_cast<int>(first_unfolded - folded.begin());
     }
     return plan;
 }
@@ -96,6 +126,10 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
 ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile) {
     ParamSet result = params;
     result.set_int("iterations", plan.rounds);
+    if (plan.domain_steps >= 0) {
+        result.set_int("domain_smoothing", plan.domain_steps);
+        result.set_int("domain_until_unfolded", 0);
+    }
     for (const char *name : kLengths)
         result.set_double(name, params.value(name) * plan.length_scale[tile]);
     return result;

@@ -16,7 +16,10 @@ struct TilePlan {
     // Per tile: the whole mesh's mean edge length over the tile's own. Lengths in mean edge
     // lengths are multiplied by it, so each tile's windows have the whole-mesh run's size.
     std::vector<double> length_scale;
-    int rounds = 0;          // the rounds every tile runs; 0 = adaptive (a single tile)
+    int rounds = 0; // the rounds every tile runs; 0 = adaptive (a single tile)
+    // The domain smoothing steps of the whole mesh's run, which tiles make without their own
+    // fold check; -1 = not pinned (a single tile).
+    int domain_steps = -1;
     double halo_width = 0.0; // in mean edge lengths of the whole mesh
 };
 
@@ -33,12 +36,13 @@ double halo_width_for(const ParamSet &params, int rounds);
 // the planned rounds. weights: the caller's vertex weights in internal order, or empty. An
 // adaptive run (iterations 0) of more than one tile is given a fixed round count: the count
 // the adaptive rule chooses on the middle tile (a calibration run, reported to progress), so
-// that all tiles stop together.
+// that all tiles stop together. The domain smoothing's stop (domain_until_unfolded) is decided
+// for the whole mesh from the fold checks of every tile's core faces.
 TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
                     int tile_vertices, double halo_width, Progress &progress);
 
-// The parameters of the run of plan.tiles[tile]: params with the pinned rounds and its
-// lengths scaled by the tile's length_scale.
+// The parameters of the run of plan.tiles[tile]: params with the pinned rounds and domain
+// smoothing steps, its lengths scaled by the tile's length_scale.
 ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile);
 
 // The weights of a tile's vertices: the caller's (1 without), 0 on the rim.

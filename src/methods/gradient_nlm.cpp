@@ -90,6 +90,48 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
     });
 }
 
+// Faces folded over, of those with counted[t] set (nullptr: all): their normal points away
+// from the area-weighted normal of the faces sharing a vertex with them (what tangential noise
+// does to small triangles).
+int folded_faces(const Mesh &mesh, const FaceGradients &g, int threads,
+                 const std::vector<std::uint8_t> *counted) {
+    std::vector<Vec3> frames;
+    frame_normals(mesh, g, threads, frames);
+    int folded = 0;
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        folded += (!counted || (*counted)[t]) && g.normals[t].dot(frames[t]) < 0.0;
+    return folded;
+}
+
+// The face gradients of input smoothed by up to domain_smoothing umbrella steps (held stays).
+// With domain_until_unfolded the faces are checked before each step and the steps stop once
+// none is folded, unless folded_before is given: then every step is made and
+// (*folded_before)[k] records whether counted faces were folded before step k (tiles, see
+// domain_fold_checks).
+FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const VertexMask &held,
+                              const Options &o, int threads,
+                              const std::vector<std::uint8_t> *counted,
+                              std::vector<std::uint8_t> *folded_before) {
+    Points smoothed = input, next;
+    heartbeat(); // the copy and the weights are serial: 0.1-0.2 s each at 1.66M vertices
+    std::vector<double> uniform;
+    edge_weights(mesh, input, EdgeWeights::Uniform, threads, uniform);
+    heartbeat();
+    FaceGradients domain;
+    for (int k = 0; k < o.domain_smoothing; ++k) {
+        if (o.domain_until_unfolded) {
+            compute_face_gradients(mesh, smoothed, threads, domain);
+            const bool folded = folded_faces(mesh, domain, threads, counted) > 0;
+            if (folded_before && folded) (*folded_before)[k] = 1;
+            if (!folded_before && !folded) return domain;
+        }
+        umbrella_step(mesh, smoothed, uniform, o.domain_step, held, threads, next);
+        smoothed.swap(next);
+    }
+    compute_face_gradients(mesh, smoothed, threads, domain);
+    return domain;
+}
+
 class GradientNlm {
 public:
     GradientNlm(const Mesh &mesh, const Points &input, const VertexMask &fixed,
@@ -293,36 +335,9 @@ private:
         progress_.report(1.0, "solve");
     }
 
-    // Faces folded over: their normal points away from the area-weighted normal of the faces
-    // sharing a vertex with them (what tangential noise does to small triangles).
-    int folded_faces(const FaceGradients &g) const {
-        std::vector<Vec3> frames;
-        frame_normals(mesh_, g, threads_, frames);
-        int folded = 0;
-        for (int t = 0; t < mesh_.triangle_count(); ++t)
-            folded += g.normals[t].dot(frames[t]) < 0.0;
-        return folded;
-    }
-
-    // The face gradients of the mesh smoothed by domain_smoothing umbrella steps.
     FaceGradients smoothed_copy(const Points &current) const {
-        Points smoothed = current, next;
-        heartbeat(); // the copy and the weights are serial: 0.1-0.2 s each at 1.66M vertices
-        std::vector<double> uniform;
-        edge_weights(mesh_, current, EdgeWeights::Uniform, threads_, uniform);
-        heartbeat();
-        FaceGradients domain;
-        for (int k = 0; k < s_.domain_smoothing; ++k) {
-            if (s_.domain_until_unfolded) {
-                compute_face_gradients(mesh_, smoothed, threads_, domain);
-                if (folded_faces(domain) == 0) return domain;
-            }
-            umbrella_step(mesh_, smoothed, uniform, s_.domain_step, rim_.empty() ? fixed_ : rim_,
-                          threads_, next);
-            smoothed.swap(next);
-        }
-        compute_face_gradients(mesh_, smoothed, threads_, domain);
-        return domain;
+        return smoothed_domain(mesh_, current, rim_.empty() ? fixed_ : rim_, s_, threads_, nullptr,
+                               nullptr);
     }
 
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
@@ -406,6 +421,18 @@ private:
 };
 
 } // namespace
+
+std::vector<std::uint8_t> domain_fold_checks(const Mesh &mesh, const Points &input,
+                                             const VertexMask &fixed, const Options &options,
+                                             const std::vector<std::uint8_t> &counted) {
+    VertexMask held = fixed;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        if (mesh.topology.is(v, kVertexBoundary)) held[v] = 1;
+    std::vector<std::uint8_t> folded_before(static_cast<std::size_t>(options.domain_smoothing), 0);
+    smoothed_domain(mesh, input, held, options, resolve_threads(options.threads), &counted,
+                    &folded_before);
+    return folded_before;
+}
 
 void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
          Progress &progress, Points &out) {

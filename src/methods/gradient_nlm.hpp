@@ -64,4 +64,14 @@ struct Options {
 void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
          Progress &progress, Points &out);
 
+// The domain smoothing's fold checks, for tiles (api/tiled.cpp): all domain_smoothing steps of
+// input are made (fixed and the open boundary held, as in a run), and element k of the result
+// is 1 when a face with counted[t] set is folded over before step k. With domain_until_unfolded
+// a run stops before the first step whose element is 0; for a mesh cut into tiles, that is the
+// first 0 of the OR of its tiles' results (each face counted in some tile), a decision every
+// tile must share.
+std::vector<std::uint8_t> domain_fold_checks(const Mesh &mesh, const Points &input,
+                                             const VertexMask &fixed, const Options &options,
+                                             const std::vector<std::uint8_t> &counted);
+
 } // namespace mdn::gradient_nlm
