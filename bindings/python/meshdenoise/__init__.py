@@ -14,6 +14,7 @@ parameters() for introspection. The library is located as described in meshdenoi
 from ._capi import library_path
 from ._core import (Mesh, ParameterInfo, Params, default_method, denoise, methods, parameters,
                     presets, version)
+from ._tiled import denoise_tiled
 from ._errors import (CancelledError, InternalError, InvalidArgumentError, InvalidMeshError,
                       MeshDenoiseError, NumericalError, OutOfMemoryError)
 
@@ -22,7 +23,7 @@ __version__ = "0.1.0"
 __all__ = [
     "CancelledError", "DEFAULT_METHOD", "InternalError", "InvalidArgumentError",
     "InvalidMeshError", "Mesh", "MeshDenoiseError", "NumericalError", "OutOfMemoryError",
-    "ParameterInfo", "Params", "default_method", "denoise", "library_path", "methods", "parameters", "presets",
+    "ParameterInfo", "Params", "default_method", "denoise", "denoise_tiled", "library_path", "methods", "parameters", "presets",
     "version",
 ]
 

@@ -54,6 +54,7 @@ c_status = ctypes.c_int
 c_enum = ctypes.c_int
 mesh_p = ctypes.c_void_p  # mdn_mesh *
 params_p = ctypes.c_void_p  # mdn_params *
+tiling_p = ctypes.c_void_p  # mdn_tiling *
 
 #: typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
 PROGRESS_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, ctypes.c_char_p)
@@ -110,6 +111,24 @@ PROTOTYPES = {
     "mdn_mesh_set_vertices": (c_status, [mesh_p, _c_double_p, ctypes.c_size_t]),
     "mdn_mesh_set_vertices_strided": (c_status, [mesh_p, ctypes.c_void_p, c_enum, ctypes.c_size_t,
                                                  ctypes.c_size_t]),
+    "mdn_tiling_create": (c_status, [mesh_p, params_p, ctypes.c_size_t, ctypes.c_double,
+                                     PROGRESS_FN, ctypes.c_void_p, ctypes.POINTER(tiling_p)]),
+    "mdn_tiling_destroy": (None, [tiling_p]),
+    "mdn_tiling_count": (ctypes.c_size_t, [tiling_p]),
+    "mdn_tiling_halo_width": (ctypes.c_double, [tiling_p]),
+    "mdn_tiling_tile_size": (c_status, [tiling_p, ctypes.c_size_t, _c_size_p, _c_size_p,
+                                        _c_size_p]),
+    "mdn_tiling_tile_vertices": (c_status, [tiling_p, ctypes.c_size_t, _c_uint32_p,
+                                            ctypes.c_size_t]),
+    "mdn_tiling_tile_triangles": (c_status, [tiling_p, ctypes.c_size_t, _c_uint32_p,
+                                             ctypes.c_size_t]),
+    "mdn_tiling_tile_weights": (c_status, [tiling_p, ctypes.c_size_t, _c_double_p,
+                                           ctypes.c_size_t]),
+    "mdn_tiling_tile_params": (c_status, [tiling_p, ctypes.c_size_t, ctypes.POINTER(params_p)]),
+    "mdn_tiling_stitch": (c_status, [tiling_p, ctypes.c_size_t, _c_double_p, ctypes.c_size_t,
+                                     _c_double_p, ctypes.c_size_t]),
+    "mdn_denoise_tiled": (c_status, [mesh_p, params_p, ctypes.c_size_t, PROGRESS_FN,
+                                     ctypes.c_void_p]),
 }
 
 _lock = threading.Lock()

@@ -25,6 +25,9 @@ class MeshDenoiseError(Exception):
     def __str__(self):
         return self.message
 
+    def __reduce__(self):  # across processes (tiles on other workers) with the status kept
+        return (type(self), (self.message, self.status))
+
 
 class InvalidArgumentError(MeshDenoiseError, ValueError):
     """MDN_ERROR_INVALID_ARGUMENT: unknown name, value out of bounds, method not built..."""

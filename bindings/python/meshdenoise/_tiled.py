@@ -1,0 +1,251 @@
+"""Tiled denoising (mdn_tiling_*): a mesh planned as overlapping tiles on this process, the
+tiles denoised on a dask.distributed cluster or in local processes, the cores stitched here.
+
+Only the plan and the stitch run on the calling process; each tile travels to a worker as plain
+arrays (its vertices, triangles in tile-local indices, weights) and a dict of parameters, so a
+worker needs nothing but this package and the library.
+"""
+
+import concurrent.futures
+import ctypes
+import multiprocessing
+import os
+import time
+
+from . import _capi, _errors
+from ._core import Mesh, Params, _CtrlC, _Progress, denoise
+
+try:
+    import numpy as _np
+except ImportError:  # pragma: no cover - the tiled path needs numpy
+    _np = None
+
+
+def _peak_rss_bytes():
+    """This process's peak resident set (VmHWM), in bytes; 0 where /proc is missing."""
+    try:
+        with open("/proc/self/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 0
+
+
+def _run_tile(task):
+    """A worker's part: denoises one tile. Module level, so it pickles by reference."""
+    start = time.perf_counter()
+    try:
+        xyz = denoise(task["vertices"], task["triangles"], task["method"],
+                      weights=task["weights"], **task["params"])
+    except _errors.MeshDenoiseError as error:
+        raise type(error)("tile %d: %s" % (task["tile"], error.message), error.status) from None
+    return {"tile": task["tile"], "vertices": xyz,
+            "seconds": time.perf_counter() - start, "peak_rss": _peak_rss_bytes(),
+            "pid": os.getpid(), "vertex_count": len(xyz),
+            "iterations": task["params"].get("iterations")}
+
+
+def _param_values(handle):
+    """Every parameter of an mdn_params handle by name, as Python keywords for denoise()."""
+    lib, values = _capi.lib(), {}
+    for index in range(lib.mdn_params_count(handle)):
+        name = lib.mdn_params_name(handle, index)
+        kind = _capi.c_enum()
+        _capi.check(lib.mdn_params_type(handle, name, ctypes.byref(kind)))
+        if kind.value == _capi.PARAM_CHOICE:
+            option = ctypes.c_char_p()
+            _capi.check(lib.mdn_params_get_choice(handle, name, ctypes.byref(option)))
+            values[name.decode()] = option.value.decode()
+        elif kind.value == _capi.PARAM_INT:
+            number = ctypes.c_longlong()
+            _capi.check(lib.mdn_params_get_int(handle, name, ctypes.byref(number)))
+            values[name.decode()] = number.value
+        else:
+            number = ctypes.c_double()
+            _capi.check(lib.mdn_params_get_double(handle, name, ctypes.byref(number)))
+            values[name.decode()] = number.value
+    return values
+
+
+class _Tiling:
+    """An mdn_tiling handle: the plan of a mesh's tiles."""
+
+    def __init__(self, vertices, triangles, settings, tile_vertices, halo_width, progress):
+        handle = _capi.tiling_p()
+        with _CtrlC() as ctrl_c, Mesh(vertices, triangles) as mesh:
+            callback = _Progress(progress, ctrl_c)
+            status = _capi.lib().mdn_tiling_create(mesh._live(), settings._live(), tile_vertices,
+                                                   halo_width, callback.function, None,
+                                                   ctypes.byref(handle))
+            message = _capi.last_error() if status != _errors.OK else None
+            callback.function = None
+            callback.reraise()
+            if status != _errors.OK:
+                raise _errors.error_class(status)(message, status)
+        self._handle = handle
+        self.vertex_count = len(vertices)
+
+    def close(self):
+        handle, self._handle = self._handle, None
+        if handle:
+            _capi.lib().mdn_tiling_destroy(handle)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __len__(self):
+        return _capi.lib().mdn_tiling_count(self._handle)
+
+    @property
+    def halo_width(self):
+        return _capi.lib().mdn_tiling_halo_width(self._handle)
+
+    def task(self, tile, vertices, method):
+        """Everything a worker needs to denoise tile number tile, as plain data."""
+        lib = _capi.lib()
+        count, core, faces = ctypes.c_size_t(), ctypes.c_size_t(), ctypes.c_size_t()
+        _capi.check(lib.mdn_tiling_tile_size(self._handle, tile, ctypes.byref(count),
+                                             ctypes.byref(core), ctypes.byref(faces)))
+        indices = _np.empty(count.value, dtype=_np.uint32)
+        triangles = _np.empty((faces.value, 3), dtype=_np.uint32)
+        weights = _np.empty(count.value, dtype=_np.float64)
+        _capi.check(lib.mdn_tiling_tile_vertices(
+            self._handle, tile, indices.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
+            count.value))
+        _capi.check(lib.mdn_tiling_tile_triangles(
+            self._handle, tile, triangles.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)),
+            faces.value))
+        _capi.check(lib.mdn_tiling_tile_weights(
+            self._handle, tile, weights.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
+            count.value))
+        params = _capi.params_p()
+        _capi.check(lib.mdn_tiling_tile_params(self._handle, tile, ctypes.byref(params)))
+        try:
+            values = _param_values(params)
+        finally:
+            lib.mdn_params_destroy(params)
+        return {"tile": tile, "method": method, "params": values, "core": core.value,
+                "vertices": _np.ascontiguousarray(vertices[indices], dtype=_np.float64),
+                "triangles": triangles, "weights": weights}
+
+    def stitch(self, tile, tile_vertices, out):
+        tile_vertices = _np.ascontiguousarray(tile_vertices, dtype=_np.float64)
+        _capi.check(_capi.lib().mdn_tiling_stitch(
+            self._handle, tile, tile_vertices.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
+            len(tile_vertices), out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), len(out)))
+
+
+class _LocalPool:
+    """Tiles in local processes (spawned: the library's threads do not survive a fork)."""
+
+    def __init__(self, workers):
+        self.workers = workers or os.cpu_count() or 1
+        self.pool = concurrent.futures.ProcessPoolExecutor(
+            max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"))
+
+    def submit(self, task):
+        return self.pool.submit(_run_tile, task)
+
+    def wait_one(self, pending):
+        done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
+        return next(iter(done))
+
+    def cancel(self, pending):
+        for future in pending:
+            future.cancel()
+
+    def close(self):
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+class _DaskPool:
+    """Tiles on a dask.distributed Client's workers; each tile's data is scattered straight to
+    a worker, not embedded in the task graph."""
+
+    def __init__(self, client):
+        from distributed import wait  # noqa: F401 - fails early without distributed
+
+        self.client = client
+        self.workers = max(1, len(client.scheduler_info().get("workers", {})))
+
+    def submit(self, task):
+        [data] = self.client.scatter([task])
+        return self.client.submit(_run_tile, data, pure=False)
+
+    def wait_one(self, pending):
+        from distributed import wait
+
+        done = wait(list(pending), return_when="FIRST_COMPLETED").done
+        return next(iter(done))
+
+    def cancel(self, pending):
+        if pending:
+            self.client.cancel(list(pending))
+
+    def close(self):
+        pass
+
+
+def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=200000, client=None,
+                  progress=None, halo_width=0.0, workers=None, stats=None, **params):
+    """Denoises a mesh as overlapping tiles of at most tile_vertices core vertices and returns
+    the stitched vertices (an (n, 3) array of the input's float dtype, float64 for others).
+
+    client: a dask.distributed.Client whose workers run the tiles; None = local processes
+    (workers of them, default one per processor). The plan (and, for adaptive rounds, one
+    calibration run of the middle tile) runs here; see mdn_tiling_create for what the tiles
+    share with a whole-mesh run. progress(fraction, stage): called with the plan's progress and
+    then the fraction of tiles done (stage "tiles"); a true result cancels (CancelledError), so
+    does Ctrl-C. halo_width: in mean edge lengths, 0 = derived from the parameters. stats: a
+    list that receives one dict per tile (tile, seconds, peak_rss bytes of the worker process so
+    far, pid, vertex_count, iterations, halo_width). A failing tile fails the call with the tile's error ("tile K: ...")
+    and nothing is returned; the other tiles are cancelled. params: the method's parameters."""
+    if _np is None:
+        raise TypeError("denoise_tiled needs numpy")
+    source = _np.asarray(vertices)
+    positions = _np.ascontiguousarray(source, dtype=_np.float64)
+    faces = _np.asarray(triangles)
+    # The plan's share of the progress: one tile's run (the calibration) among all tiles'.
+    share = 1.0 / (1 + -(-len(positions) // max(1, tile_vertices)))
+    planning = None if progress is None else (lambda fraction, stage:
+                                              progress(share * fraction, stage))
+    with Params(method, **params) as settings:
+        method_name = settings.method
+        plan = _Tiling(positions, faces, settings, tile_vertices, halo_width, planning)
+    with plan:
+        out = positions.copy()
+        pool = _DaskPool(client) if client is not None else _LocalPool(workers)
+        pending, tasks_left = {}, list(range(len(plan)))
+        tasks_left.reverse()
+        done = 0
+        try:
+            while tasks_left or pending:
+                while tasks_left and len(pending) < 2 * pool.workers:
+                    tile = tasks_left.pop()
+                    pending[pool.submit(plan.task(tile, positions, method_name))] = tile
+                future = pool.wait_one(pending)
+                del pending[future]
+                result = future.result()  # a failed tile raises its error here
+                plan.stitch(result["tile"], result["vertices"], out)
+                if stats is not None:
+                    stats.append(dict({k: v for k, v in result.items() if k != "vertices"},
+                                      halo_width=plan.halo_width))
+                done += 1
+                if progress is not None and progress(share + (1 - share) * done / len(plan),
+                                                     "tiles"):
+                    raise _errors.CancelledError(
+                        "cancelled by the progress callback after %d of %d tiles"
+                        % (done, len(plan)), _errors.ERROR_CANCELLED)
+        except BaseException:
+            pool.cancel(list(pending))
+            raise
+        finally:
+            pool.close()
+    if source.dtype in (_np.float32, _np.float64):
+        return out.astype(source.dtype, copy=False)
+    return out

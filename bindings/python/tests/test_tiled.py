@@ -1,0 +1,171 @@
+"""Tests of meshdenoise.denoise_tiled (local processes and dask.distributed), meshdenoise.meshio
+and meshdenoise.batch. numpy is required; the dask parts skip, saying so, when
+distributed is not importable (Debian: apt-get install python3-distributed).
+
+Run: MESHDENOISE_LIBRARY=/path/to/libmeshdenoise.so.0 PYTHONPATH=bindings/python \
+     python3 -m unittest discover -s bindings/python/tests -p 'test_tiled.py' -v
+"""
+
+import io
+import os
+import sys
+import tempfile
+import unittest
+from unittest import mock
+
+try:
+    import meshdenoise
+except ImportError:  # run in place: the package is one directory up
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    import meshdenoise
+
+try:
+    import numpy as np
+except ImportError:
+    np = None
+
+try:
+    import distributed
+except ImportError:
+    distributed = None
+
+needs_numpy = unittest.skipIf(np is None, "numpy is not installed for this interpreter")
+needs_dask = unittest.skipIf(distributed is None or np is None,
+                             "dask.distributed is not importable (Debian: python3-distributed)")
+
+
+def noisy_torus(nu=120, nv=50, sigma=0.2, seed=3):
+    """A closed torus of nu x nv vertices with Gaussian noise of sigma mean edges."""
+    u = np.linspace(0, 2 * np.pi, nu, endpoint=False)[:, None]
+    v = np.linspace(0, 2 * np.pi, nv, endpoint=False)[None, :]
+    vertices = np.stack([((1 + 0.4 * np.cos(v)) * np.cos(u)).ravel(),
+                         ((1 + 0.4 * np.cos(v)) * np.sin(u)).ravel(),
+                         np.broadcast_to(0.4 * np.sin(v), (nu, nv)).ravel()], axis=1)
+    i, j = np.arange(nu)[:, None], np.arange(nv)[None, :]
+    a, b = (i * nv + j).ravel(), (((i + 1) % nu) * nv + j).ravel()
+    c, d = (((i + 1) % nu) * nv + (j + 1) % nv).ravel(), (i * nv + (j + 1) % nv).ravel()
+    triangles = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
+    unit = mean_edge(vertices, triangles)
+    vertices = vertices + np.random.default_rng(seed).normal(0, sigma * unit, vertices.shape)
+    return vertices, triangles
+
+
+def mean_edge(vertices, triangles):
+    edges = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+    return np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1).mean()
+
+
+@needs_numpy
+class LocalTilesTest(unittest.TestCase):
+    def test_matches_the_whole_mesh_run(self):
+        vertices, triangles = noisy_torus()
+        whole = meshdenoise.denoise(vertices, triangles, iterations=2)
+        seen, stats = [], []
+        tiled = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=2,
+                                          progress=lambda f, s: seen.append(f), stats=stats,
+                                          iterations=2)
+        difference = np.linalg.norm(tiled - whole, axis=1) / mean_edge(vertices, triangles)
+        self.assertLess(difference.mean(), 0.02)
+        self.assertLess(difference.max(), 0.25)
+        self.assertEqual(sorted(s["tile"] for s in stats), [0, 1, 2, 3])
+        self.assertEqual(seen, sorted(seen))
+        self.assertEqual(seen[-1], 1.0)
+
+    def test_cancel_raises_and_returns_nothing(self):
+        vertices, triangles = noisy_torus()
+        with self.assertRaises(meshdenoise.CancelledError):
+            meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=1,
+                                      iterations=1, progress=lambda f, s: s == "tiles")
+
+    def test_bad_arguments(self):
+        vertices, triangles = noisy_torus(40, 20)
+        with self.assertRaisesRegex(meshdenoise.InvalidArgumentError, "gradient-nlm"):
+            meshdenoise.denoise_tiled(vertices, triangles, "taubin", tile_vertices=200)
+        with self.assertRaisesRegex(meshdenoise.InvalidArgumentError, "halo_width"):
+            meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=200, halo_width=-1)
+        with self.assertRaisesRegex(meshdenoise.InvalidArgumentError, "no parameter"):
+            meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=200, radius=2)
+
+
+@needs_dask
+class DaskTilesTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1,
+                                               processes=False, dashboard_address=None)
+        cls.client = distributed.Client(cls.cluster)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.cluster.close()
+
+    def test_same_result_as_local_processes(self):
+        vertices, triangles = noisy_torus()
+        on_dask = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500,
+                                            client=self.client, iterations=2)
+        local = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=2,
+                                          iterations=2)
+        self.assertTrue(np.array_equal(on_dask, local))
+
+    def test_a_failing_tile_fails_the_call_with_its_message(self):
+        vertices, triangles = noisy_torus()
+        marker = vertices[0].copy()
+        real = meshdenoise._tiled.denoise
+
+        def failing(tile_vertices, *args, **kwargs):
+            if np.any(np.all(tile_vertices == marker, axis=1)):
+                raise meshdenoise.NumericalError("boom", 4)
+            return real(tile_vertices, *args, **kwargs)
+
+        with mock.patch.object(meshdenoise._tiled, "denoise", failing):
+            with self.assertRaisesRegex(meshdenoise.NumericalError, r"^tile \d+: boom$"):
+                meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500,
+                                          client=self.client, iterations=1)
+
+    def test_batch_reports_a_failed_file_and_finishes_the_others(self):
+        from meshdenoise import batch, meshio
+        vertices, triangles = noisy_torus(40, 20)
+        with tempfile.TemporaryDirectory() as scans, tempfile.TemporaryDirectory() as out:
+            meshio.write_off(os.path.join(scans, "a.off"), vertices, triangles)
+            meshio.write_ply(os.path.join(scans, "b.ply"), vertices, triangles)
+            with open(os.path.join(scans, "broken.off"), "w") as f:
+                f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+            summary = io.StringIO()
+            results = batch.run(self.client, scans, out, None, {"iterations": 1}, summary)
+            self.assertEqual(list(results), ["a.off", "b.ply", "broken.off"])
+            self.assertIsInstance(results["broken.off"], Exception)
+            self.assertIn("broken.off | | | | failed", summary.getvalue())
+            self.assertIn("2 of 3 files denoised, 1 failed", summary.getvalue())
+            for name in ("a.off", "b.ply"):
+                denoised, faces = meshio.read_mesh(os.path.join(out, name))
+                self.assertTrue(np.array_equal(faces, triangles))
+                expected = meshdenoise.denoise(vertices, triangles, iterations=1)
+                self.assertLess(np.abs(denoised - expected).max(), 1e-12)
+
+
+@needs_numpy
+class MeshIoTest(unittest.TestCase):
+    def test_round_trips(self):
+        from meshdenoise import meshio
+        vertices, triangles = noisy_torus(12, 8)
+        with tempfile.TemporaryDirectory() as directory:
+            for name in ("m.off", "m.ply"):
+                path = os.path.join(directory, name)
+                meshio.write_mesh(path, vertices, triangles)
+                read_vertices, read_triangles = meshio.read_mesh(path)
+                self.assertTrue(np.array_equal(read_triangles, triangles))
+                self.assertTrue(np.array_equal(read_vertices, vertices))
+            ascii_ply = os.path.join(directory, "quad.ply")
+            with open(ascii_ply, "w") as f:
+                f.write("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                        "property float y\nproperty float z\nelement face 1\n"
+                        "property list uchar int vertex_indices\nend_header\n"
+                        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")
+            quad_vertices, quad = meshio.read_mesh(ascii_ply)
+            self.assertEqual(quad.tolist(), [[0, 1, 2], [0, 2, 3]])
+            self.assertEqual(quad_vertices.shape, (4, 3))
+
+
+if __name__ == "__main__":
+    unittest.main()
