@@ -159,9 +159,35 @@ void test_weights_and_new_vertices(void **) {
 
 } // namespace
 
+void test_denoise_tiled_matches_the_c_api(void **) {
+    const Shape s = torus(40, 20);
+    meshdenoise::Params params(meshdenoise::Method::GradientNlm);
+    params.set("iterations", 1);
+    meshdenoise::Mesh mesh(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces());
+    mesh.denoise_tiled(params, 300);
+    mdn_mesh *c_mesh = nullptr;
+    assert_int_equal(
+        mdn_mesh_create(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces(), &c_mesh),
+        MDN_OK);
+    assert_int_equal(mdn_denoise_tiled(c_mesh, params.handle(), 300, nullptr, nullptr), MDN_OK);
+    std::vector<double> c(3 * s.vertices());
+    assert_int_equal(mdn_mesh_get_vertices(c_mesh, c.data(), s.vertices()), MDN_OK);
+    mdn_mesh_destroy(c_mesh);
+    assert_memory_equal(mesh.vertices().data(), c.data(), c.size() * sizeof(double));
+    meshdenoise::Params taubin(meshdenoise::Method::Taubin);
+    bool refused = false;
+    try {
+        mesh.denoise_tiled(taubin, 300);
+    } catch (const meshdenoise::Error &e) {
+        refused = e.status() == MDN_ERROR_INVALID_ARGUMENT;
+    }
+    assert_true(refused);
+}
+
 int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_denoise_matches_the_c_api),
+        cmocka_unit_test(test_denoise_tiled_matches_the_c_api),
         cmocka_unit_test(test_errors_carry_status_and_message),
         cmocka_unit_test(test_progress_lambda_cancels_and_rethrows),
         cmocka_unit_test(test_weights_and_new_vertices),

@@ -202,6 +202,12 @@ public:
     void denoise(const Params &params, const Progress &progress = {}) {
         run(params.handle(), progress);
     }
+    // As overlapping tiles of at most tile_vertices core vertices, one after the other, so the
+    // memory is one tile's (mdn_denoise_tiled; gradient-nlm only).
+    void denoise_tiled(const Params &params, std::size_t tile_vertices,
+                       const Progress &progress = {}) {
+        run(params.handle(), progress, tile_vertices);
+    }
 
 private:
     struct Callback {
@@ -218,10 +224,13 @@ private:
             return 1;
         }
     }
-    void run(const mdn_params *params, const Progress &progress) {
+    // tile_vertices 0: the whole mesh at once (mdn_denoise).
+    void run(const mdn_params *params, const Progress &progress, std::size_t tile_vertices = 0) {
         Callback callback{&progress, nullptr};
+        mdn_progress_fn function = progress ? &Mesh::trampoline : nullptr;
         const mdn_status status =
-            mdn_denoise(handle_, params, progress ? &Mesh::trampoline : nullptr, &callback);
+            tile_vertices ? mdn_denoise_tiled(handle_, params, tile_vertices, function, &callback)
+                          : mdn_denoise(handle_, params, function, &callback);
         if (callback.error) std::rethrow_exception(callback.error);
         detail::check(status);
     }

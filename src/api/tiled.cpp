@@ -54,14 +54,19 @@ TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const gradient_nlm::Opt
     return facts;
 }
 
+// params with its lengths in mean edge lengths multiplied by scale.
+ParamSet scaled_lengths(const ParamSet &params, double scale) {
+    ParamSet result = params;
+    for (const char *name : kLengths)
+        result.set_double(name, params.value(name) * scale);
+    return result;
+}
+
 // The rounds the adaptive rule chooses on one tile.
 int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
                       const Tile &tile, double length_scale, Progress &progress) {
     Mesh piece = tile_mesh(tile, mesh.positions);
-    gradient_nlm::Options options = options_of(params);
-    options.search_radius *= length_scale;
-    options.patch_radius *= length_scale;
-    options.spread_floor *= length_scale;
+    gradient_nlm::Options options = options_of(scaled_lengths(params, length_scale));
     int rounds = 0;
     options.rounds_taken = &rounds;
     denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
@@ -124,14 +129,12 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
 }
 
 ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile) {
-    ParamSet result = params;
+    ParamSet result = scaled_lengths(params, plan.length_scale[tile]);
     result.set_int("iterations", plan.rounds);
     if (plan.domain_steps >= 0) {
         result.set_int("domain_smoothing", plan.domain_steps);
         result.set_int("domain_until_unfolded", 0);
     }
-    for (const char *name : kLengths)
-        result.set_double(name, params.value(name) * plan.length_scale[tile]);
     return result;
 }
 
