@@ -75,7 +75,7 @@ void test_gradient_of_linear_function_is_constant(void **) {
 void test_cotangent_laplacian_annihilates_linear_fields_on_a_plane(void **) {
     const MeshData plane = jittered_grid(12, 2);
     const mdn::Mesh mesh = test::to_mesh(plane);
-    std::vector<double> w;
+    Eigen::VectorXd w;
     mdn::edge_weights(mesh, mesh.positions, mdn::EdgeWeights::Cotangent, 1, w);
     const mdn::Adjacency &nb = mesh.topology.vertex_neighbours;
     auto f = [](const mdn::Vec3 &p) { return 2.0 * p.x() - 3.0 * p.y() + 0.5; };

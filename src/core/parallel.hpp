@@ -95,6 +95,13 @@ void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0)
 // Runs body(begin, end) over [0, count) in chunks of about chunk_size items (body parallelises
 // each chunk itself); between chunks calls between_chunks(done_fraction) on the calling thread
 // (for progress and cancellation).
+// to = from, row by row in parallel: the first touch of a fresh matrix's pages runs inside a
+// loop that beats (a serial copy of 40 MB is 0.25-0.4 s of page faults on a VM).
+template <class Matrix> void copy_rows(int threads, const Matrix &from, Matrix &to) {
+    to.resize(from.rows(), from.cols());
+    parallel_for(threads, from.rows(), [&](auto row) { to.row(row) = from.row(row); });
+}
+
 template <class Body, class Between>
 void for_chunks(int count, int chunk_size, Body &&body, Between &&between_chunks) {
     for (int begin = 0; begin < count; begin += chunk_size) {

@@ -18,16 +18,18 @@ int corner_of(const Triangle &t, int v) { return t[0] == v ? 0 : t[1] == v ? 1 :
 } // namespace
 
 void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
-                  std::vector<double> &weights) {
+                  Eigen::VectorXd &weights) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
-    weights.assign(nb.items.size(), 1.0);
-    if (kind == EdgeWeights::Uniform) return;
+    const bool uniform = kind == EdgeWeights::Uniform;
     FaceGradients g;
-    compute_face_gradients(mesh, positions, threads, g);
-    std::fill(weights.begin(), weights.end(), 0.0);
+    if (!uniform) compute_face_gradients(mesh, positions, threads, g);
+    weights.resize(static_cast<Eigen::Index>(nb.items.size()));
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
     parallel_for(threads, n, [&](int v) {
+        for (int s = nb.begin(v); s < nb.end(v); ++s)
+            weights[s] = uniform ? 1.0 : 0.0;
+        if (uniform) return;
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
             const int t = vf.items[s];
             const Triangle &tri = mesh.triangles[t];
@@ -39,8 +41,8 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
     });
 }
 
-void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const VertexMask &fixed, int threads, Points &out) {
+void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd &weights, double step,
+                   const VertexMask &fixed, int threads, Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
     out.resize(n, 3);

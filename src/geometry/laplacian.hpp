@@ -17,14 +17,15 @@ using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 // Weights w_ij aligned with topology.vertex_neighbours.items: 1 for Uniform; for Cotangent
 // (cot alpha_ij + cot beta_ij) / 2, i.e. -sum_t S(t) grad phi_i . grad phi_j from the face
-// gradient operator (robust to degenerate faces). Parallel per vertex, deterministic.
+// gradient operator (robust to degenerate faces). Parallel per vertex, deterministic; the
+// array is written in that loop only (no serial fill of 80 MB at 1.66M vertices).
 void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, int threads,
-                  std::vector<double> &weights);
+                  Eigen::VectorXd &weights);
 
 // One explicit umbrella step, out_i = p_i + step * sum_j w_ij (p_j - p_i) / sum_j w_ij with
 // negative weights clamped to 0 (falling back to uniform where all are 0). Fixed vertices
 // (fixed[i] != 0) are copied unchanged. out must not alias p.
-void umbrella_step(const Mesh &mesh, const Points &p, const std::vector<double> &weights,
-                   double step, const VertexMask &fixed, int threads, Points &out);
+void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd &weights, double step,
+                   const VertexMask &fixed, int threads, Points &out);
 
 } // namespace mdn

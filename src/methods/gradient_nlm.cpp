@@ -112,11 +112,10 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
                               const Options &o, int threads,
                               const std::vector<std::uint8_t> *counted,
                               std::vector<std::uint8_t> *folded_before) {
-    Points smoothed = input, next;
-    heartbeat(); // the copy and the weights are serial: 0.1-0.2 s each at 1.66M vertices
-    std::vector<double> uniform;
+    Points smoothed, next;
+    copy_rows(threads, input, smoothed);
+    Eigen::VectorXd uniform;
     edge_weights(mesh, input, EdgeWeights::Uniform, threads, uniform);
-    heartbeat();
     FaceGradients domain;
     for (int k = 0; k < o.domain_smoothing; ++k) {
         if (o.domain_until_unfolded) {

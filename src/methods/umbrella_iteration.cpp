@@ -12,8 +12,9 @@ void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &f
     const EdgeWeights kind = settings.weights;
     const int threads = resolve_threads(settings.threads);
 
-    Points current = input, next;
-    std::vector<double> weights;
+    Points current, next;
+    copy_rows(threads, input, current);
+    Eigen::VectorXd weights;
     for (int it = 0; it < iterations; ++it) {
         for (double step : steps) {
             MDN_FAULT_POINT();
