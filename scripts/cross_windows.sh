@@ -104,4 +104,6 @@ if [ ! -d "$WINEPREFIX" ]; then
   wineserver --wait
   echo "wine prefix created in $(($(date +%s) - start)) s"
 fi
-ctest --test-dir "$build" --output-on-failure -j"$jobs"
+# One test at a time: parallel wine starts race for the wineserver ("wine client error: recvmsg:
+# Connection reset by peer", seen once in CI).
+ctest --test-dir "$build" --output-on-failure -j1
