@@ -34,6 +34,7 @@ VARIANTS = [
     ("patch similarity on (paper)", "gradient-nlm", ["--patch_similarity", "1"]),
     ("no range term", "gradient-nlm", ["--normal_sigma", "0"]),
     ("no re-projection", "gradient-nlm", ["--reproject", "0"]),
+    ("linear field fit", "gradient-nlm", ["--field_fit", "linear"]),
     ("no domain smoothing", "gradient-nlm", ["--domain_smoothing", "0"]),
     ("3 fixed iterations", "gradient-nlm", ["--iterations", "3"]),
     ("boundary fixed", "gradient-nlm", ["--fix_boundary", "1"]),

@@ -323,6 +323,30 @@ void test_rounds_adapt_to_the_noise(void **) {
     mdn_params_destroy(p);
 }
 
+// field_fit linear fits the window's gradients by a linear function of the position from the
+// second round on: one round equals the mean bit for bit, and on a noisy torus (curvature
+// varying across every window, no sharp edge) the adaptive rounds end closer to the clean one.
+void test_linear_field_fit_keeps_curvature(void **) {
+    const MeshData torus = mdn::tools::torus(1.0, 0.4, 96, 48), noisy = test::noisy(torus, 0.3, 21);
+    mdn_params *mean = test::params(MDN_METHOD_GRADIENT_NLM),
+               *linear = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_choice(linear, "field_fit", "linear"), MDN_OK);
+    for (mdn_params *p : {mean, linear})
+        assert_int_equal(mdn_params_set_int(p, "iterations", 1), MDN_OK);
+    assert_true(test::denoise(noisy, mean).xyz == test::denoise(noisy, linear).xyz);
+    for (mdn_params *p : {mean, linear})
+        assert_int_equal(mdn_params_set_int(p, "iterations", 0), MDN_OK);
+    const double mean_error =
+                     mdn::tools::compare(torus, test::denoise(noisy, mean)).mean_normal_error_deg,
+                 linear_error =
+                     mdn::tools::compare(torus, test::denoise(noisy, linear)).mean_normal_error_deg;
+    print_message("torus at 0.3: mean fit %.3f deg, linear fit %.3f deg\n", mean_error,
+                  linear_error);
+    assert_true(linear_error < 0.95 * mean_error);
+    mdn_params_destroy(mean);
+    mdn_params_destroy(linear);
+}
+
 // The domain smoothing stops once no face is folded: noise along the normals of a plane folds
 // nothing, so the default equals domain_smoothing 0 bit for bit; isotropic heavy noise folds
 // faces, and the default then smooths the domain.
@@ -467,6 +491,7 @@ int main() {
         cmocka_unit_test(test_box_volume_kept),
         cmocka_unit_test(test_rounds_adapt_to_the_noise),
         cmocka_unit_test(test_domain_smoothing_only_unfolds),
+        cmocka_unit_test(test_linear_field_fit_keeps_curvature),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

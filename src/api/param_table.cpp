@@ -143,6 +143,14 @@ MethodSpec gradient_nlm_row() {
         .real("normal_sigma", &O::normal_sigma, 0, 4,
               "extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' "
               "smoothed normals (0 = off, the paper)")
+        .choice(
+            "field_fit", &O::field_fit,
+            {{"mean", gradient_nlm::FieldFit::Mean}, {"linear", gradient_nlm::FieldFit::Linear}},
+            "what the non-local means fit to the window's weighted gradients: mean (a "
+            "constant, the paper) or linear (from the second round on, a linear function "
+            "of the position in the face's tangent plane: unbiased on curved surfaces, so "
+            "organic shapes keep more detail, but edges rounded in the first round stay "
+            "rounder)")
         .flag("range_follows_noise", &O::range_follows_noise,
               "1 = normal_sigma holds for noise of 0.2 mean edges or more; below, it narrows in "
               "proportion to the input's measured noise (not below 0.1)")

@@ -27,6 +27,9 @@
 //    descriptor's frame normal (area-weighted over the faces sharing a vertex with the face), not
 //    the noisy face normal: measured better on all four benchmark meshes (Fandisk 3.07 -> 2.93
 //    deg, dragon 15.7 -> 13.8, armadillo 12.3 -> 11.5, bunny 4.9 -> 4.0);
+//  - field_fit linear: from the second round on, the window's weighted gradients are fitted by
+//    a linear function of the barycenter's position in t's tangent plane (frame normal), whose
+//    value at t replaces the weighted mean (gradient_nlm.hpp: FieldFit);
 //  - reproject: the weighted mean of projectors is not a projector; replace it by the nearest
 //    one, I - m m^T, m the dominant eigenvector of I - w(t) (the filtered normal);
 //  - reuse_domain (beyond the paper for speed): keep the first iteration's domain, so the
@@ -131,6 +134,39 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
     return domain;
 }
 
+// Weighted least squares of G(q) = A + q_u B_u + q_v B_v over the window, q a barycenter's
+// offset in the tangent plane (in mean edges): the moments of the normal equations
+//     [S0 S1^T; S1 S2] [A; B] = [M0; M1],
+// S0 and M0 being the weighted mean's own sums. A = (M0 - S1^T S2^-1 M1) / (S0 - S1^T S2^-1 S1).
+class LinearFit {
+public:
+    explicit LinearFit(const Vec3 &normal) : u_(normal.unitOrthogonal()), v_(normal.cross(u_)) {}
+
+    void add(double c, const Vec3 &offset, const Mat3 &gradient) {
+        const Eigen::Vector2d q(offset.dot(u_), offset.dot(v_));
+        s1_ += c * q;
+        s2_ += c * q * q.transpose();
+        m1u_ += (c * q[0]) * gradient;
+        m1v_ += (c * q[1]) * gradient;
+    }
+
+    // Replaces w by A unless the window is too thin for a plane: its offsets nearly on a line
+    // (the determinant of the normalised second moment below 1e-3) or the centre far outside
+    // them (the Schur complement below 5% of S0); then the mean stays.
+    void value_at_centre(const Mat3 &m0, double s0, Mat3 &w) const {
+        if (!(s2_.determinant() > 1e-3 * s0 * s0)) return;
+        const Eigen::Vector2d a = s2_.inverse() * s1_;
+        const double schur = s0 - s1_.dot(a);
+        if (schur > 0.05 * s0) w = (m0 - a[0] * m1u_ - a[1] * m1v_) / schur;
+    }
+
+private:
+    Vec3 u_, v_;
+    Eigen::Vector2d s1_ = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d s2_ = Eigen::Matrix2d::Zero();
+    Mat3 m1u_ = Mat3::Zero(), m1v_ = Mat3::Zero();
+};
+
 class GradientNlm {
 public:
     GradientNlm(const Mesh &mesh, const Points &input, const VertexMask &fixed,
@@ -175,6 +211,7 @@ public:
             round_noise_ = noise;
             if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)
                 round_noise_ = estimate_noise_sigma(mesh_, current, threads_);
+            round_ = it;
             iterate(it, current, begin, span);
             if (!boundary_.empty()) slide_boundary(current);
             if (volume != 0.0) restore_volume(volume, current);
@@ -364,6 +401,7 @@ private:
         const double radius = s_.search_radius * mean_edge;
         const int most = most_faces_within(s_.search_radius);
         const double inverse_normal2 = range_ > 0 ? 1.0 / (range_ * range_) : 0.0;
+        const bool linear = s_.field_fit == FieldFit::Linear && round_ > 0;
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.items);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
@@ -373,6 +411,7 @@ private:
             const double inverse_h2 = 1.0 / (h * h);
             Mat3 sum = Mat3::Zero();
             double total = 0.0;
+            LinearFit fit(frames_[t]);
             for (int f : scratch.items) {
                 // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
                 // The range term compares frame normals (see the top of this file).
@@ -385,8 +424,11 @@ private:
                 const double c = std::exp(-exponent);
                 sum += c * gradient_[f];
                 total += c;
+                if (linear)
+                    fit.add(c, (g.barycenters[f] - g.barycenters[t]) / mean_edge, gradient_[f]);
             }
             Mat3 w = sum / total; // total >= 1: t itself has weight 1
+            if (linear) fit.value_at_centre(sum, total, w);
             if (s_.reproject) {
                 Eigen::SelfAdjointEigenSolver<Mat3> eigen;
                 eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));
@@ -403,6 +445,7 @@ private:
     const int threads_;
     Progress &progress_;
     const VertexMask &fixed_;
+    int round_ = 0;            // the round being made, from 0
     double range_ = 0.0;       // the normal_sigma of every round
     double round_noise_ = 0.0; // the noise measured on the mesh entering this round
     VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds

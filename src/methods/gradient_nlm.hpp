@@ -16,6 +16,13 @@ namespace mdn::gradient_nlm {
 // reading of the paper), or from the measured noise of the mesh entering the round (the
 // image-NLM rule: h proportional to the noise's sigma).
 enum class HRule { EdgeSpread = 0, Noise = 1 };
+// What the non-local means fit to the weighted field of the window: a constant (the weighted
+// mean, the paper's Eq. 10), or, in rounds after the first, a linear function of the position in
+// t's tangent plane evaluated at t (weighted least squares). The mean of a field that varies
+// across the window is biased towards the window's average, which flattens curved surfaces
+// round by round but also pulls the normals next to a sharp edge back to their face's plane;
+// the linear fit is unbiased on curved surfaces and keeps the rounding of such edges.
+enum class FieldFit { Mean = 0, Linear = 1 };
 
 struct Options {
     // Rounds of filter + reconstruction (paper: 2-3); 0 = adaptive: after each round the noise
@@ -35,6 +42,7 @@ struct Options {
     HRule h_rule = HRule::EdgeSpread;
     double spread_floor = 0.02; // least edge-length spread, mean edge lengths (keeps h > 0)
     double normal_sigma = 0.35; // range term on the faces' frame normals; 0 = off (the paper)
+    FieldFit field_fit = FieldFit::Mean;
     // normal_sigma holds for measured input noise of 0.2 mean edges or more; below, it narrows
     // in proportion (not below 0.1), so light noise keeps fine detail.
     bool range_follows_noise = false;

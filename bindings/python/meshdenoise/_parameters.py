@@ -29,6 +29,8 @@ class GradientNlmParameters(TypedDict, total=False):
     spread_floor: float
     #: default 0.35, in [0, 4]: extra weight exp(-|n_t - n_t'|^2 / normal_sigma^2) on the difference of the faces' smoothed normals (0 = off, the paper)
     normal_sigma: float
+    #: default mean: what the non-local means fit to the window's weighted gradients: mean (a constant, the paper) or linear (from the second round on, a linear function of the position in the face's tangent plane: unbiased on curved surfaces, so organic shapes keep more detail, but edges rounded in the first round stay rounder)
+    field_fit: Literal['mean', 'linear']
     #: default 0, in [0, 1]: 1 = normal_sigma holds for noise of 0.2 mean edges or more; below, it narrows in proportion to the input's measured noise (not below 0.1)
     range_follows_noise: int
     #: default 1, in [0, 1]: 1 = replace each filtered gradient by the nearest tangent projector (0 = the paper)
