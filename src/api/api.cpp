@@ -5,6 +5,7 @@
 #include "core/buffers.hpp"
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -75,9 +76,13 @@ namespace {
 // A mesh handle's contents from validated caller buffers, in locality order: what
 // mdn_mesh_create builds and mdn_mesh_set_vertices rebuilds.
 mdn_mesh prepared(const mdn::PositionBuffer &positions, const mdn::TriangleBuffer &triangles) {
-    mdn::Mesh mesh = mdn::copy_mesh(positions, triangles);
-    mdn::Locality order = mdn::reorder_for_locality(mesh);
-    mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles);
+    // On every processor: the contract has no parameter here, and creation reports no progress,
+    // so it must be short (issue #14: 1.66M vertices in about a second on 2 cores).
+    const int threads = mdn::resolve_threads(0);
+    const mdn::TeamScope team(threads);
+    mdn::Mesh mesh = mdn::copy_mesh(positions, triangles, threads);
+    mdn::Locality order = mdn::reorder_for_locality(mesh, threads);
+    mesh.topology = mdn::build_topology(mesh.vertex_count(), mesh.triangles, threads);
     return {
         std::move(mesh), std::move(order.original_vertex), std::move(order.original_triangle), {}};
 }
@@ -125,11 +130,12 @@ mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_sc
         require_not_null(mesh, "mesh");
         require_vertex_count(*mesh, vertex_count, "vertices");
         // The caller's triangles, in the caller's order and numbering, as create received them.
-        std::vector<std::uint32_t> triangles(3 * mesh->mesh.triangles.size());
-        for (std::size_t t = 0; t < mesh->mesh.triangles.size(); ++t)
+        mdn::FillVector<std::uint32_t> triangles(3 * mesh->mesh.triangles.size());
+        mdn::parallel_for(mdn::resolve_threads(0), mesh->mesh.triangles.size(), [&](std::size_t t) {
             for (int k = 0; k < 3; ++k)
                 triangles[3 * static_cast<std::size_t>(mesh->original_triangle[t]) + k] =
                     static_cast<std::uint32_t>(mesh->original_vertex[mesh->mesh.triangles[t][k]]);
+        });
         mdn_mesh rebuilt =
             prepared({xyz, from_caller(scalar, "scalar type"), stride_bytes, vertex_count},
                      {triangles.data(), MDN_UINT32, 0, mesh->mesh.triangles.size()});

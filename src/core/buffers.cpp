@@ -2,7 +2,9 @@
 
 #include "core/error.hpp"
 #include "core/fault_injection.hpp"
+#include "core/parallel.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -67,7 +69,7 @@ const char *axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"
 
 } // namespace
 
-Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
+Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles, int threads) {
     MDN_FAULT_POINT();
     const std::size_t pstride =
         checked_stride("position", positions.stride, scalar_size(positions.type), positions.count);
@@ -84,43 +86,64 @@ Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles)
         throw Error(MDN_ERROR_INVALID_MESH, msg.str());
     }
 
+    // Copied in parallel loops (their first touch too); the first offending element, in order,
+    // is then looked for by the serial check that names it.
     Mesh mesh;
     const int n = static_cast<int>(positions.count);
     mesh.positions.resize(n, 3);
+    prefer_huge_pages(mesh.positions.data(), sizeof(double) * mesh.positions.size());
     const auto *pbytes = static_cast<const unsigned char *>(positions.data);
-    for (int v = 0; v < n; ++v) {
+    auto coordinate = [&](int v, int axis) {
         const unsigned char *element = pbytes + static_cast<std::size_t>(v) * pstride;
+        return positions.type == MDN_FLOAT64
+                   ? load<double>(element + axis * sizeof(double))
+                   : static_cast<double>(load<float>(element + axis * sizeof(float)));
+    };
+    std::atomic<bool> bad{false};
+    parallel_for(threads, n, [&](int v) {
         for (int axis = 0; axis < 3; ++axis) {
-            const double value =
-                positions.type == MDN_FLOAT64
-                    ? load<double>(element + axis * sizeof(double))
-                    : static_cast<double>(load<float>(element + axis * sizeof(float)));
+            const double value = coordinate(v, axis);
+            if (!std::isfinite(value)) bad = true;
+            mesh.positions(v, axis) = value;
+        }
+    });
+    for (int v = 0; bad && v < n; ++v)
+        for (int axis = 0; axis < 3; ++axis) {
+            const double value = coordinate(v, axis);
             if (!std::isfinite(value)) {
                 std::ostringstream msg;
                 msg << "vertex " << v << " has a non-finite coordinate (" << axis_name(axis)
                     << " = " << value << ")";
                 throw Error(MDN_ERROR_INVALID_MESH, msg.str());
             }
-            mesh.positions(v, axis) = value;
         }
-    }
 
     const auto *tbytes = static_cast<const unsigned char *>(triangles.data);
-    mesh.triangles.resize(triangles.count);
-    for (std::size_t t = 0; t < triangles.count; ++t) {
+    auto index = [&](std::size_t t, int k) -> std::uint64_t {
         const unsigned char *element = tbytes + t * tstride;
+        return triangles.type == MDN_UINT64
+                   ? load<std::uint64_t>(element + k * sizeof(std::uint64_t))
+                   : load<std::uint32_t>(element + k * sizeof(std::uint32_t));
+    };
+    mesh.triangles.resize(triangles.count);
+    bad = false;
+    parallel_for(threads, triangles.count, [&](std::size_t t) {
         for (int k = 0; k < 3; ++k) {
-            const std::uint64_t index =
-                triangles.type == MDN_UINT64
-                    ? load<std::uint64_t>(element + k * sizeof(std::uint64_t))
-                    : load<std::uint32_t>(element + k * sizeof(std::uint32_t));
-            if (index >= positions.count) {
+            const std::uint64_t at = index(t, k);
+            if (at >= positions.count) bad = true;
+            mesh.triangles[t][k] = static_cast<int>(at);
+        }
+        const Triangle &tri = mesh.triangles[t];
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) bad = true;
+    });
+    for (std::size_t t = 0; bad && t < triangles.count; ++t) {
+        for (int k = 0; k < 3; ++k) {
+            if (index(t, k) >= positions.count) {
                 std::ostringstream msg;
-                msg << "triangle " << t << " uses vertex " << index << " but the mesh has "
+                msg << "triangle " << t << " uses vertex " << index(t, k) << " but the mesh has "
                     << positions.count << " vertices";
                 throw Error(MDN_ERROR_INVALID_MESH, msg.str());
             }
-            mesh.triangles[t][k] = static_cast<int>(index);
         }
         const Triangle &tri = mesh.triangles[t];
         if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
@@ -134,8 +157,9 @@ Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles)
 }
 
 Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles) {
-    Mesh mesh = copy_mesh(positions, triangles);
-    mesh.topology = build_topology(mesh.vertex_count(), mesh.triangles);
+    const int threads = resolve_threads(0);
+    Mesh mesh = copy_mesh(positions, triangles, threads);
+    mesh.topology = build_topology(mesh.vertex_count(), mesh.triangles, threads);
     return mesh;
 }
 

@@ -24,9 +24,10 @@ struct TriangleBuffer {
 // Validates and copies both buffers into a new mesh, without its topology. Throws Error with
 // MDN_ERROR_INVALID_ARGUMENT (bad type, stride, NULL, byte-size overflow) or
 // MDN_ERROR_INVALID_MESH (empty, NaN/Inf, index out of range, repeated vertex, too large).
-Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles);
+// Copies on up to threads threads; the error names the first offending element for any number.
+Mesh copy_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles, int threads);
 
-// copy_mesh plus build_topology, in the caller's order.
+// copy_mesh plus build_topology, in the caller's order, on one thread per processor.
 Mesh import_mesh(const PositionBuffer &positions, const TriangleBuffer &triangles);
 
 // Writes positions into a caller buffer after checking it is large enough: row i goes to

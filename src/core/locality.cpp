@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <utility>
 
 namespace mdn {
 namespace {
@@ -54,47 +55,103 @@ private:
     double unit_ = 1.0, scale_;
 };
 
-// Indices 0..n-1 sorted by key, ties by index (deterministic).
-std::vector<int> sorted_by(const std::vector<std::uint64_t> &key) {
-    std::vector<int> order(key.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-              [&](int a, int b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+// Indices 0..n-1 sorted by key, ties by index (deterministic). One scatter of (key, index)
+// pairs into buckets by the highest kBucketBits bits in which keys differ, each of `threads`
+// parts scattering its own block of the input (the blocks' offsets keep the buckets in index
+// order), then each bucket sorted by std::sort in parallel: cache-friendly where std::sort of
+// indices by key read the keys at random (a quarter of mesh creation at 1.66M vertices).
+// entries: scratch of at least n elements, reused by the caller's sorts (fresh memory
+// page-faults).
+struct Entry {
+    std::uint64_t key;
+    int index;
+    bool operator<(const Entry &other) const {
+        return key != other.key ? key < other.key : index < other.index;
+    }
+};
+
+std::vector<int> sorted_by(const FillVector<std::uint64_t> &key, std::size_t n, int threads,
+                           FillVector<Entry> &entries) {
+    constexpr int kBucketBits = 12, kBuckets = 1 << kBucketBits;
+    auto first = [&](int part) { return n * static_cast<std::size_t>(part) / threads; };
+    std::vector<std::uint64_t> differ(static_cast<std::size_t>(threads), 0);
+    parallel_for(threads, threads, [&](int part) {
+        for (std::size_t i = first(part); i < first(part + 1); ++i)
+            differ[part] |= key[i] ^ key[0];
+    });
+    int shift = 0;
+    for (std::uint64_t d : differ)
+        while (shift < 64 && (d >> shift) >= kBuckets)
+            ++shift;
+    auto bucket = [shift](std::uint64_t k) { return (k >> shift) & (kBuckets - 1); };
+    std::vector<std::size_t> start(static_cast<std::size_t>(threads) * kBuckets + 1, 0);
+    parallel_for(threads, threads, [&](int part) {
+        std::size_t *count = &start[static_cast<std::size_t>(part) * kBuckets];
+        for (std::size_t i = first(part); i < first(part + 1); ++i)
+            ++count[bucket(key[i])];
+    });
+    std::vector<std::size_t> bucket_begin(kBuckets + 1);
+    std::size_t offset = 0; // bucket by bucket, part by part within a bucket
+    for (int b = 0; b < kBuckets; ++b) {
+        bucket_begin[b] = offset;
+        for (int part = 0; part < threads; ++part) {
+            std::size_t &at = start[static_cast<std::size_t>(part) * kBuckets + b];
+            const std::size_t count = at;
+            at = offset;
+            offset += count;
+        }
+    }
+    bucket_begin[kBuckets] = n;
+    parallel_for(threads, threads, [&](int part) {
+        std::size_t *at = &start[static_cast<std::size_t>(part) * kBuckets];
+        for (std::size_t i = first(part); i < first(part + 1); ++i)
+            entries[at[bucket(key[i])]++] = {key[i], static_cast<int>(i)};
+    });
+    parallel_for(
+        threads, kBuckets,
+        [&](int b) {
+            std::sort(entries.begin() + bucket_begin[b], entries.begin() + bucket_begin[b + 1]);
+        },
+        64);
+    std::vector<int> order(n);
+    parallel_for(threads, n, [&](std::size_t i) { order[i] = entries[i].index; });
     return order;
 }
 
 } // namespace
 
-Locality reorder_for_locality(Mesh &mesh) {
+Locality reorder_for_locality(Mesh &mesh, int threads) {
     const int n = mesh.vertex_count(), m = mesh.triangle_count();
     const MortonCode morton(mesh.positions);
-    std::vector<std::uint64_t> key(n);
-    for (int v = 0; v < n; ++v)
-        key[v] = morton(point(mesh.positions, v));
-    const std::vector<int> original = sorted_by(key);
+    const std::size_t most = static_cast<std::size_t>(std::max(n, m));
+    FillVector<std::uint64_t> key(most);
+    FillVector<Entry> entries(most);
+    parallel_for(threads, n, [&](int v) { key[v] = morton(point(mesh.positions, v)); });
+    std::vector<int> original = sorted_by(key, static_cast<std::size_t>(n), threads, entries);
     std::vector<int> renamed(n);
     Points positions(n, 3);
-    for (int v = 0; v < n; ++v) {
+    prefer_huge_pages(positions.data(), sizeof(double) * positions.size());
+    parallel_for(threads, n, [&](int v) {
         renamed[original[v]] = v;
         positions.row(v) = mesh.positions.row(original[v]);
-    }
+    });
 
-    key.resize(m);
-    for (int t = 0; t < m; ++t) {
+    parallel_for(threads, m, [&](int t) {
         const Triangle &tri = mesh.triangles[t];
         key[t] = morton((point(mesh.positions, tri[0]) + point(mesh.positions, tri[1]) +
                          point(mesh.positions, tri[2])) /
                         3.0);
-    }
-    const std::vector<int> face_order = sorted_by(key);
-    std::vector<Triangle> triangles(m);
-    for (int t = 0; t < m; ++t)
+    });
+    std::vector<int> face_order = sorted_by(key, static_cast<std::size_t>(m), threads, entries);
+    Triangles triangles(static_cast<std::size_t>(m));
+    parallel_for(threads, m, [&](int t) {
         for (int k = 0; k < 3; ++k)
             triangles[t][k] = renamed[mesh.triangles[face_order[t]][k]];
+    });
 
     mesh.positions.swap(positions);
     mesh.triangles.swap(triangles);
-    return {original, face_order};
+    return {std::move(original), std::move(face_order)};
 }
 
 } // namespace mdn

@@ -15,8 +15,8 @@ struct Locality {
 };
 
 // Reorders mesh.positions and mesh.triangles (remapping indices) along a Z-order (Morton)
-// curve of the positions; triangles by the curve position of their barycenter. Must run before
-// the topology is built.
-Locality reorder_for_locality(Mesh &mesh);
+// curve of the positions; triangles by the curve position of their barycenter, on up to threads
+// threads (the order does not depend on their number). Must run before the topology is built.
+Locality reorder_for_locality(Mesh &mesh, int threads);
 
 } // namespace mdn

@@ -2,6 +2,8 @@
 // facts every method needs, computed once when the mesh is created (connectivity never changes).
 #pragma once
 
+#include "core/parallel.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -15,13 +17,15 @@ using Vec3 = Eigen::Vector3d;
 // n x 3, one row per vertex, rows contiguous (xyz xyz ...), like callers' buffers.
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Triangle = std::array<int, 3>;
+// Filled by parallel loops at scan size (FillVector: their first touch is parallel too).
+using Triangles = FillVector<Triangle>;
 
 inline Vec3 point(const Points &p, int i) { return p.row(i).transpose(); }
 
 // Compressed adjacency lists: the items of element i are items[offsets[i] .. offsets[i + 1]).
 struct Adjacency {
-    std::vector<int> offsets;
-    std::vector<int> items;
+    FillVector<int> offsets;
+    FillVector<int> items;
 
     int begin(int i) const { return offsets[i]; }
     int end(int i) const { return offsets[i + 1]; }
@@ -48,15 +52,16 @@ struct Topology {
 
 struct Mesh {
     Points positions;
-    std::vector<Triangle> triangles;
+    Triangles triangles;
     Topology topology;
 
     int vertex_count() const { return static_cast<int>(positions.rows()); }
     int triangle_count() const { return static_cast<int>(triangles.size()); }
 };
 
-// Builds the topology of a triangle list over vertex_count vertices (indices already valid).
-Topology build_topology(int vertex_count, const std::vector<Triangle> &triangles);
+// Builds the topology of a triangle list over vertex_count vertices (indices already valid), on
+// up to threads threads; the result does not depend on their number.
+Topology build_topology(int vertex_count, const Triangles &triangles, int threads);
 
 // One byte per vertex, 1 = set: the vertices a method must not move (core/denoise.hpp decides).
 using VertexMask = std::vector<std::uint8_t>;

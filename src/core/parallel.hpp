@@ -8,6 +8,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <new>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 namespace mdn {
 
@@ -92,9 +96,10 @@ void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0)
                     });
 }
 
-// Runs body(begin, end) over [0, count) in chunks of about chunk_size items (body parallelises
-// each chunk itself); between chunks calls between_chunks(done_fraction) on the calling thread
-// (for progress and cancellation).
+// Asks (Linux: madvise) for a fresh buffer that is not yet touched to be backed by transparent
+// huge pages where they are enabled; a no-op elsewhere.
+void prefer_huge_pages(void *data, std::size_t bytes);
+
 // to = from, row by row in parallel: the first touch of a fresh matrix's pages runs inside a
 // loop that beats (a serial copy of 40 MB is 0.25-0.4 s of page faults on a VM).
 template <class Matrix> void copy_rows(int threads, const Matrix &from, Matrix &to) {
@@ -102,6 +107,45 @@ template <class Matrix> void copy_rows(int threads, const Matrix &from, Matrix &
     parallel_for(threads, from.rows(), [&](auto row) { to.row(row) = from.row(row); });
 }
 
+// An allocator whose resize leaves new elements of trivial types uninitialised (default-, not
+// value-initialised): a large array is then first touched by the parallel loop that fills it.
+// std::vector's zero fill runs on one thread, and at scan size its page faults are a fifth of
+// mesh creation (issue #14). On Linux, arrays of several megabytes are also asked to be backed
+// by transparent huge pages: one fault per 2 MB instead of per 4 KB, which halved the time of
+// mesh creation at 1.66M vertices on our VM.
+void *allocate_large(std::size_t bytes);
+void deallocate_large(void *memory, std::size_t bytes) noexcept;
+constexpr std::size_t kLargeBytes = std::size_t{4} << 20;
+
+template <class T> struct UninitializedAllocator : std::allocator<T> {
+    using value_type = T;
+    template <class U> struct rebind { using other = UninitializedAllocator<U>; };
+    UninitializedAllocator() = default;
+    template <class U> UninitializedAllocator(const UninitializedAllocator<U> &) noexcept {}
+    T *allocate(std::size_t n) {
+        if (n >= kLargeBytes / sizeof(T)) return static_cast<T *>(allocate_large(n * sizeof(T)));
+        return std::allocator<T>::allocate(n);
+    }
+    void deallocate(T *memory, std::size_t n) noexcept {
+        if (n >= kLargeBytes / sizeof(T))
+            deallocate_large(memory, n * sizeof(T));
+        else
+            std::allocator<T>::deallocate(memory, n);
+    }
+    template <class U> void construct(U *at) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void *>(at)) U;
+    }
+    template <class U, class... Args> void construct(U *at, Args &&...args) {
+        ::new (static_cast<void *>(at)) U(std::forward<Args>(args)...);
+    }
+};
+
+// A vector for large arrays that a parallel loop fills after resize (UninitializedAllocator).
+template <class T> using FillVector = std::vector<T, UninitializedAllocator<T>>;
+
+// Runs body(begin, end) over [0, count) in chunks of about chunk_size items (body parallelises
+// each chunk itself); between chunks calls between_chunks(done_fraction) on the calling thread
+// (for progress and cancellation).
 template <class Body, class Between>
 void for_chunks(int count, int chunk_size, Body &&body, Between &&between_chunks) {
     for (int begin = 0; begin < count; begin += chunk_size) {

@@ -95,8 +95,8 @@ Mesh tile_mesh(const Tile &tile, const Points &positions) {
     mesh.positions.resize(static_cast<Eigen::Index>(tile.vertices.size()), 3);
     for (std::size_t i = 0; i < tile.vertices.size(); ++i)
         mesh.positions.row(static_cast<Eigen::Index>(i)) = positions.row(tile.vertices[i]);
-    mesh.triangles = tile.triangles;
-    mesh.topology = build_topology(mesh.vertex_count(), mesh.triangles);
+    mesh.triangles.assign(tile.triangles.begin(), tile.triangles.end());
+    mesh.topology = build_topology(mesh.vertex_count(), mesh.triangles, 1);
     return mesh;
 }
 
