@@ -3,10 +3,10 @@
 #include "core/error.hpp"
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
+#include "solve/ordering.hpp"
 
+#include <algorithm>
 #include <cmath>
-
-#include <Eigen/OrderingMethods>
 
 namespace mdn {
 namespace {
@@ -43,10 +43,15 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
 // The ordering, the elimination tree and the column counts of L (Davis's ldl_symbolic).
 void SparseCholesky::analyse(const SparseMatrix &M) {
     const int n = static_cast<int>(M.rows());
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-    Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd); // silent: Eigen's
+    // Nested dissection only when asked: measured against AMD on armadillo's least-squares
+    // pattern it fills more (104k unknowns: 16.5M nonzeros in L against 12.2M) and factorises
+    // 4x slower (bench/results/progress.md).
+    const bool dissect = ordering_ == Ordering::NestedDissection;
+    const std::vector<int> order = dissect ? nested_dissection(M) : minimum_degree(M);
     heartbeat();
-    order_ = amd.inverse(); // AMD gives the new-to-old order; twistedBy wants old-to-new
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old(n);
+    std::copy(order.begin(), order.end(), new_to_old.indices().data());
+    order_ = new_to_old.inverse(); // twistedBy wants old-to-new
     permuted_.resize(n, n);
     permuted_.selfadjointView<Eigen::Upper>() = M.selfadjointView<Eigen::Lower>().twistedBy(order_);
     heartbeat();
