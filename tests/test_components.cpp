@@ -7,9 +7,11 @@
 #include "geometry/laplacian.hpp"
 #include "geometry/neighbourhood.hpp"
 #include "geometry/patch_descriptor.hpp"
+#include "solve/ordering.hpp"
 #include "solve/spd_solver.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 
 #include <atomic>
 #include <chrono>
@@ -323,6 +325,98 @@ void test_direct_factorisation_beats_the_pulse(void **) {
     }
 }
 
+// The normal matrix of a side x side grid's least-squares reconstruction has the pattern of L^2,
+// L the grid's Laplacian (the 2-ring): this one is positive definite.
+mdn::SparseMatrix grid_normal_matrix(int side) {
+    const int n = side * side;
+    std::vector<Eigen::Triplet<double, int>> entries;
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j) {
+            const int r = i * side + j;
+            entries.emplace_back(r, r, 4.0);
+            if (i > 0) entries.emplace_back(r, r - side, -1.0);
+            if (i + 1 < side) entries.emplace_back(r, r + side, -1.0);
+            if (j > 0) entries.emplace_back(r, r - 1, -1.0);
+            if (j + 1 < side) entries.emplace_back(r, r + 1, -1.0);
+        }
+    mdn::SparseMatrix L(n, n);
+    L.setFromTriplets(entries.begin(), entries.end());
+    mdn::SparseMatrix M = L * L;
+    for (int r = 0; r < n; ++r)
+        M.coeffRef(r, r) += 0.01;
+    M.makeCompressed();
+    return M;
+}
+
+// A pulse that counts its beats and cancels at beat cancel_at (0 = never): no clock, so the
+// test does not depend on the machine's speed.
+struct CountingPulse final : mdn::Pulse {
+    int beats = 0, cancel_at = 0;
+    void beat() override {
+        if (++beats == cancel_at) throw mdn::Error(MDN_ERROR_CANCELLED, "cancelled");
+    }
+};
+
+// The fill-reducing ordering is Eigen's AMD permutation exactly (so factors and results are
+// unchanged), a permutation, and beats the pulse as it eliminates (issue #14).
+void test_ordering_is_eigens_amd_and_beats_the_pulse(void **) {
+    const mdn::SparseMatrix M = grid_normal_matrix(120);
+    const int n = static_cast<int>(M.rows());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> eigen;
+    Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), eigen);
+    CountingPulse pulse;
+    std::vector<int> order;
+    {
+        const mdn::PulseScope scope(pulse);
+        order = mdn::minimum_degree(M);
+    }
+    print_message("ordering of %d unknowns: %d beats\n", n, pulse.beats);
+    assert_int_equal(order.size(), n);
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    for (int row : order) {
+        assert_true(row >= 0 && row < n);
+        assert_false(seen[row]);
+        seen[row] = 1;
+    }
+    assert_true(std::equal(order.begin(), order.end(), eigen.indices().data()));
+    assert_true(pulse.beats >= 20); // one per 64 pivots
+}
+
+// A cancel inside the ordering stops it there, and leaves the solver able to analyse and
+// factorise the same matrix afterwards, with a correct solve.
+void test_cancel_during_the_ordering(void **) {
+    const mdn::SparseMatrix M = grid_normal_matrix(120);
+    const int n = static_cast<int>(M.rows());
+    mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
+    CountingPulse pulse;
+    pulse.cancel_at = 3;
+    bool cancelled = false;
+    try {
+        const mdn::PulseScope scope(pulse);
+        mdn::minimum_degree(M);
+    } catch (const mdn::Error &e) {
+        cancelled = e.status() == MDN_ERROR_CANCELLED;
+    }
+    assert_true(cancelled);
+    assert_int_equal(pulse.beats, 3);
+
+    // Through the solver: the ordering is the analysis's first step, so the third beat of a
+    // factorisation is inside it; then the same solver without a pulse.
+    pulse.beats = 0;
+    cancelled = false;
+    try {
+        const mdn::PulseScope scope(pulse);
+        direct.set_matrix(M);
+    } catch (const mdn::Error &e) {
+        cancelled = e.status() == MDN_ERROR_CANCELLED;
+    }
+    assert_true(cancelled);
+    direct.set_matrix(M);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
+    const Eigen::MatrixXd x = direct.solve(B, Eigen::MatrixXd::Zero(n, 3));
+    assert_true((M * x - B).norm() < 1e-10 * B.norm());
+}
+
 } // namespace
 
 int main() {
@@ -334,6 +428,8 @@ int main() {
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
         cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
+        cmocka_unit_test(test_ordering_is_eigens_amd_and_beats_the_pulse),
+        cmocka_unit_test(test_cancel_during_the_ordering),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

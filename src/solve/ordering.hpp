@@ -1,16 +1,13 @@
-// Fill-reducing orderings for the sparse Cholesky factorisation (sparse_cholesky.hpp), as
-// permutations new -> old: order[k] is the row of M that becomes row k of P M P^T.
+// The fill-reducing ordering of the sparse Cholesky factorisation (sparse_cholesky.hpp):
+// Eigen's approximate minimum degree (AMD), in a copy that beats the progress pulse as it
+// eliminates (eigen_amd.hpp), so that the ordering of a large system reports progress and stops
+// on a cancel (issue #14: Eigen's own call is silent for 0.45 s at 416k unknowns on one core,
+// and longer above). The same permutation as Eigen::AMDOrdering's, so factors and results are
+// unchanged.
 //
-// minimum_degree: Eigen's approximate minimum degree (AMD), one call that reports nothing.
-// nested_dissection: George's nested dissection on the graph of M, tried for the large systems
-// where AMD's silence alone exceeds the progress budget (issue #14: a callback every 0.25 s of
-// work on one core, cancel within 0.5 s); measured worse than AMD (sparse_cholesky.cpp). Each piece
-// of the graph is split by a level of a breadth-first search from a pseudo-peripheral vertex (the
-// level where half the piece has been reached, reduced to its vertices adjacent to the next level);
-// the two sides are ordered first, the separator last, recursively; pieces of at most kLeaf
-// vertices are ordered by AMD. Surface meshes are near-planar graphs, for which such separators are
-// O(sqrt n); every step is short: the pulse (core/parallel.hpp) is beaten as the searches go, and a
-// cancel stops the ordering.
+// Why not an ordering of our own: nested dissection by breadth-first level separators, AMD on
+// the pieces, filled 36% more and factorised 3.8x slower than AMD at 104k unknowns on
+// armadillo's least-squares pattern (bench/results/progress.md; the commit before this file's).
 #pragma once
 
 #include "geometry/laplacian.hpp"
@@ -19,8 +16,8 @@
 
 namespace mdn {
 
-// M symmetric; its lower triangle is read.
+// The permutation new -> old (order[k] is the row of M that becomes row k of P M P^T) of M
+// symmetric, its lower triangle read. Beats the pulse (core/parallel.hpp) as it goes.
 std::vector<int> minimum_degree(const SparseMatrix &M);
-std::vector<int> nested_dissection(const SparseMatrix &M);
 
 } // namespace mdn

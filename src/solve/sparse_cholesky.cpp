@@ -43,11 +43,7 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
 // The ordering, the elimination tree and the column counts of L (Davis's ldl_symbolic).
 void SparseCholesky::analyse(const SparseMatrix &M) {
     const int n = static_cast<int>(M.rows());
-    // Nested dissection only when asked: measured against AMD on armadillo's least-squares
-    // pattern it fills more (104k unknowns: 16.5M nonzeros in L against 12.2M) and factorises
-    // 4x slower (bench/results/progress.md).
-    const bool dissect = ordering_ == Ordering::NestedDissection;
-    const std::vector<int> order = dissect ? nested_dissection(M) : minimum_degree(M);
+    const std::vector<int> order = minimum_degree(M); // beats the pulse (ordering.hpp)
     heartbeat();
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old(n);
     std::copy(order.begin(), order.end(), new_to_old.indices().data());

@@ -2,12 +2,12 @@
 // factorisations of matrices with one sparsity pattern (the iterations of a method).
 //
 // By default our own up-looking LDL^T (Davis, "Algorithm 849: a concise sparse Cholesky
-// factorization package", 2005) on a fill-reducing ordering (ordering.hpp): the algorithm of
-// Eigen's SimplicialLDLT, written here so that the factorisation beats the progress pulse as it
-// goes (core/parallel.hpp: a callback every 0.1 s and a prompt cancel even inside one large
-// factorisation, issue #14). CHOLMOD's supernodal Cholesky when the library is built with
-// MDN_WITH_CHOLMOD (off by default: that part of SuiteSparse is GPL; it reports no progress
-// inside the factorisation).
+// factorization package", 2005) on Eigen's AMD fill-reducing ordering (ordering.hpp: in a copy
+// that beats the pulse): the algorithm of Eigen's SimplicialLDLT, written here so that the
+// factorisation beats the progress pulse as it goes (core/parallel.hpp: a callback every 0.1 s and
+// a prompt cancel even inside one large factorisation, issue #14). CHOLMOD's supernodal Cholesky
+// when the library is built with MDN_WITH_CHOLMOD (off by default: that part of SuiteSparse is GPL;
+// it reports no progress inside the factorisation).
 #pragma once
 
 #include "geometry/laplacian.hpp"
@@ -21,23 +21,14 @@
 
 namespace mdn {
 
-// The fill-reducing ordering. Auto: AMD (sparse_cholesky.cpp says why).
-enum class Ordering { Auto, MinimumDegree, NestedDissection };
-
 class SparseCholesky {
 public:
-    explicit SparseCholesky(Ordering ordering = Ordering::Auto) : ordering_(ordering) {}
-
     // Factorises M (symmetric, lower triangle used). The first call, or a call whose pattern
     // differs from the analysed one, runs the symbolic analysis. Throws Error(NUMERICAL) when M
     // is not positive definite to working precision.
     void factorize(const SparseMatrix &M);
     // Solves M X = B for the last factorised M, all columns at once.
     Eigen::MatrixXd solve(const Eigen::MatrixXd &B) const;
-#ifndef MDN_WITH_CHOLMOD
-    // The nonzeros of L below its diagonal (the fill of the ordering).
-    Eigen::Index factor_nonzeros() const { return factor_.nonZeros(); }
-#endif
 
 private:
 #ifdef MDN_WITH_CHOLMOD
@@ -51,7 +42,6 @@ private:
     SparseMatrix factor_;      // L, unit diagonal not stored, column by column
     Eigen::VectorXd diagonal_; // D
 #endif
-    Ordering ordering_;
     Eigen::Index analysed_rows_ = -1, analysed_nonzeros_ = -1;
 };
 
