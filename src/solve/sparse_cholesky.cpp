@@ -63,6 +63,7 @@ void SparseCholesky::analyse(const SparseMatrix &M) {
                 ++counts[i];
                 flag[i] = k;
             }
+        if (k % 8192 == 8191) heartbeat(); // its walks visit every nonzero of L
     }
     factor_.resize(n, n);
     factor_.resizeNonZeros(0);
@@ -140,16 +141,30 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
     const int *lp = factor_.outerIndexPtr(), *li = factor_.innerIndexPtr();
     const double *lx = factor_.valuePtr();
     Eigen::MatrixXd X = order_ * B;
+    // The pulse is beaten every 2^16 multiply-adds: three columns through a factor of 73M
+    // nonzeros (416k unknowns) were 0.25 s without a report.
+    long long work = 0;
+    auto beat = [&work](int done) {
+        work += done;
+        if (work > (1 << 16)) {
+            heartbeat();
+            work = 0;
+        }
+    };
     for (Eigen::Index c = 0; c < X.cols(); ++c) {
         double *x = X.col(c).data();
-        for (int j = 0; j < n; ++j) // L z = P b
+        for (int j = 0; j < n; ++j) { // L z = P b
             for (int p = lp[j]; p < lp[j + 1]; ++p)
                 x[li[p]] -= lx[p] * x[j];
+            beat(lp[j + 1] - lp[j]);
+        }
         for (int j = 0; j < n; ++j)
             x[j] /= diagonal_[j];
-        for (int j = n - 1; j >= 0; --j) // L^T w = D^-1 z
+        for (int j = n - 1; j >= 0; --j) { // L^T w = D^-1 z
             for (int p = lp[j]; p < lp[j + 1]; ++p)
                 x[j] -= lx[p] * x[li[p]];
+            beat(lp[j + 1] - lp[j]);
+        }
     }
     X = order_.transpose() * X;
     if (!X.allFinite())
