@@ -3,10 +3,14 @@
 // give the sequential results.
 #include "support.hpp"
 
+#include "core/mesh.hpp"
 #include "geometry/neighbourhood.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <map>
+#include <random>
 #include <thread>
 
 #if defined(_WIN32)
@@ -398,6 +402,64 @@ void test_hostile_shapes_stay_linear(void **) {
     expect_all_methods_cope("hub of valence 5000", fan);
 }
 
+// The topology of a triangle soup (non-manifold edges, bow-ties, repeated triangles) built in
+// parallel is the same for any number of threads, and agrees with a brute-force count of the
+// triangles on each edge.
+void test_topology_is_thread_independent_and_exact(void **) {
+    std::mt19937 engine(7);
+    const int n = 300, m = 1500;
+    mdn::Triangles triangles;
+    while (static_cast<int>(triangles.size()) < m) {
+        mdn::Triangle t;
+        for (int &corner : t)
+            corner = static_cast<int>(engine() % n);
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+        triangles.push_back(t);
+        if (engine() % 8 == 0) triangles.push_back(t); // a repeated triangle
+    }
+    std::map<std::pair<int, int>, int> faces_on_edge;
+    for (const mdn::Triangle &t : triangles)
+        for (int k = 0; k < 3; ++k)
+            ++faces_on_edge[std::minmax(t[k], t[(k + 1) % 3])];
+    const mdn::Topology one = mdn::build_topology(n, triangles, 1);
+    for (int threads : {2, 3}) {
+        const mdn::Topology many = mdn::build_topology(n, triangles, threads);
+        assert_true(many.vertex_faces.items == one.vertex_faces.items);
+        assert_true(many.vertex_neighbours.offsets == one.vertex_neighbours.offsets);
+        assert_true(many.vertex_neighbours.items == one.vertex_neighbours.items);
+        assert_true(many.face_neighbours.offsets == one.face_neighbours.offsets);
+        assert_true(many.face_neighbours.items == one.face_neighbours.items);
+        assert_true(many.vertex_flags == one.vertex_flags);
+    }
+    std::size_t non_manifold = 0;
+    std::vector<std::size_t> neighbours(n, 0);
+    std::vector<std::uint8_t> edge_flags(n, 0);
+    for (const auto &[edge, faces] : faces_on_edge) {
+        non_manifold += faces > 2;
+        ++neighbours[edge.first];
+        ++neighbours[edge.second];
+        const std::uint8_t flag = faces == 1  ? mdn::kVertexBoundary
+                                  : faces > 2 ? mdn::kVertexNonManifold
+                                              : 0;
+        edge_flags[edge.first] |= flag;
+        edge_flags[edge.second] |= flag;
+    }
+    assert_int_equal(one.non_manifold_edge_count, non_manifold);
+    // Triangles across edges: one per manifold edge, two per non-manifold one (its cycle).
+    std::size_t across = 0;
+    for (const auto &[edge, faces] : faces_on_edge)
+        across += faces == 2 ? 2 : faces > 2 ? 2 * faces : 0;
+    assert_int_equal(one.face_neighbours.items.size(), across);
+    for (int v = 0; v < n; ++v) {
+        assert_int_equal(one.vertex_neighbours.size(v), neighbours[v]);
+        // Bow-ties add kVertexNonManifold on manifold edges only; the edge flags are exact.
+        const std::uint8_t edges =
+            one.vertex_flags[v] & (mdn::kVertexBoundary | mdn::kVertexNonManifold);
+        assert_true((edges & edge_flags[v]) == edge_flags[v]);
+        assert_true((edges & mdn::kVertexBoundary) == (edge_flags[v] & mdn::kVertexBoundary));
+    }
+}
+
 } // namespace
 
 int main() {
@@ -414,6 +476,7 @@ int main() {
         cmocka_unit_test(test_concurrent_handles),
         cmocka_unit_test(test_hostile_shapes_stay_linear),
         cmocka_unit_test(test_threads_capped_at_processors),
+        cmocka_unit_test(test_topology_is_thread_independent_and_exact),
 // Windows has no limit on a process's threads to set (nor fork).
 #if !defined(_WIN32)
         cmocka_unit_test(test_thread_creation_failure_is_survived),

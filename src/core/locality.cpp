@@ -84,7 +84,7 @@ std::vector<int> sorted_by(const FillVector<std::uint64_t> &key, std::size_t n, 
         while (shift < 64 && (d >> shift) >= kBuckets)
             ++shift;
     auto bucket = [shift](std::uint64_t k) { return (k >> shift) & (kBuckets - 1); };
-    std::vector<std::size_t> start(static_cast<std::size_t>(threads) * kBuckets + 1, 0);
+    std::vector<std::size_t> start(static_cast<std::size_t>(threads) * kBuckets, 0);
     parallel_for(threads, threads, [&](int part) {
         std::size_t *count = &start[static_cast<std::size_t>(part) * kBuckets];
         for (std::size_t i = first(part); i < first(part + 1); ++i)
