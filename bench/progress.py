@@ -12,7 +12,12 @@ binding on one thread (the target is per core). Reports
 
 Targets: a callback at least every 0.25 s, cancel within 0.5 s.
 
-usage: bench/progress.py [--rounds 1,2,3] [--out bench/results/progress]
+--runs picks the silence runs (default,direct; direct only up to 500k vertices), --cancel-solver
+the solver of the cancel runs (the default's when not given), --cancel-at their moments in seconds
+(default: 0.3 s and 30% and 70% of the last silence run).
+
+usage: bench/progress.py [--rounds 1,2,3] [--runs default,direct] [--cancel-solver direct]
+                         [--cancel-at 0.3,1.6] [--out bench/results/progress]
 """
 import argparse
 import os
@@ -72,7 +77,7 @@ def silences(mesh, **params):
     return total, len(stamps), gap, where
 
 
-def cancel_latency(vertices, triangles, at):
+def cancel_latency(vertices, triangles, at, **params):
     """Seconds from a cancel request at `at` seconds to denoise returning (mesh untouched)."""
     mesh = meshdenoise.Mesh(vertices, triangles)
     flag = threading.Event()
@@ -86,7 +91,7 @@ def cancel_latency(vertices, triangles, at):
     start = time.perf_counter()
     timer.start()
     try:
-        mesh.denoise(progress=lambda fraction, stage: flag.is_set(), threads=1)
+        mesh.denoise(progress=lambda fraction, stage: flag.is_set(), threads=1, **params)
         returned, cancelled = time.perf_counter(), False
     except meshdenoise.CancelledError:
         returned, cancelled = time.perf_counter(), True
@@ -102,14 +107,19 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--mesh", default=os.path.join(ROOT, ".cache/data/meshes/armadillo.off"))
     parser.add_argument("--rounds", default="1,2,3")
+    parser.add_argument("--runs", default="default,direct")
+    parser.add_argument("--cancel-solver", default=None)
+    parser.add_argument("--cancel-at", default=None)
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
+    wanted = args.runs.split(",")
+    cancel_params = {"solver": args.cancel_solver} if args.cancel_solver else {}
     lines = ["# Progress cadence and cancel latency (one thread)", "",
-             "Command: `bench/progress.py --rounds %s`" % args.rounds, "",
+             "Command: `bench/progress.py %s`" % " ".join(sys.argv[1:]), "",
              "| vertices | create s | run | run s | callbacks | longest silence s | where |",
              "|---|---|---|---|---|---|---|"]
-    cancels = ["", "| vertices | cancel asked at s | returned after s | mesh unchanged |",
-               "|---|---|---|---|"]
+    cancels = ["", "| vertices | cancel solver | cancel asked at s | returned after s | mesh unchanged |",
+               "|---|---|---|---|---|"]
     with tempfile.TemporaryDirectory() as work:
         for rounds in [int(r) for r in args.rounds.split(",")]:
             vertices, triangles = noisy_mesh(args.mesh, rounds, work)
@@ -117,8 +127,8 @@ def main():
             start = time.perf_counter()
             mesh = meshdenoise.Mesh(vertices, triangles)
             create = time.perf_counter() - start
-            runs = [("default", {})]
-            if n <= 500000:
+            runs = [("default", {})] if "default" in wanted else []
+            if n <= 500000 and "direct" in wanted:
                 runs.append(("direct solver", {"solver": "direct"}))
             for name, params in runs:
                 total, calls, gap, where = silences(mesh, **params)
@@ -127,10 +137,13 @@ def main():
                              % (n, create, name, total, calls, gap, where))
                 print(lines[-1], flush=True)
             mesh.close()
-            for at in (0.3, 0.3 * total, 0.7 * total):
-                latency, after, untouched = cancel_latency(vertices, triangles, at)
-                cancels.append("| %d | %.2f | %s | %s |" % (
-                    n, at, "%.3f" % latency if latency is not None else "finished first",
+            moments = ([float(a) for a in args.cancel_at.split(",")] if args.cancel_at
+                       else (0.3, 0.3 * total, 0.7 * total))
+            for at in moments:
+                latency, after, untouched = cancel_latency(vertices, triangles, at, **cancel_params)
+                cancels.append("| %d | %s | %.2f | %s | %s |" % (
+                    n, args.cancel_solver or "default", at,
+                    "%.3f" % latency if latency is not None else "finished first",
                     "yes" if untouched else "NO"))
                 print(cancels[-1], flush=True)
     text = "\n".join(lines + cancels) + "\n"
