@@ -358,9 +358,10 @@ struct CountingPulse final : mdn::Pulse {
 };
 
 // The fill-reducing ordering is Eigen's AMD permutation exactly (so factors and results are
-// unchanged), a permutation, and beats the pulse as it eliminates (issue #14).
+// unchanged), a permutation, and the calling thread beats the pulse while the worker orders
+// (issue #14): a 250k-unknown grid takes far longer than the 20 ms between two beats.
 void test_ordering_is_eigens_amd_and_beats_the_pulse(void **) {
-    const mdn::SparseMatrix M = grid_normal_matrix(120);
+    const mdn::SparseMatrix M = grid_normal_matrix(500);
     const int n = static_cast<int>(M.rows());
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> eigen;
     Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), eigen);
@@ -379,13 +380,13 @@ void test_ordering_is_eigens_amd_and_beats_the_pulse(void **) {
         seen[row] = 1;
     }
     assert_true(std::equal(order.begin(), order.end(), eigen.indices().data()));
-    assert_true(pulse.beats >= 20); // one per 64 pivots
+    assert_true(pulse.beats >= 2);
 }
 
-// A cancel inside the ordering stops it there, and leaves the solver able to analyse and
-// factorise the same matrix afterwards, with a correct solve.
+// A cancel during the ordering stops it (once the worker has ended), and leaves the solver able
+// to analyse and factorise the same matrix afterwards, with a correct solve.
 void test_cancel_during_the_ordering(void **) {
-    const mdn::SparseMatrix M = grid_normal_matrix(120);
+    const mdn::SparseMatrix large = grid_normal_matrix(500), M = grid_normal_matrix(120);
     const int n = static_cast<int>(M.rows());
     mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
     CountingPulse pulse;
@@ -393,7 +394,7 @@ void test_cancel_during_the_ordering(void **) {
     bool cancelled = false;
     try {
         const mdn::PulseScope scope(pulse);
-        mdn::minimum_degree(M);
+        mdn::minimum_degree(large);
     } catch (const mdn::Error &e) {
         cancelled = e.status() == MDN_ERROR_CANCELLED;
     }

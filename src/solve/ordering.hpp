@@ -1,13 +1,16 @@
 // The fill-reducing ordering of the sparse Cholesky factorisation (sparse_cholesky.hpp):
-// Eigen's approximate minimum degree (AMD), in a copy that beats the progress pulse as it
-// eliminates (eigen_amd.hpp), so that the ordering of a large system reports progress and stops
-// on a cancel (issue #14: Eigen's own call is silent for 0.45 s at 416k unknowns on one core,
-// and longer above). The same permutation as Eigen::AMDOrdering's, so factors and results are
-// unchanged.
+// Eigen's approximate minimum degree (AMD). Eigen's call is one silent step (0.45 s at 416k
+// unknowns on one core, more above), so it runs on a worker thread while the calling thread
+// beats the progress pulse (core/parallel.hpp): callbacks keep coming during the ordering
+// (issue #14). A cancel asked meanwhile takes effect when the ordering ends: Eigen's AMD cannot
+// be stopped part way, and the worker reads the caller's matrix.
 //
+// Why not a copy of Eigen's AMD that beats as it eliminates (tried: the same permutation, a beat
+// every 64 pivots): the code is Timothy Davis's CSparse AMD, LGPL outside Eigen, whose licence
+// covers it as part of Eigen only; the library is BSD-3-Clause with nothing GPL-family in it.
 // Why not an ordering of our own: nested dissection by breadth-first level separators, AMD on
 // the pieces, filled 36% more and factorised 3.8x slower than AMD at 104k unknowns on
-// armadillo's least-squares pattern (bench/results/progress.md; the commit before this file's).
+// armadillo's least-squares pattern (bench/results/progress.md).
 #pragma once
 
 #include "geometry/laplacian.hpp"
@@ -17,7 +20,8 @@
 namespace mdn {
 
 // The permutation new -> old (order[k] is the row of M that becomes row k of P M P^T) of M
-// symmetric, its lower triangle read. Beats the pulse (core/parallel.hpp) as it goes.
+// symmetric, its lower triangle read: Eigen::AMDOrdering's. Beats the pulse of the calling
+// thread every 20 ms while it runs.
 std::vector<int> minimum_degree(const SparseMatrix &M);
 
 } // namespace mdn
