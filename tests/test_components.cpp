@@ -175,21 +175,28 @@ void test_paraboloid_descriptor_is_rotation_invariant(void **) {
     }
 }
 
-void test_conjugate_gradient_equals_direct_solve(void **) {
-    // A 2D grid Laplacian plus a diagonal shift: sparse, SPD, and not diagonally trivial.
-    const int side = 30, n = side * side;
+// The 5-point Laplacian of a side x side grid with diagonal(r) on the diagonal of row r.
+template <class Diagonal> mdn::SparseMatrix grid_laplacian(int side, Diagonal diagonal) {
+    const int n = side * side;
     std::vector<Eigen::Triplet<double, int>> entries;
     for (int i = 0; i < side; ++i)
         for (int j = 0; j < side; ++j) {
             const int r = i * side + j;
-            entries.emplace_back(r, r, 4.05 + 0.01 * (r % 7));
+            entries.emplace_back(r, r, diagonal(r));
             if (i > 0) entries.emplace_back(r, r - side, -1.0);
             if (i + 1 < side) entries.emplace_back(r, r + side, -1.0);
             if (j > 0) entries.emplace_back(r, r - 1, -1.0);
             if (j + 1 < side) entries.emplace_back(r, r + 1, -1.0);
         }
-    mdn::SparseMatrix M(n, n);
-    M.setFromTriplets(entries.begin(), entries.end());
+    mdn::SparseMatrix L(n, n);
+    L.setFromTriplets(entries.begin(), entries.end());
+    return L;
+}
+
+void test_conjugate_gradient_equals_direct_solve(void **) {
+    // A 2D grid Laplacian plus a diagonal shift: sparse, SPD, and not diagonally trivial.
+    const int side = 30, n = side * side;
+    const mdn::SparseMatrix M = grid_laplacian(side, [](int r) { return 4.05 + 0.01 * (r % 7); });
     // Four right-hand sides: the product's passes of three columns and of one.
     const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 4), guess = Eigen::MatrixXd::Zero(n, 4);
 
@@ -329,18 +336,7 @@ void test_direct_factorisation_beats_the_pulse(void **) {
 // L the grid's Laplacian (the 2-ring): this one is positive definite.
 mdn::SparseMatrix grid_normal_matrix(int side) {
     const int n = side * side;
-    std::vector<Eigen::Triplet<double, int>> entries;
-    for (int i = 0; i < side; ++i)
-        for (int j = 0; j < side; ++j) {
-            const int r = i * side + j;
-            entries.emplace_back(r, r, 4.0);
-            if (i > 0) entries.emplace_back(r, r - side, -1.0);
-            if (i + 1 < side) entries.emplace_back(r, r + side, -1.0);
-            if (j > 0) entries.emplace_back(r, r - 1, -1.0);
-            if (j + 1 < side) entries.emplace_back(r, r + 1, -1.0);
-        }
-    mdn::SparseMatrix L(n, n);
-    L.setFromTriplets(entries.begin(), entries.end());
+    const mdn::SparseMatrix L = grid_laplacian(side, [](int) { return 4.0; });
     mdn::SparseMatrix M = L * L;
     for (int r = 0; r < n; ++r)
         M.coeffRef(r, r) += 0.01;
