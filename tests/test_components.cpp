@@ -379,8 +379,9 @@ void test_ordering_is_eigens_amd_and_beats_the_pulse(void **) {
     assert_true(pulse.beats >= 2);
 }
 
-// A cancel during the ordering stops it (once the worker has ended), and leaves the solver able
-// to analyse and factorise the same matrix afterwards, with a correct solve.
+// A cancel during the ordering returns at once (the worker finishes alone on its copy), and
+// leaves the solver able to analyse and factorise the same matrix afterwards, with a correct
+// solve.
 void test_cancel_during_the_ordering(void **) {
     const mdn::SparseMatrix large = grid_normal_matrix(500), M = grid_normal_matrix(120);
     const int n = static_cast<int>(M.rows());

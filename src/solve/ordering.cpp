@@ -5,31 +5,102 @@
 #include <Eigen/OrderingMethods>
 
 #include <chrono>
-#include <future>
+#include <condition_variable>
+#include <exception>
+#include <memory>
+#include <mutex>
 #include <system_error>
+#include <thread>
 
 namespace mdn {
+namespace {
+
+std::vector<int> amd_order(const SparseMatrix &M) {
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+    Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd);
+    return {amd.indices().data(), amd.indices().data() + amd.indices().size()};
+}
+
+// The workers still running, waited for when the library unloads (or the process exits), so
+// that a worker left behind by a cancel never outlives the code it runs.
+class Workers {
+public:
+    void started() {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        ++running_;
+    }
+    void finished() {
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            --running_;
+        }
+        idle_.notify_all();
+    }
+    ~Workers() {
+        std::unique_lock<std::mutex> lock(mutex_);
+        idle_.wait(lock, [this] { return running_ == 0; });
+    }
+
+private:
+    std::mutex mutex_;
+    std::condition_variable idle_;
+    int running_ = 0;
+};
+
+Workers &workers() {
+    static Workers instance; // constructed before the first worker, so destroyed after the last
+    return instance;
+}
+
+// One ordering: the worker's own copy of the matrix (a cancelled caller returns at once and
+// frees its own), and the result handed over under the mutex.
+struct Job {
+    explicit Job(const SparseMatrix &M) : matrix(M) {}
+    const SparseMatrix matrix;
+    std::mutex mutex;
+    std::condition_variable ready;
+    bool done = false;
+    std::vector<int> order;
+    std::exception_ptr error;
+};
+
+} // namespace
 
 std::vector<int> minimum_degree(const SparseMatrix &M) {
-    auto order = [&M] {
-        Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
-        Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd);
-        return std::vector<int>(amd.indices().data(), amd.indices().data() + amd.indices().size());
-    };
-    std::future<std::vector<int>> result;
+    auto job = std::make_shared<Job>(M);
+    Workers &running = workers();
+    running.started();
     try {
-        result = std::async(std::launch::async, order);
+        std::thread([job, &running]() mutable {
+            std::vector<int> order;
+            std::exception_ptr error;
+            try {
+                order = amd_order(job->matrix);
+            } catch (...) {
+                error = std::current_exception(); // std::bad_alloc
+            }
+            {
+                const std::lock_guard<std::mutex> lock(job->mutex);
+                job->order = std::move(order);
+                job->error = error;
+                job->done = true;
+                job->ready.notify_all();
+            }
+            job.reset(); // the last use of the job: a cancelled caller has let go of it already
+            running.finished();
+        }).detach();
     } catch (const std::system_error &) {
-        return order(); // no thread to be had (a process at its limit): silent, but done
+        running.finished();
+        return amd_order(M); // no thread to be had (a process at its limit): silent, but done
     }
-    try {
-        while (result.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready)
-            heartbeat();
-    } catch (...) {
-        result.wait(); // the worker reads M: it must end before the cancel unwinds
-        throw;
+    std::unique_lock<std::mutex> lock(job->mutex);
+    while (!job->ready.wait_for(lock, std::chrono::milliseconds(20), [&] { return job->done; })) {
+        lock.unlock();
+        heartbeat(); // a cancel throws here: the worker finishes on its copy, alone
+        lock.lock();
     }
-    return result.get(); // rethrows the worker's exception (std::bad_alloc)
+    if (job->error) std::rethrow_exception(job->error);
+    return std::move(job->order);
 }
 
 } // namespace mdn

@@ -2,8 +2,9 @@
 // Eigen's approximate minimum degree (AMD). Eigen's call is one silent step (0.45 s at 416k
 // unknowns on one core, more above), so it runs on a worker thread while the calling thread
 // beats the progress pulse (core/parallel.hpp): callbacks keep coming during the ordering
-// (issue #14). A cancel asked meanwhile takes effect when the ordering ends: Eigen's AMD cannot
-// be stopped part way, and the worker reads the caller's matrix.
+// (issue #14), and a cancel returns at once. Eigen's AMD cannot be stopped part way, so the
+// worker orders its own copy of the matrix and finishes alone after a cancel; workers still
+// running are waited for when the library unloads or the process exits.
 //
 // Why not a copy of Eigen's AMD that beats as it eliminates (tried: the same permutation, a beat
 // every 64 pivots): the code is Timothy Davis's CSparse AMD, LGPL outside Eigen, whose licence
@@ -21,7 +22,7 @@ namespace mdn {
 
 // The permutation new -> old (order[k] is the row of M that becomes row k of P M P^T) of M
 // symmetric, its lower triangle read: Eigen::AMDOrdering's. Beats the pulse of the calling
-// thread every 20 ms while it runs.
+// thread every 20 ms while it runs; a throw from a beat (a cancel) leaves the worker behind.
 std::vector<int> minimum_degree(const SparseMatrix &M);
 
 } // namespace mdn
