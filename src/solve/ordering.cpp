@@ -22,7 +22,9 @@ std::vector<int> amd_order(const SparseMatrix &M) {
 }
 
 // The workers still running, waited for when the library unloads (or the process exits), so
-// that a worker left behind by a cancel never outlives the code it runs.
+// that a worker left behind by a cancel never outlives the code it runs. Not on Windows: there
+// ExitProcess ends the other threads before the DLL's destructors run, so a wait for a worker
+// that ended part way would never return.
 class Workers {
 public:
     void started() {
@@ -37,8 +39,10 @@ public:
         idle_.notify_all();
     }
     ~Workers() {
+#ifndef _WIN32
         std::unique_lock<std::mutex> lock(mutex_);
         idle_.wait(lock, [this] { return running_ == 0; });
+#endif
     }
 
 private:
