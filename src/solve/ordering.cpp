@@ -32,10 +32,9 @@ public:
         ++running_;
     }
     void finished() {
-        {
-            const std::lock_guard<std::mutex> lock(mutex_);
-            --running_;
-        }
+        // Notified under the lock: once it is released the destructor may run and end idle_.
+        const std::lock_guard<std::mutex> lock(mutex_);
+        --running_;
         idle_.notify_all();
     }
     ~Workers() {
