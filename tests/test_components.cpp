@@ -359,14 +359,15 @@ struct CountingPulse final : mdn::Pulse {
 void test_ordering_is_eigens_amd_and_beats_the_pulse(void **) {
     const mdn::SparseMatrix M = grid_normal_matrix(500);
     const int n = static_cast<int>(M.rows());
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> eigen;
+    mdn::Permutation eigen;
     Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), eigen);
     CountingPulse pulse;
-    std::vector<int> order;
+    mdn::Permutation permutation;
     {
         const mdn::PulseScope scope(pulse);
-        order = mdn::minimum_degree(M);
+        permutation = mdn::minimum_degree(M);
     }
+    const auto &order = permutation.indices();
     print_message("ordering of %d unknowns: %d beats\n", n, pulse.beats);
     assert_int_equal(order.size(), n);
     std::vector<char> seen(static_cast<std::size_t>(n), 0);

@@ -15,10 +15,10 @@
 namespace mdn {
 namespace {
 
-std::vector<int> amd_order(const SparseMatrix &M) {
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+Permutation amd_order(const SparseMatrix &M) {
+    Permutation amd;
     Eigen::AMDOrdering<int>()(M.selfadjointView<Eigen::Lower>(), amd);
-    return {amd.indices().data(), amd.indices().data() + amd.indices().size()};
+    return amd;
 }
 
 // The workers still running, waited for when the library unloads (or the process exits), so
@@ -63,19 +63,19 @@ struct Job {
     std::mutex mutex;
     std::condition_variable ready;
     bool done = false;
-    std::vector<int> order;
+    Permutation order;
     std::exception_ptr error;
 };
 
 } // namespace
 
-std::vector<int> minimum_degree(const SparseMatrix &M) {
+Permutation minimum_degree(const SparseMatrix &M) {
     auto job = std::make_shared<Job>(M);
     Workers &running = workers();
     running.started();
     try {
         std::thread([job, &running]() mutable {
-            std::vector<int> order;
+            Permutation order;
             std::exception_ptr error;
             try {
                 order = amd_order(job->matrix);

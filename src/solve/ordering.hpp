@@ -16,13 +16,13 @@
 
 #include "geometry/laplacian.hpp"
 
-#include <vector>
-
 namespace mdn {
 
-// The permutation new -> old (order[k] is the row of M that becomes row k of P M P^T) of M
-// symmetric, its lower triangle read: Eigen::AMDOrdering's. Beats the pulse of the calling
+using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
+
+// Eigen::AMDOrdering's permutation of M symmetric, its lower triangle read: new -> old (index k
+// is the row of M that becomes row k of the reordered matrix). Beats the pulse of the calling
 // thread every 20 ms while it runs; a throw from a beat (a cancel) leaves the worker behind.
-std::vector<int> minimum_degree(const SparseMatrix &M);
+Permutation minimum_degree(const SparseMatrix &M);
 
 } // namespace mdn

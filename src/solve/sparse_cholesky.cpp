@@ -5,11 +5,25 @@
 #include "core/parallel.hpp"
 #include "solve/ordering.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace mdn {
 namespace {
+
+// Beats the pulse every 2^16 multiply-adds of the factorisation or the triangular solves.
+class WorkPulse {
+public:
+    void add(long long multiply_adds) {
+        work_ += multiply_adds;
+        if (work_ > (1 << 16)) {
+            heartbeat();
+            work_ = 0;
+        }
+    }
+
+private:
+    long long work_ = 0;
+};
 
 [[noreturn]] void not_positive_definite() {
     throw Error(MDN_ERROR_NUMERICAL, "the sparse Cholesky factorisation failed (the system is "
@@ -43,11 +57,10 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
 // The ordering, the elimination tree and the column counts of L (Davis's ldl_symbolic).
 void SparseCholesky::analyse(const SparseMatrix &M) {
     const int n = static_cast<int>(M.rows());
-    const std::vector<int> order = minimum_degree(M); // beats the pulse (ordering.hpp)
+    // AMD gives the new-to-old order (beating the pulse, ordering.hpp); twistedBy wants
+    // old-to-new.
+    order_ = minimum_degree(M).inverse();
     heartbeat();
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> new_to_old(n);
-    std::copy(order.begin(), order.end(), new_to_old.indices().data());
-    order_ = new_to_old.inverse(); // twistedBy wants old-to-new
     permuted_.resize(n, n);
     permuted_.selfadjointView<Eigen::Upper>() = M.selfadjointView<Eigen::Lower>().twistedBy(order_);
     heartbeat();
@@ -95,7 +108,7 @@ void SparseCholesky::factorize(const SparseMatrix &M) {
     std::vector<double> y(static_cast<std::size_t>(n), 0.0);
     std::vector<int> pattern(static_cast<std::size_t>(n)), flag(static_cast<std::size_t>(n)),
         filled(static_cast<std::size_t>(n), 0);
-    long long work = 0;
+    WorkPulse pulse;
     for (int k = 0; k < n; ++k) {
         int top = n;
         flag[k] = k;
@@ -113,6 +126,7 @@ void SparseCholesky::factorize(const SparseMatrix &M) {
         }
         double d = y[k];
         y[k] = 0.0;
+        long long row_work = 0;
         for (; top < n; ++top) {
             const int i = pattern[top];
             const double yi = y[i];
@@ -120,7 +134,7 @@ void SparseCholesky::factorize(const SparseMatrix &M) {
             const int end = lp[i] + filled[i];
             for (int p = lp[i]; p < end; ++p)
                 y[li[p]] -= lx[p] * yi;
-            work += end - lp[i];
+            row_work += end - lp[i];
             const double l = yi / diagonal_[i];
             d -= l * yi;
             li[end] = k;
@@ -129,10 +143,7 @@ void SparseCholesky::factorize(const SparseMatrix &M) {
         }
         if (!(d > 0.0) || !std::isfinite(d)) not_positive_definite();
         diagonal_[k] = d;
-        if (work > (1 << 16)) {
-            heartbeat();
-            work = 0;
-        }
+        pulse.add(row_work);
     }
 }
 
@@ -141,29 +152,22 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd &B) const {
     const int *lp = factor_.outerIndexPtr(), *li = factor_.innerIndexPtr();
     const double *lx = factor_.valuePtr();
     Eigen::MatrixXd X = order_ * B;
-    // The pulse is beaten every 2^16 multiply-adds: three columns through a factor of 73M
-    // nonzeros (416k unknowns) were 0.25 s without a report.
-    long long work = 0;
-    auto beat = [&work](int done) {
-        work += done;
-        if (work > (1 << 16)) {
-            heartbeat();
-            work = 0;
-        }
-    };
+    // The solves beat too: three columns through a factor of 73M nonzeros (416k unknowns) were
+    // 0.25 s without a report.
+    WorkPulse pulse;
     for (Eigen::Index c = 0; c < X.cols(); ++c) {
         double *x = X.col(c).data();
         for (int j = 0; j < n; ++j) { // L z = P b
             for (int p = lp[j]; p < lp[j + 1]; ++p)
                 x[li[p]] -= lx[p] * x[j];
-            beat(lp[j + 1] - lp[j]);
+            pulse.add(lp[j + 1] - lp[j]);
         }
         for (int j = 0; j < n; ++j)
             x[j] /= diagonal_[j];
         for (int j = n - 1; j >= 0; --j) { // L^T w = D^-1 z
             for (int p = lp[j]; p < lp[j + 1]; ++p)
                 x[j] -= lx[p] * x[li[p]];
-            beat(lp[j + 1] - lp[j]);
+            pulse.add(lp[j + 1] - lp[j]);
         }
     }
     X = order_.transpose() * X;

@@ -2,12 +2,12 @@
 // factorisations of matrices with one sparsity pattern (the iterations of a method).
 //
 // By default our own up-looking LDL^T (Davis, "Algorithm 849: a concise sparse Cholesky
-// factorization package", 2005) on Eigen's AMD fill-reducing ordering (ordering.hpp: in a copy
-// that beats the pulse): the algorithm of Eigen's SimplicialLDLT, written here so that the
-// factorisation beats the progress pulse as it goes (core/parallel.hpp: a callback every 0.1 s and
-// a prompt cancel even inside one large factorisation, issue #14). CHOLMOD's supernodal Cholesky
-// when the library is built with MDN_WITH_CHOLMOD (off by default: that part of SuiteSparse is GPL;
-// it reports no progress inside the factorisation).
+// factorization package", 2005) on Eigen's AMD fill-reducing ordering (ordering.hpp: on a worker
+// thread while the caller beats the pulse): the algorithm of Eigen's SimplicialLDLT, written here
+// so that the factorisation beats the progress pulse as it goes (core/parallel.hpp: a callback
+// every 0.1 s and a prompt cancel even inside one large factorisation, issue #14). CHOLMOD's
+// supernodal Cholesky when the library is built with MDN_WITH_CHOLMOD (off by default: that part of
+// SuiteSparse is GPL; it reports no progress inside the factorisation).
 #pragma once
 
 #include "geometry/laplacian.hpp"
