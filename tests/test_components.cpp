@@ -66,12 +66,40 @@ void test_gradient_of_linear_function_is_constant(void **) {
             gradient +=
                 g.gradients[t].col(k) * a.dot(mdn::point(mesh.positions, mesh.triangles[t][k]));
         worst = std::max(worst, (gradient - expected).norm());
-        // The gradient of the coordinates is the tangent projector.
-        const mdn::Mat3 G = mdn::position_gradient(mesh, g, mesh.positions, t);
+        // The gradient of the coordinates is the tangent projector, and its vector form says so.
+        mdn::Mat3 G = mdn::Mat3::Zero();
+        for (int k = 0; k < 3; ++k)
+            G += g.gradients[t].col(k) * mesh.positions.row(mesh.triangles[t][k]);
         worst = std::max(worst, (G - (mdn::Mat3::Identity() - n * n.transpose())).norm());
+        const mdn::Vec3 r = mdn::position_gradient_vector(mesh, g, mesh.positions, t);
+        worst = std::max(worst, (mdn::position_gradient_matrix(r) - G).norm());
     }
     print_message("largest deviation from the constant gradient: %.3g\n", worst);
     assert_true(worst < 1e-12);
+}
+
+// Where the area floor holds (slivers) and where all corners coincide, the vector form of the
+// coordinates' gradient still equals sum_a grad phi_a p_a^T: s (I - n n^T) with s < 1, and 0.
+void test_position_gradient_vector_on_degenerate_faces(void **) {
+    MeshData m;
+    m.xyz = {0, 0, 0, 1, 0, 0, 0.5, 1e-4, 0,    // a sliver: area 5e-5, floored at 5e-4
+             2, 0, 0, 2, 0, 0, 2,   0,    0,    // three coincident corners
+             0, 2, 0, 1, 2, 0, 0,   3,    0.5}; // a regular triangle
+    m.triangles = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    const mdn::Mesh mesh = test::to_mesh(m);
+    mdn::FaceGradients g;
+    mdn::compute_face_gradients(mesh, mesh.positions, 1, g);
+    double expected_scale[3] = {5e-5 / (5e-4 * 1.0), 0.0, 1.0};
+    for (int t = 0; t < 3; ++t) {
+        mdn::Mat3 G = mdn::Mat3::Zero();
+        for (int k = 0; k < 3; ++k)
+            G += g.gradients[t].col(k) * mesh.positions.row(mesh.triangles[t][k]);
+        const mdn::Vec3 r = mdn::position_gradient_vector(mesh, g, mesh.positions, t);
+        print_message("face %d: |r|^2 %.6g, |G - matrix(r)| %.3g\n", t, r.squaredNorm(),
+                      (mdn::position_gradient_matrix(r) - G).norm());
+        assert_true((mdn::position_gradient_matrix(r) - G).norm() < 1e-9);
+        assert_true(std::abs(r.squaredNorm() - expected_scale[t]) < 1e-6);
+    }
 }
 
 void test_cotangent_laplacian_annihilates_linear_fields_on_a_plane(void **) {
@@ -202,12 +230,14 @@ void test_conjugate_gradient_equals_direct_solve(void **) {
 
     mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-6, 1});
     direct.set_matrix(M);
-    const Eigen::MatrixXd x = direct.solve(B, guess);
+    Eigen::MatrixXd x = guess;
+    direct.solve(B, x);
     assert_true((M * x - B).norm() < 1e-10 * B.norm());
     for (int threads : {1, 2}) {
         mdn::SpdSolver cg({mdn::SolverKind::ConjugateGradient, 1e-13, threads});
         cg.set_matrix(M);
-        const Eigen::MatrixXd y = cg.solve(B, guess);
+        Eigen::MatrixXd y = guess;
+        cg.solve(B, y);
         print_message("cg (%d threads) vs direct: %.3g relative\n", threads,
                       (y - x).norm() / x.norm());
         assert_true((y - x).norm() < 1e-10 * x.norm());
@@ -323,7 +353,8 @@ void test_direct_factorisation_beats_the_pulse(void **) {
             assert_false(cancelled);
             assert_true(heard.calls >= 2);
             const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
-            const Eigen::MatrixXd x = direct.solve(B, Eigen::MatrixXd::Zero(n, 3));
+            Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 3);
+            direct.solve(B, x);
             assert_true((M * x - B).norm() < 1e-10 * B.norm());
         } else {
             assert_true(cancelled);
@@ -412,7 +443,8 @@ void test_cancel_during_the_ordering(void **) {
     assert_true(cancelled);
     direct.set_matrix(M);
     const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3);
-    const Eigen::MatrixXd x = direct.solve(B, Eigen::MatrixXd::Zero(n, 3));
+    Eigen::MatrixXd x = Eigen::MatrixXd::Zero(n, 3);
+    direct.solve(B, x);
     assert_true((M * x - B).norm() < 1e-10 * B.norm());
 }
 
@@ -421,6 +453,7 @@ void test_cancel_during_the_ordering(void **) {
 int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_gradient_of_linear_function_is_constant),
+        cmocka_unit_test(test_position_gradient_vector_on_degenerate_faces),
         cmocka_unit_test(test_cotangent_laplacian_annihilates_linear_fields_on_a_plane),
         cmocka_unit_test(test_plane_patch_descriptor_is_zero),
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),

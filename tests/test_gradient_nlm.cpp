@@ -376,15 +376,18 @@ void test_threads_bit_identical(void **) {
     mdn_params_destroy(p);
 }
 
-// The direct and the iterative solver agree on a mid-size mesh (cg stops at a residual
-// reduction of 1e-6): within 5e-4 mean edge lengths, 400 times below the noise (0.2).
+// The direct and the iterative solver agree on a mid-size mesh: Galerkin with cg's default
+// residual reduction (1e-4) within 5e-3 mean edge lengths, 40 times below the noise (0.2); the
+// least squares of the paper preset (its squared operator converges slower, so the preset asks
+// for 1e-6) within 5e-4.
 void test_solvers_agree(void **) {
     const MeshData noisy = test::noisy(mdn::tools::torus(1.0, 0.4, 240, 100), 0.2, 12);
     const double edge = 2 * std::acos(-1.0) * 1.0 / 240; // about the mean edge length
-    for (const auto &[formulation, bound] :
-         {std::pair{"least-squares", 5e-4}, std::pair{"galerkin", 5e-4}}) {
+    for (const auto &[formulation, tolerance, bound] :
+         {std::tuple{"least-squares", 1e-6, 5e-4}, std::tuple{"galerkin", 1e-4, 5e-3}}) {
         mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
         assert_int_equal(mdn_params_set_choice(p, "formulation", formulation), MDN_OK);
+        assert_int_equal(mdn_params_set_double(p, "solver_tolerance", tolerance), MDN_OK);
         assert_int_equal(mdn_params_set_choice(p, "solver", "direct"), MDN_OK);
         const MeshData direct = test::denoise(noisy, p);
         assert_int_equal(mdn_params_set_choice(p, "solver", "cg"), MDN_OK);

@@ -390,11 +390,12 @@ void test_hostile_shapes_stay_linear(void **) {
                           mdn::point(mesh.positions, mesh.triangles[t][1]) +
                           mdn::point(mesh.positions, mesh.triangles[t][2])) /
                          3.0;
-        std::vector<int> found;
+        mdn::FillVector<int> found;
         walker.faces_within(0, centres, 10.0, mdn::most_faces_within(3.0), found);
         assert_int_equal(found.size(), mdn::most_faces_within(3.0)); // every face is near
-        walker.vertex_rings(0, 2, found);
-        assert_true(found.size() <= static_cast<std::size_t>(mdn::kMostRingVertices));
+        std::vector<int> ring;
+        walker.vertex_rings(0, 2, ring);
+        assert_true(ring.size() <= static_cast<std::size_t>(mdn::kMostRingVertices));
         walker.vertices_within(0, mesh.positions, 10.0, mdn::most_vertices_within(2.0), found);
         assert_int_equal(found.size(), mdn::most_vertices_within(2.0));
     }

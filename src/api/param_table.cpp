@@ -204,7 +204,10 @@ MethodSpec gradient_nlm_row() {
                      {"reproject", 0},
                      {"domain_smoothing", 0},
                      {"reuse_domain", 0},
-                     {"formulation", 0}}}});
+                     {"formulation", 0},
+                     // The paper's solves are exact; its squared operator also converges
+                     // slower under cg, whose default reduction (1e-4) left 0.008 mean edges.
+                     {"solver_tolerance", 1e-6}}}});
 }
 
 MethodSpec bilateral_row() {

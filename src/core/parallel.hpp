@@ -5,6 +5,7 @@
 // exception the call survives: the loop runs on the threads that did start.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -94,6 +95,26 @@ void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0)
                                 return;
                         }
                     });
+}
+
+// The sum of term(i) over [0, count) from zero (a value with +=): fixed blocks of 4096 items
+// summed in parallel, then the block sums in order, so the result does not depend on the
+// number of threads.
+template <class T, class Term>
+T parallel_sum(int threads, std::int64_t count, const T &zero, Term &&term) {
+    constexpr std::int64_t kBlock = 4096;
+    const std::int64_t blocks = (count + kBlock - 1) / kBlock;
+    std::vector<T> partial(static_cast<std::size_t>(blocks), zero);
+    parallel_for(threads, blocks, [&](std::int64_t b) {
+        T sum = zero;
+        for (std::int64_t i = b * kBlock, end = std::min(count, i + kBlock); i < end; ++i)
+            sum += term(i);
+        partial[static_cast<std::size_t>(b)] = sum;
+    });
+    T total = zero;
+    for (const T &sum : partial)
+        total += sum;
+    return total;
 }
 
 // Asks (Linux: madvise) for a fresh buffer that is not yet touched to be backed by transparent

@@ -45,11 +45,14 @@ void compute_face_gradients(const Mesh &mesh, const Points &positions, int threa
     });
 }
 
-Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t) {
-    Mat3 G = Mat3::Zero();
-    for (int k = 0; k < 3; ++k)
-        G += g.gradients[t].col(k) * positions.row(mesh.triangles[t][k]);
-    return G;
+Vec3 position_gradient_vector(const Mesh &mesh, const FaceGradients &g, const Points &positions,
+                              int t) {
+    if (!(g.areas[t] > 0.0)) return Vec3::Zero();
+    const Triangle &tri = mesh.triangles[t];
+    const Vec3 p0 = point(positions, tri[0]);
+    const double area =
+        0.5 * (point(positions, tri[1]) - p0).cross(point(positions, tri[2]) - p0).norm();
+    return std::sqrt(std::min(area / g.areas[t], 1.0)) * g.normals[t];
 }
 
 void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,

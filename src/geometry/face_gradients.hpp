@@ -34,9 +34,17 @@ struct FaceGradients {
 void compute_face_gradients(const Mesh &mesh, const Points &positions, int threads,
                             FaceGradients &out);
 
-// G(t) = sum_a grad phi_a p_a^T: column k is the gradient of coordinate k on face t. For a
-// non-degenerate face this is the tangent projector I - n n^T.
-Mat3 position_gradient(const Mesh &mesh, const FaceGradients &g, const Points &positions, int t);
+// The gradient of the coordinates on face t, G(t) = sum_a grad phi_a p_a^T (column k the
+// gradient of coordinate k), is the tangent projector scaled by the ratio s of the face's true
+// area to its effective one (1 unless the area floor holds, 0 for coincident corners):
+// G(t) = s (I - n n^T). It is kept as the vector r = sqrt(s) n, G = |r|^2 I - r r^T
+// (position_gradient_matrix): 3 numbers instead of 9, which is what the gradient-field filter
+// reads for every face of every window.
+Vec3 position_gradient_vector(const Mesh &mesh, const FaceGradients &g, const Points &positions,
+                              int t);
+inline Mat3 position_gradient_matrix(const Vec3 &r) {
+    return r.squaredNorm() * Mat3::Identity() - r * r.transpose();
+}
 
 // Divergence of a per-face 3x3 field W (column k a vector field), integrated per vertex:
 // out.row(i) = sum_{t around i} S(t) grad phi_i(t)^T W(t). Parallel over vertices, deterministic.

@@ -7,24 +7,29 @@
 
 namespace mdn {
 
-double mean_edge_length(const Mesh &mesh, const Points &positions) {
+double mean_edge_length(const Mesh &mesh, const Points &positions, int threads) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
-    double sum = 0.0;
-    std::size_t count = 0;
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        for (int s = nb.begin(v); s < nb.end(v); ++s)
-            if (nb.items[s] > v) {
-                sum += (positions.row(v) - positions.row(nb.items[s])).norm();
-                ++count;
-            }
-    return count ? sum / static_cast<double>(count) : 0.0;
+    const Eigen::Vector2d total =
+        parallel_sum(threads, mesh.vertex_count(), Eigen::Vector2d(0.0, 0.0), [&](std::int64_t i) {
+            const int v = static_cast<int>(i);
+            Eigen::Vector2d sum(0.0, 0.0); // (length, count) of v's edges to later vertices
+            for (int s = nb.begin(v); s < nb.end(v); ++s)
+                if (nb.items[s] > v)
+                    sum += Eigen::Vector2d((positions.row(v) - positions.row(nb.items[s])).norm(),
+                                           1.0);
+            return sum;
+        });
+    return total[1] > 0.0 ? total[0] / total[1] : 0.0;
 }
 
-double signed_volume(const Mesh &mesh, const Points &positions) {
-    double volume = 0.0;
-    for (const Triangle &t : mesh.triangles)
-        volume += point(positions, t[0]).dot(point(positions, t[1]).cross(point(positions, t[2])));
-    return volume / 6.0;
+double signed_volume(const Mesh &mesh, const Points &positions, int threads) {
+    return parallel_sum(threads, mesh.triangle_count(), 0.0,
+                        [&](std::int64_t i) {
+                            const Triangle &t = mesh.triangles[static_cast<std::size_t>(i)];
+                            return point(positions, t[0])
+                                .dot(point(positions, t[1]).cross(point(positions, t[2])));
+                        }) /
+           6.0;
 }
 
 double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) {

@@ -6,7 +6,8 @@
 namespace mdn {
 
 // Mean length of the mesh's edges (each undirected edge once); 0 for a mesh without edges.
-double mean_edge_length(const Mesh &mesh, const Points &positions);
+// Parallel over vertices with threads, the same for any thread count.
+double mean_edge_length(const Mesh &mesh, const Points &positions, int threads = 1);
 
 // Twice the area-weighted normal of the faces around vertex v, unnormalised (sum of the faces'
 // cross products): the direction of its area-weighted normal.
@@ -17,8 +18,9 @@ Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v);
 void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
 
 // Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for
-// closed, consistently oriented meshes.
-double signed_volume(const Mesh &mesh, const Points &positions);
+// closed, consistently oriented meshes. Parallel over faces with threads, the same for any
+// thread count.
+double signed_volume(const Mesh &mesh, const Points &positions, int threads = 1);
 
 // Mean distance |a_i - b_i| over the vertices that triangles use.
 double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);

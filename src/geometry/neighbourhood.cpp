@@ -55,36 +55,51 @@ void NeighbourhoodWalker::vertex_rings(int v, int rings, std::vector<int> &out) 
     grow_vertex_rings(0, rings, out);
 }
 
-template <class Visit, class Within>
-void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, int seed, int most, Visit &&visit,
-                                      Within &&within, std::vector<int> &out) {
+template <class Within>
+void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, std::vector<unsigned> &stamps,
+                                      int seed, int most, Within &&within, FillVector<int> &out) {
     next_walk();
-    out.clear();
-    visit(seed);
-    out.push_back(seed);
+    const unsigned stamp = stamp_;
+    unsigned *seen = stamps.data();
+    auto visit = [&](int i) { return seen[i] == stamp ? false : (seen[i] = stamp, true); };
+    // The walk is the filter's hot loop: it writes into a buffer sized for the cap (uninitialised)
+    // and reads the adjacency through raw pointers (push_back's possible aliasing made the
+    // compiler reload every member each step).
     const std::size_t limit = static_cast<std::size_t>(std::max(most, 1));
-    for (std::size_t i = 0; i < out.size(); ++i)
-        for (int s = adjacency.begin(out[i]); s < adjacency.end(out[i]); ++s) {
-            if (out.size() >= limit) return;
-            const int next = adjacency.items[s];
+    if (out.size() < limit) out.resize(limit);
+    int *found = out.data();
+    const int *offsets = adjacency.offsets.data(), *items = adjacency.items.data();
+    visit(seed);
+    found[0] = seed;
+    std::size_t count = 1;
+    for (std::size_t i = 0; i < count; ++i) {
+        const int from = found[i];
+        for (int s = offsets[from], end = offsets[from + 1]; s < end; ++s) {
+            if (count >= limit) goto full;
+            const int next = items[s];
             // The test does not depend on the path, so an element is tested once, on first sight.
-            if (visit(next) && within(next)) out.push_back(next);
+            if (visit(next) && within(next)) found[count++] = next;
         }
+    }
+full:
+    out.resize(count);
 }
 
 void NeighbourhoodWalker::faces_within(int t, const std::vector<Vec3> &centres, double radius,
-                                       int most, std::vector<int> &out) {
+                                       int most, FillVector<int> &out) {
     const double r2 = radius * radius;
+    const Vec3 centre = centres[t];
+    const Vec3 *centre_of = centres.data();
     grow_within(
-        mesh_.topology.face_neighbours, t, most, [this](int f) { return visit_face(f); },
-        [&](int f) { return (centres[f] - centres[t]).squaredNorm() <= r2; }, out);
+        mesh_.topology.face_neighbours, face_stamp_, t, most,
+        [&](int f) { return (centre_of[f] - centre).squaredNorm() <= r2; }, out);
 }
 
 void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius, int most,
-                                          std::vector<int> &out) {
+                                          FillVector<int> &out) {
     const double r2 = radius * radius;
     grow_within(
-        mesh_.topology.vertex_neighbours, v, most, [this](int w) { return visit_vertex(w); },
+        mesh_.topology.vertex_neighbours, vertex_stamp_, v, most,
         [&](int w) { return (positions.row(w) - positions.row(v)).squaredNorm() <= r2; }, out);
 }
 

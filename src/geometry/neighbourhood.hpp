@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/mesh.hpp"
+#include "core/parallel.hpp"
 
 #include <vector>
 
@@ -31,20 +32,21 @@ public:
     void vertex_rings(int v, int rings, std::vector<int> &out);
     // Faces connected to face t through shared edges whose centres lie within radius of t's,
     // t first, at most `most` (most_faces_within). centres: one point per face.
+    // (out: a FillVector, so sizing it for the cap costs nothing per walk.)
     void faces_within(int t, const std::vector<Vec3> &centres, double radius, int most,
-                      std::vector<int> &out);
+                      FillVector<int> &out);
     // Vertices connected to v through edges that lie within radius of v, v first, at most
     // `most` (most_vertices_within).
     void vertices_within(int v, const Points &positions, double radius, int most,
-                         std::vector<int> &out);
+                         FillVector<int> &out);
 
 private:
     void grow_vertex_rings(std::size_t first, int rings, std::vector<int> &out);
     // Breadth-first from seed over adjacency, keeping the elements within(element) accepts,
-    // until out holds most.
-    template <class Visit, class Within>
-    void grow_within(const Adjacency &adjacency, int seed, int most, Visit &&visit, Within &&within,
-                     std::vector<int> &out);
+    // until out holds most; stamps: the visit stamps of the adjacency's elements.
+    template <class Within>
+    void grow_within(const Adjacency &adjacency, std::vector<unsigned> &stamps, int seed, int most,
+                     Within &&within, FillVector<int> &out);
     bool visit_vertex(int v) {
         return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true);
     }

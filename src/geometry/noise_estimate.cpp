@@ -21,16 +21,21 @@ constexpr int kMostSamples = 20000; // a quartile to about 1%; bounds time and m
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
+using Term = std::pair<int, double>; // (vertex, coefficient)
+
 // The quadric residual of one vertex as a linear combination of the vertices' normal offsets:
-// r_v = h_v - sum_j a_j h_j over its 2-ring (the intercept row of the fit's hat matrix).
+// r_v = h_v - sum_j a_j h_j over its 2-ring (the intercept row of the fit's hat matrix). Its
+// terms lie in a per-thread pool (one allocation per pool growth, not one per vertex).
 struct Residual {
     double value = 0.0;
-    std::vector<std::pair<int, double>> terms; // (vertex, coefficient), v itself included
+    int pool = 0, first = 0, count = 0; // terms: pools[pool][first, first + count), v included
 };
 
-// rows: scratch for the fit's design rows (reused across calls, no allocation once grown).
+// rows: scratch for the fit's design rows (reused across calls, no allocation once grown);
+// the terms are appended to pool.
 bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
-                      const std::vector<int> &ring, std::vector<Vector6> &rows, Residual &out) {
+                      const std::vector<int> &ring, std::vector<Vector6> &rows,
+                      std::vector<Term> &pool, Residual &out) {
     if (ring.size() < 10) return false; // v and at least 9 neighbours for 6 unknowns
     const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1), pv = point(positions, v);
     // Coordinates in units of the ring's mean distance, so the system is well scaled.
@@ -39,22 +44,36 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
         radius += (point(positions, ring[k]) - pv).norm();
     radius /= static_cast<double>(ring.size() - 1);
     if (!(radius > 0.0)) return false;
-    Matrix6 A = Matrix6::Zero();
+    // X^T X holds the moments sum u^a w^b, a + b <= 4: 15 sums instead of 36 products a row.
+    double m[5][5] = {}; // m[a][b] = sum u^a w^b
     rows.resize(ring.size());
+    const double inverse_radius = 1.0 / radius;
     for (std::size_t k = 1; k < ring.size(); ++k) {
-        const Vec3 d = (point(positions, ring[k]) - pv) / radius;
-        const double u = d.dot(e1), w = d.dot(e2);
-        rows[k] << 1.0, u, w, u * u, u * w, w * w;
-        A.noalias() += rows[k] * rows[k].transpose();
+        const Vec3 d = (point(positions, ring[k]) - pv) * inverse_radius;
+        const double u = d.dot(e1), w = d.dot(e2), uu = u * u, uw = u * w, ww = w * w;
+        rows[k] << 1.0, u, w, uu, uw, ww;
+        m[0][0] += 1.0, m[1][0] += u, m[0][1] += w;
+        m[2][0] += uu, m[1][1] += uw, m[0][2] += ww;
+        m[3][0] += uu * u, m[2][1] += uu * w, m[1][2] += uw * w, m[0][3] += ww * w;
+        m[4][0] += uu * uu, m[3][1] += uu * uw, m[2][2] += uu * ww, m[1][3] += uw * ww,
+            m[0][4] += ww * ww;
     }
+    // The powers of u and w in each column of a row: 1, u, w, u^2, uw, w^2.
+    static constexpr int kU[6] = {0, 1, 0, 2, 1, 0}, kW[6] = {0, 0, 1, 0, 1, 2};
+    Matrix6 A;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            A(i, j) = m[kU[i] + kU[j]][kW[i] + kW[j]];
     const Eigen::LDLT<Matrix6> ldlt(A);
     if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
     const Vector6 intercept = ldlt.solve(Vector6::Unit(0)); // a_j = intercept . x_j
-    out.terms.assign(1, {v, 1.0});
+    out.first = static_cast<int>(pool.size());
+    out.count = static_cast<int>(ring.size());
+    pool.emplace_back(v, 1.0);
     out.value = 0.0;
     for (std::size_t k = 1; k < ring.size(); ++k) {
         const double a = intercept.dot(rows[k]);
-        out.terms.emplace_back(ring[k], -a);
+        pool.emplace_back(ring[k], -a);
         out.value -= a * (point(positions, ring[k]) - pv).dot(normal);
     }
     return std::isfinite(out.value);
@@ -64,8 +83,6 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
 
 double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads) {
     const int n = mesh.vertex_count();
-    std::vector<Vec3> normals;
-    vertex_normals(mesh, positions, threads, normals);
     const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     // Every stride-th vertex is a sample (a fixed choice: the result is deterministic); the
@@ -82,18 +99,29 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     }
     std::vector<Residual> residuals(needed.size());
     std::vector<std::uint8_t> valid(needed.size(), 0);
-    std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
+    std::vector<NeighbourhoodWalker> walkers;
+    for (int i = 0; i < threads; ++i)
+        walkers.emplace_back(mesh);
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<Vector6>> rows(threads);
+    std::vector<std::vector<Term>> pools(threads);
     const int needed_count = static_cast<int>(needed.size());
     parallel_for(
         threads, needed_count,
         [&](int i) {
             const int u = needed[i];
-            if ((mesh.topology.vertex_flags[u] & skip) || normals[u].squaredNorm() == 0.0) return;
-            std::vector<int> &ring = rings[thread_index()];
-            walkers[thread_index()].vertex_rings(u, 2, ring);
-            valid[i] = quadric_residual(positions, u, normals[u], ring, rows[thread_index()],
+            if (mesh.topology.vertex_flags[u] & skip) return;
+            // The area-weighted normal, of the vertices needed only (not all n: at scan size
+            // that array's allocation and pass cost more than the fits).
+            const Vec3 fan = fan_area_vector(mesh, positions, u);
+            const double norm = fan.norm();
+            if (!(norm > 0.0)) return;
+            const Vec3 normal = fan / norm;
+            const int thread = thread_index();
+            std::vector<int> &ring = rings[thread];
+            walkers[thread].vertex_rings(u, 2, ring);
+            residuals[i].pool = thread;
+            valid[i] = quadric_residual(positions, u, normal, ring, rows[thread], pools[thread],
                                         residuals[i]);
         },
         64);
@@ -115,8 +143,10 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
             if (!valid[slot[v]]) return;
             Coefficients &c = scratch[thread_index()];
             if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(n), 0.0);
-            auto add = [&c](const Residual &r, double scale) {
-                for (const auto &[vertex, coefficient] : r.terms) {
+            auto add = [&c, &pools](const Residual &r, double scale) {
+                const Term *terms = pools[r.pool].data() + r.first;
+                for (int k = 0; k < r.count; ++k) {
+                    const auto &[vertex, coefficient] = terms[k];
                     if (c.sum[vertex] == 0.0) c.touched.push_back(vertex);
                     c.sum[vertex] += scale * coefficient;
                 }

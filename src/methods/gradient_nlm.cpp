@@ -68,7 +68,8 @@ constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 struct Scratch {
     explicit Scratch(const Mesh &mesh) : walker(mesh) {}
     NeighbourhoodWalker walker;
-    std::vector<int> items;
+    std::vector<int> items; // a descriptor's vertex rings
+    FillVector<int> window; // the filter's search window
     std::vector<double> heights;
 };
 
@@ -134,6 +135,26 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
     return domain;
 }
 
+// A weighted sum of gradients of the coordinates, sum_f c_f G(f), G(f) = |r_f|^2 I - r_f r_f^T
+// (face_gradients.hpp): the scalar and the six entries of the symmetric part it needs.
+class GradientSum {
+public:
+    void add(double c, const Vec3 &r) {
+        const Vec3 cr = c * r;
+        scale_ += cr.dot(r);
+        xx_ += cr.x() * r.x(), xy_ += cr.x() * r.y(), xz_ += cr.x() * r.z();
+        yy_ += cr.y() * r.y(), yz_ += cr.y() * r.z(), zz_ += cr.z() * r.z();
+    }
+    Mat3 matrix() const {
+        Mat3 m;
+        m << scale_ - xx_, -xy_, -xz_, -xy_, scale_ - yy_, -yz_, -xz_, -yz_, scale_ - zz_;
+        return m;
+    }
+
+private:
+    double scale_ = 0.0, xx_ = 0.0, xy_ = 0.0, xz_ = 0.0, yy_ = 0.0, yz_ = 0.0, zz_ = 0.0;
+};
+
 // Weighted least squares of G(q) = A + q_u B_u + q_v B_v over the window, q a barycenter's
 // offset in the tangent plane (in mean edges): the moments of the normal equations
 //     [S0 S1^T; S1 S2] [A; B] = [M0; M1],
@@ -142,12 +163,13 @@ class LinearFit {
 public:
     explicit LinearFit(const Vec3 &normal) : u_(normal.unitOrthogonal()), v_(normal.cross(u_)) {}
 
-    void add(double c, const Vec3 &offset, const Mat3 &gradient) {
+    // gradient: G's vector r (face_gradients.hpp).
+    void add(double c, const Vec3 &offset, const Vec3 &gradient) {
         const Eigen::Vector2d q(offset.dot(u_), offset.dot(v_));
         s1_ += c * q;
         s2_ += c * q * q.transpose();
-        m1u_ += (c * q[0]) * gradient;
-        m1v_ += (c * q[1]) * gradient;
+        m1u_.add(c * q[0], gradient);
+        m1v_.add(c * q[1], gradient);
     }
 
     // Replaces w by A unless the window is too thin for a plane: its offsets nearly on a line
@@ -157,14 +179,14 @@ public:
         if (!(s2_.determinant() > 1e-3 * s0 * s0)) return;
         const Eigen::Vector2d a = s2_.inverse() * s1_;
         const double schur = s0 - s1_.dot(a);
-        if (schur > 0.05 * s0) w = (m0 - a[0] * m1u_ - a[1] * m1v_) / schur;
+        if (schur > 0.05 * s0) w = (m0 - a[0] * m1u_.matrix() - a[1] * m1v_.matrix()) / schur;
     }
 
 private:
     Vec3 u_, v_;
     Eigen::Vector2d s1_ = Eigen::Vector2d::Zero();
     Eigen::Matrix2d s2_ = Eigen::Matrix2d::Zero();
-    Mat3 m1u_ = Mat3::Zero(), m1v_ = Mat3::Zero();
+    GradientSum m1u_, m1v_;
 };
 
 class GradientNlm {
@@ -186,7 +208,7 @@ public:
         Points current = input_;
         const bool adaptive = s_.iterations == 0;
         const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
-        const double volume = preserves_volume() ? signed_volume(mesh_, input_) : 0.0;
+        const double volume = preserves_volume() ? signed_volume(mesh_, input_, threads_) : 0.0;
         const double input_noise = adaptive || s_.range_follows_noise
                                        ? estimate_noise_sigma(mesh_, current, threads_)
                                        : 0.0;
@@ -194,7 +216,7 @@ public:
         range_ = s_.normal_sigma;
         if (s_.range_follows_noise)
             range_ = std::clamp(s_.normal_sigma * input_noise /
-                                    (kRangeReference * mean_edge_length(mesh_, current)),
+                                    (kRangeReference * mean_edge_length(mesh_, current, threads_)),
                                 kLeastRange, s_.normal_sigma);
         double noise = input_noise;
         int it = 0;
@@ -246,20 +268,21 @@ private:
     void restore_volume(double target, Points &current) const {
         std::vector<Vec3> normals;
         vertex_normals(mesh_, current, threads_, normals);
-        double free_area = 0.0;
-        for (int t = 0; t < mesh_.triangle_count(); ++t) {
-            const Triangle &tri = mesh_.triangles[t];
-            const double area = 0.5 * (point(current, tri[1]) - point(current, tri[0]))
-                                          .cross(point(current, tri[2]) - point(current, tri[0]))
-                                          .norm();
-            for (int v : tri)
-                if (!fixed_[v]) free_area += area / 3.0;
-        }
-        const double volume = signed_volume(mesh_, current);
+        const double free_area =
+            parallel_sum(threads_, mesh_.triangle_count(), 0.0, [&](std::int64_t t) {
+                const Triangle &tri = mesh_.triangles[static_cast<std::size_t>(t)];
+                const Vec3 p0 = point(current, tri[0]);
+                const double area =
+                    0.5 * (point(current, tri[1]) - p0).cross(point(current, tri[2]) - p0).norm();
+                const int free = !fixed_[tri[0]] + !fixed_[tri[1]] + !fixed_[tri[2]];
+                return free * (area / 3.0);
+            });
+        const double volume = signed_volume(mesh_, current, threads_);
         if (!(free_area > 0.0) || !std::isfinite(volume)) return;
         const double delta = (target - volume) / free_area;
-        for (int v = 0; v < mesh_.vertex_count(); ++v)
+        parallel_for(threads_, mesh_.vertex_count(), [&](int v) {
             if (!fixed_[v]) current.row(v) += delta * normals[v].transpose();
+        });
     }
 
     // The free boundary vertices with their two neighbours along the boundary (a vertex where
@@ -322,13 +345,15 @@ private:
 
     void iterate(int it, Points &current, double begin, double span) {
         const int m = mesh_.triangle_count();
-        const double mean_edge = mean_edge_length(mesh_, current);
+        const double mean_edge = mean_edge_length(mesh_, current, threads_);
 
-        FaceGradients g;
+        // Every per-round array is a member, reused: at scan size a fresh one costs its page
+        // faults (11 us per 4 KB page on our VM, about 1 s per round at 1.66M vertices).
+        FaceGradients &g = round_gradients_;
         compute_face_gradients(mesh_, current, threads_, g);
         gradient_.resize(m);
         parallel_for(threads_, m,
-                     [&](int t) { gradient_[t] = position_gradient(mesh_, g, current, t); });
+                     [&](int t) { gradient_[t] = position_gradient_vector(mesh_, g, current, t); });
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
@@ -349,8 +374,8 @@ private:
             poisson_.set_domain(domain);
         }
 
-        // The filter writes every face (no copy of the unfiltered field first: 0.3 s of serial
-        // copying at 3.3M faces); without a search window the field goes to the solve as it is.
+        // The filter writes every face; without a search window the field goes to the solve as
+        // it is.
         filtered_.resize(gradient_.size());
         if (s_.search_radius > 0.0) {
             if (s_.patch_similarity)
@@ -363,11 +388,13 @@ private:
 
         stage(begin, span, 0.8, 1.0);
         progress_.report(0.0, "solve");
-        Points div, next;
-        divergence(mesh_, domain, s_.search_radius > 0.0 ? filtered_ : gradient_, threads_, div);
-        poisson_.solve(div, g.barycenters, current, next,
+        if (!(s_.search_radius > 0.0))
+            parallel_for(threads_, m,
+                         [&](int t) { filtered_[t] = position_gradient_matrix(gradient_[t]); });
+        divergence(mesh_, domain, filtered_, threads_, divergence_);
+        poisson_.solve(divergence_, g.barycenters, current, next_,
                        [&](double fraction) { progress_.report(fraction, "solve"); });
-        current.swap(next);
+        current.swap(next_);
         progress_.report(1.0, "solve");
     }
 
@@ -403,16 +430,16 @@ private:
         const double inverse_normal2 = range_ > 0 ? 1.0 / (range_ * range_) : 0.0;
         const bool linear = s_.field_fit == FieldFit::Linear && round_ > 0;
         for_faces("filter", [&](int t, Scratch &scratch) {
-            scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.items);
+            scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.window);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
             const double h = !s_.patch_similarity        ? 1.0
                              : s_.h_rule == HRule::Noise ? s_.h_scale * round_noise_ / mean_edge
                                                          : s_.h_scale * spread_[t] / mean_edge;
             const double inverse_h2 = 1.0 / (h * h);
-            Mat3 sum = Mat3::Zero();
+            GradientSum sum;
             double total = 0.0;
             LinearFit fit(frames_[t]);
-            for (int f : scratch.items) {
+            for (int f : scratch.window) {
                 // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
                 // The range term compares frame normals (see the top of this file).
                 double exponent = (frames_[t] - frames_[f]).squaredNorm() * inverse_normal2;
@@ -422,13 +449,14 @@ private:
                     if (exponent > kNegligibleExponent) continue;
                 }
                 const double c = std::exp(-exponent);
-                sum += c * gradient_[f];
+                sum.add(c, gradient_[f]);
                 total += c;
                 if (linear)
                     fit.add(c, (g.barycenters[f] - g.barycenters[t]) / mean_edge, gradient_[f]);
             }
-            Mat3 w = sum / total; // total >= 1: t itself has weight 1
-            if (linear) fit.value_at_centre(sum, total, w);
+            const Mat3 weighted = sum.matrix();
+            Mat3 w = weighted / total; // total >= 1: t itself has weight 1
+            if (linear) fit.value_at_centre(weighted, total, w);
             if (s_.reproject) {
                 Eigen::SelfAdjointEigenSolver<Mat3> eigen;
                 eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));
@@ -456,8 +484,11 @@ private:
     PoissonReconstruction poisson_;
     std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;
-    std::vector<Mat3> gradient_, filtered_;
+    std::vector<Vec3> gradient_; // G per face as its vector (face_gradients.hpp)
+    std::vector<Mat3> filtered_;
     std::vector<Vec3> frames_;
+    FaceGradients round_gradients_; // of the mesh entering the round
+    Points divergence_, next_;
     PatchTable patches_;
     std::vector<double> spread_;
 };

@@ -53,7 +53,10 @@ struct Options {
     bool reuse_domain = false; // keep the first domain (one factorisation); false = the paper
     PoissonFormulation formulation = PoissonFormulation::Galerkin; // LeastSquares = the paper
     SolverKind solver = SolverKind::Auto;
-    double solver_tolerance = 1e-6; // cg: residual reduction relative to its start
+    // cg: residual reduction relative to its start. 1e-4 moved the 416k armadillo by 3e-5 mean
+    // edges rms (5e-3 at most) from a 1e-6 solve, normal error the same to 4 digits, 40% fewer
+    // iterations (README: solver strategy).
+    double solver_tolerance = 1e-4;
     double barycenter_weight = 1.0; // beta of the barycenter constraints (paper: 1)
     // Closed meshes: after each round one common offset along the vertex normals restores the
     // input's enclosed volume; false = the paper.

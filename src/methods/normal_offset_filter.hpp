@@ -27,7 +27,7 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
     const int n = mesh.vertex_count();
     out = p;
     std::vector<NeighbourhoodWalker> walkers(threads, NeighbourhoodWalker(mesh));
-    std::vector<std::vector<int>> found(threads);
+    std::vector<FillVector<int>> found(threads);
     for_chunks(
         n, 8192,
         [&](int first, int last) {
@@ -37,7 +37,7 @@ void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec
                     const int v = first + offset_in_chunk;
                     if (fixed[v] || normals[v].squaredNorm() == 0.0) return;
                     MDN_FAULT_POINT();
-                    std::vector<int> &near = found[thread_index()];
+                    FillVector<int> &near = found[thread_index()];
                     walkers[thread_index()].vertices_within(v, p, radius, most, near);
                     const Vec3 pv = point(p, v), nv = normals[v];
                     double sum = 0.0, total = 0.0;

@@ -160,7 +160,7 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
 
 void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
                                   const Points &anchor, Points &out,
-                                  const SpdSolver::IterationReport &report) const {
+                                  const SpdSolver::IterationReport &report) {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     const int unknowns = static_cast<int>(free_vertex_.size());
     // Every write to the fresh n x 3 result runs in parallel loops (with their heartbeat): a
@@ -174,7 +174,9 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     const double *k = stiffness_.valuePtr();
     const double barycenter = weight_ / 3.0;
     // The residuals the fixed vertices leave: d - K_B x_B per vertex, c - C_B x_B per face.
-    Points vertex_residual(n, 3), face_residual(m, 3);
+    Points &vertex_residual = vertex_residual_, &face_residual = face_residual_;
+    vertex_residual.resize(n, 3);
+    face_residual.resize(m, 3);
     parallel_for(threads_, n, [&](int r) {
         Eigen::RowVector3d d = divergence.row(r);
         for (int s = outer[r]; s < outer[r + 1]; ++s)
@@ -189,7 +191,9 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
         face_residual.row(t) = c;
     });
     const Adjacency &vf = mesh_.topology.vertex_faces;
-    Eigen::MatrixXd rhs(unknowns, 3), guess(unknowns, 3);
+    Eigen::MatrixXd &rhs = rhs_, &x = unknowns_; // x starts from the anchor (the guess)
+    rhs.resize(unknowns, 3);
+    x.resize(unknowns, 3);
     parallel_for(threads_, unknowns, [&](int j) {
         const int vj = free_vertex_[j];
         Eigen::RowVector3d b = Eigen::RowVector3d::Zero();
@@ -201,9 +205,9 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
         for (int s = vf.begin(vj); s < vf.end(vj); ++s)
             b += barycenter * face_residual.row(vf.items[s]);
         rhs.row(j) = b + anchor_weight_ * anchor.row(vj);
-        guess.row(j) = anchor.row(vj);
+        x.row(j) = anchor.row(vj);
     });
-    const Eigen::MatrixXd x = solver_.solve(rhs, guess, report);
+    solver_.solve(rhs, x, report);
     parallel_for(threads_, unknowns, [&](int j) { out.row(free_vertex_[j]) = x.row(j); });
 }
 

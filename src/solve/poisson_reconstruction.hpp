@@ -48,8 +48,9 @@ public:
     // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face;
     // anchor: the positions the anchor term pulls towards (the mesh entering the iteration).
     // Writes all positions to out, the fixed ones unchanged. report: as SpdSolver::solve's.
+    // The right-hand side's arrays are kept for the next solve (fresh ones cost page faults).
     void solve(const Points &divergence, const std::vector<Vec3> &targets, const Points &anchor,
-               Points &out, const SpdSolver::IterationReport &report = {}) const;
+               Points &out, const SpdSolver::IterationReport &report = {});
 
 private:
     // The free rows u of column j (free index) of the normal matrix, unsorted, once each;
@@ -71,6 +72,8 @@ private:
     SparseMatrix normal_;
     double anchor_weight_ = 0.0;
     SpdSolver solver_;
+    Points vertex_residual_, face_residual_;
+    Eigen::MatrixXd rhs_, unknowns_;
 };
 
 } // namespace mdn

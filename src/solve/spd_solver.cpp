@@ -50,14 +50,15 @@ void SpdSolver::set_matrix(const SparseMatrix &M) {
     matrix_ = &M;
 }
 
-Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
-                                 const IterationReport &report) const {
-    return kind_ == SolverKind::Direct ? cholesky_.solve(B) : conjugate_gradient(B, guess, report);
+void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const IterationReport &report) {
+    if (kind_ == SolverKind::Direct)
+        X = cholesky_.solve(B);
+    else
+        conjugate_gradient(B, X, report);
 }
 
-Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
-                                              const Eigen::MatrixXd &guess,
-                                              const IterationReport &report) const {
+void SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
+                                   const IterationReport &report) {
     const Eigen::Index n = B.rows(), k = B.cols();
     // M is symmetric, so its compressed columns are also its compressed rows: the product runs
     // row by row in parallel, summed entry by entry (Eigen's sparse-row-times-dense product
@@ -99,8 +100,7 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
         out.resize(n, k);
         parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = row_of(row); });
     };
-    Block x, r, z, p, q;
-    rows(x, [&](Eigen::Index row) { return guess.row(row); });
+    Block &x = X, &r = residual_, &z = preconditioned_, &p = direction_, &q = product_;
     product(x, q);
     rows(r, [&](Eigen::Index row) { return B.row(row) - q.row(row); });
     precondition(r, z);
@@ -122,7 +122,7 @@ Eigen::MatrixXd SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B,
             done[c] = done[c] || residual[c] <= target[c];
             all = all && done[c];
         }
-        if (all) return x;
+        if (all) return;
         // The fraction done: how far the slowest column's residual has fallen towards its
         // target, on a log scale (CG's residual falls roughly geometrically).
         if (report && iteration % kReportEvery == kReportEvery - 1) {

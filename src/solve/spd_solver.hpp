@@ -38,15 +38,16 @@ public:
     // Sets the matrix (symmetric, both triangles stored) for the following solves; M must
     // outlive them (iterative strategies read it, a direct one keeps its factor only).
     void set_matrix(const SparseMatrix &M);
-    // Solves M X = B; guess is the starting point of iterative strategies (ignored by Direct).
-    // report, when given, hears the fraction done every few iterations of an iterative solve
-    // (progress and cancellation: it may throw, which abandons the solve).
-    Eigen::MatrixXd solve(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
-                          const IterationReport &report = {}) const;
+    // Solves M X = B. X holds the starting point of iterative strategies on entry (Direct
+    // ignores it) and the solution on return; an abandoned solve leaves it undefined. report,
+    // when given, hears the fraction done every few iterations of an iterative solve (progress
+    // and cancellation: it may throw, which abandons the solve). The iterations' vectors are
+    // kept for the next solve: at scan size fresh ones cost their page faults every round.
+    void solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const IterationReport &report = {});
 
 private:
-    Eigen::MatrixXd conjugate_gradient(const Eigen::MatrixXd &B, const Eigen::MatrixXd &guess,
-                                       const IterationReport &report) const;
+    void conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
+                            const IterationReport &report);
 
     SolverKind requested_, kind_;
     double tolerance_;
@@ -54,6 +55,7 @@ private:
     SparseCholesky cholesky_;
     const SparseMatrix *matrix_ = nullptr;
     Eigen::VectorXd inverse_diagonal_;
+    Eigen::MatrixXd residual_, preconditioned_, direction_, product_; // r, z, p, q of CG
 };
 
 } // namespace mdn

@@ -47,7 +47,7 @@ class GradientNlmParameters(TypedDict, total=False):
     formulation: Literal['least-squares', 'galerkin']
     #: default auto: linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)
     solver: Literal['auto', 'direct', 'cg']
-    #: default 1e-06, in [1e-14, 0.1]: cg: stop when the residual has fallen by this factor from its start (a tolerance on the update)
+    #: default 0.0001, in [1e-14, 0.1]: cg: stop when the residual has fallen by this factor from its start (a tolerance on the update)
     solver_tolerance: float
     #: default 1, in [0.001, 1000]: weight of the face barycenter constraints against the gradient term (paper: 1)
     barycenter_weight: float
