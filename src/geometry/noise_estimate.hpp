@@ -2,15 +2,17 @@
 // zero-mean noise along the surface normal (for isotropic Gaussian noise of sigma per
 // coordinate, and for Gaussian noise of sigma along the normals, both the same sigma).
 //
-// Estimator: at every vertex v that is not on a boundary or a non-manifold edge, a quadric
-// height field h = c0 + c1 u + c2 w + c3 u^2 + c4 u w + c5 w^2 is fitted by least squares to
-// the vertices of v's 2-ring (v itself left out) in the tangent frame of v's area-weighted
-// normal. The residual r = h_v - c0 has variance sigma^2 (1 + l), l = (X^T X)^-1_00 the
-// leverage of the point (0, 0), so r / sqrt(1 + l) is a sample of the normal noise. Shape that
-// the quadric cannot follow (sharp edges, detail finer than the 2-ring) only ever adds to the
-// residual, so the estimate is a low quantile, not the spread: sigma = Q_q(|r'|) / z_q with
-// z_q the q-quantile of |N(0, 1)| (q = 0.25: Q / 0.3186), which ignores the 75% of vertices
-// whose residuals carry most shape.
+// Estimator: at every sampled vertex v that is not on a boundary or a non-manifold edge, a
+// quadric height field h = c0 + c1 u + c2 w + c3 u^2 + c4 u w + c5 w^2 is fitted by least
+// squares to the vertices of v's 2-ring (v itself left out) in the tangent frame of v's
+// area-weighted normal; its residual r_v = h_v - c0 is a linear combination of the vertices'
+// normal offsets (the intercept row of the fit's hat matrix). Shape the quadric misses varies
+// smoothly from vertex to vertex and the noise does not, so the sample is r_v less the mean
+// residual of v's 1-ring, divided by its exact standard deviation under pure noise (sigma times
+// the root of the sum of its squared coefficients). Shape that survives (sharp edges, detail
+// finer than the 2-ring) only ever adds, so the estimate is a low quantile, not the spread:
+// sigma = Q_q(|sample|) / z_q with z_q the q-quantile of |N(0, 1)| (q = 0.25: Q / 0.3186). At
+// most 20,000 samples (every k-th vertex), so the number of fits does not grow with the mesh.
 #pragma once
 
 #include "core/mesh.hpp"
