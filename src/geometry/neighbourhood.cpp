@@ -56,7 +56,7 @@ void NeighbourhoodWalker::vertex_rings(int v, int rings, std::vector<int> &out) 
 }
 
 template <class Within>
-void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, std::vector<unsigned> &stamps,
+void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, FillVector<unsigned> &stamps,
                                       int seed, int most, Within &&within, FillVector<int> &out) {
     next_walk();
     const unsigned stamp = stamp_;

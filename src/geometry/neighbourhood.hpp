@@ -45,7 +45,7 @@ private:
     // Breadth-first from seed over adjacency, keeping the elements within(element) accepts,
     // until out holds most; stamps: the visit stamps of the adjacency's elements.
     template <class Within>
-    void grow_within(const Adjacency &adjacency, std::vector<unsigned> &stamps, int seed, int most,
+    void grow_within(const Adjacency &adjacency, FillVector<unsigned> &stamps, int seed, int most,
                      Within &&within, FillVector<int> &out);
     bool visit_vertex(int v) {
         return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true);
@@ -56,7 +56,7 @@ private:
     void next_walk();
 
     const Mesh &mesh_;
-    std::vector<unsigned> vertex_stamp_, face_stamp_;
+    FillVector<unsigned> vertex_stamp_, face_stamp_; // huge pages at scan size (fewer faults)
     unsigned stamp_ = 0;
 };
 

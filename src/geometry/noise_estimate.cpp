@@ -35,7 +35,7 @@ struct Residual {
 // the terms are appended to pool.
 bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
                       const std::vector<int> &ring, std::vector<Vector6> &rows,
-                      std::vector<Term> &pool, Residual &out) {
+                      FillVector<Term> &pool, Residual &out) {
     if (ring.size() < 10) return false; // v and at least 9 neighbours for 6 unknowns
     const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1), pv = point(positions, v);
     // Coordinates in units of the ring's mean distance, so the system is well scaled.
@@ -104,7 +104,13 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
         walkers.emplace_back(mesh);
     std::vector<std::vector<int>> rings(threads);
     std::vector<std::vector<Vector6>> rows(threads);
-    std::vector<std::vector<Term>> pools(threads);
+    // The pools are large (~40 MB at 20,000 samples), so they are FillVectors, which ask for
+    // huge pages: far fewer first-touch faults (a pool on 4 KB pages made a call at 416k
+    // vertices 1.5x slower on our VM than vectors per vertex from the heap). Reserved for 24
+    // terms a residual (a regular 2-ring has 19), so they rarely grow.
+    std::vector<FillVector<Term>> pools(threads);
+    for (FillVector<Term> &pool : pools)
+        pool.reserve(static_cast<std::size_t>(needed.size()) / threads * 24 + 64);
     const int needed_count = static_cast<int>(needed.size());
     parallel_for(
         threads, needed_count,
@@ -132,7 +138,7 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
     std::vector<double> samples(count, -1.0); // -1: no sample
     // Per thread: each vertex's summed coefficient, and the vertices touched for this sample.
     struct Coefficients {
-        std::vector<double> sum;
+        FillVector<double> sum; // n entries: huge pages at scan size, as the pools
         std::vector<int> touched;
     };
     std::vector<Coefficients> scratch(threads);
