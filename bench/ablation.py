@@ -36,6 +36,7 @@ VARIANTS = [
     ("no re-projection", "gradient-nlm", ["--reproject", "0"]),
     ("linear field fit", "gradient-nlm", ["--field_fit", "linear"]),
     ("no domain smoothing", "gradient-nlm", ["--domain_smoothing", "0"]),
+    ("domain smoothing every round", "gradient-nlm", ["--domain_every_round", "1"]),
     ("3 fixed iterations", "gradient-nlm", ["--iterations", "3"]),
     ("boundary fixed", "gradient-nlm", ["--fix_boundary", "1"]),
     ("no volume correction", "gradient-nlm", ["--preserve_volume", "0"]),

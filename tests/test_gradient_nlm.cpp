@@ -347,6 +347,27 @@ void test_linear_field_fit_keeps_curvature(void **) {
     mdn_params_destroy(linear);
 }
 
+// domain_every_round smooths later rounds' domains too, while faces stay folded: under light
+// noise no round leaves a fold on a box (the result is the default's, bit for bit); under heavy
+// noise rounds do, and the result ends closer to the clean box.
+void test_domain_every_round_unfolds_later_rounds(void **) {
+    const MeshData box = mdn::tools::box(16, 1.0);
+    mdn_params *first = test::params(MDN_METHOD_GRADIENT_NLM),
+               *every = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(every, "domain_every_round", 1), MDN_OK);
+    const MeshData light = test::noisy(box, 0.2, 31), heavy = test::noisy(box, 0.5, 16);
+    assert_true(test::denoise(light, first).xyz == test::denoise(light, every).xyz);
+    const double first_error =
+                     mdn::tools::compare(box, test::denoise(heavy, first)).mean_normal_error_deg,
+                 every_error =
+                     mdn::tools::compare(box, test::denoise(heavy, every)).mean_normal_error_deg;
+    print_message("box at 0.5: first round's domain smoothed %.3f deg, every round's %.3f deg\n",
+                  first_error, every_error);
+    assert_true(every_error < first_error);
+    mdn_params_destroy(first);
+    mdn_params_destroy(every);
+}
+
 // The domain smoothing stops once no face is folded: noise along the normals of a plane folds
 // nothing, so the default equals domain_smoothing 0 bit for bit; isotropic heavy noise folds
 // faces, and the default then smooths the domain.
@@ -495,6 +516,7 @@ int main() {
         cmocka_unit_test(test_rounds_adapt_to_the_noise),
         cmocka_unit_test(test_domain_smoothing_only_unfolds),
         cmocka_unit_test(test_linear_field_fit_keeps_curvature),
+        cmocka_unit_test(test_domain_every_round_unfolds_later_rounds),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -164,6 +164,10 @@ MethodSpec gradient_nlm_row() {
               "against its neighbourhood's), so unfolded input gets none")
         .real("domain_step", &O::domain_step, 1e-3, 1,
               "step size of those steps, a fraction of the umbrella vector")
+        .flag("domain_every_round", &O::domain_every_round,
+              "1 = every iteration's operators are built on a smoothed copy of its mesh as the "
+              "first's are (with domain_until_unfolded: only while faces are folded); 0 = the "
+              "first iteration's only (ignored with reuse_domain)")
         .flag("reuse_domain", &O::reuse_domain,
               "1 = keep the first iteration's Laplacian and divergence operators for all "
               "iterations (one factorisation); 0 = rebuild them on each iteration's mesh (the "

@@ -26,7 +26,13 @@ const gradient_nlm::Options &options_of(const ParamSet &params) {
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     std::string("tiled denoising supports method gradient-nlm, not ") +
                         params.spec().name);
-    return std::any_cast<const gradient_nlm::Options &>(params.options());
+    const auto &options = std::any_cast<const gradient_nlm::Options &>(params.options());
+    // Tiles share the first round's smoothing decision (plan_tiles); later rounds' would be
+    // each tile's own.
+    if (options.domain_every_round && options.domain_smoothing > 0 && !options.reuse_domain)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    "tiled denoising does not support domain_every_round yet");
+    return options;
 }
 
 // What the plan measures on each tile's own mesh.

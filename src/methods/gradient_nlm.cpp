@@ -357,7 +357,8 @@ private:
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
-        const bool smoothed_domain = it == 0 && s_.domain_smoothing > 0;
+        const bool smoothed_domain =
+            (it == 0 || (s_.domain_every_round && !s_.reuse_domain)) && s_.domain_smoothing > 0;
         if (smoothed_domain) std::vector<Mat3>().swap(g.gradients);
         if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
