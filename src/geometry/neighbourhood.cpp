@@ -61,7 +61,7 @@ void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, FillVector<uns
     next_walk();
     const unsigned stamp = stamp_;
     unsigned *seen = stamps.data();
-    auto visit = [&](int i) { return seen[i] == stamp ? false : (seen[i] = stamp, true); };
+    auto visit = [&](int i) { return first_visit(seen, stamp, i); };
     // The walk is the filter's hot loop: it writes into a buffer sized for the cap (uninitialised)
     // and reads the adjacency through raw pointers (push_back's possible aliasing made the
     // compiler reload every member each step).

@@ -94,8 +94,9 @@ void SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
                      [&](Eigen::Index row) { z.row(row) = inverse_diagonal_[row] * r.row(row); });
     };
 
-    // Row by row in parallel: fresh memory is first touched here, and its page faults made the
-    // serial copies the longest silence of a 1.66M-vertex solve.
+    // Row by row in parallel: in the first solve the vectors' fresh memory is first touched
+    // here, and its page faults made the serial copies the longest silence of a 1.66M-vertex
+    // solve (later solves reuse the vectors).
     auto rows = [&](Block &out, auto &&row_of) {
         out.resize(n, k);
         parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = row_of(row); });
