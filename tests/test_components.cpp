@@ -5,7 +5,9 @@
 #include "core/progress.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/laplacian.hpp"
+#include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
+#include "geometry/noise_estimate.hpp"
 #include "geometry/patch_descriptor.hpp"
 #include "solve/ordering.hpp"
 #include "solve/spd_solver.hpp"
@@ -99,6 +101,31 @@ void test_position_gradient_vector_on_degenerate_faces(void **) {
                       (mdn::position_gradient_matrix(r) - G).norm());
         assert_true((mdn::position_gradient_matrix(r) - G).norm() < 1e-9);
         assert_true(std::abs(r.squaredNorm() - expected_scale[t]) < 1e-6);
+    }
+}
+
+// An estimator kept across estimates (the adaptive rounds' use) carries nothing from one mesh
+// state into the next: each estimate equals a fresh one bit for bit, whatever came before, and
+// with two threads as with one. And it measures: sigma 0.1 and 0.3 mean edges of isotropic noise
+// on a sphere are read within 15%.
+void test_noise_estimator_keeps_nothing_between_estimates(void **) {
+    const MeshData clean = mdn::tools::icosphere(4, 1.0);
+    const mdn::Mesh mesh = test::to_mesh(clean);
+    const double edge = mdn::mean_edge_length(mesh, mesh.positions);
+    const mdn::Mesh light = test::to_mesh(test::noisy(clean, 0.1, 3));
+    const mdn::Mesh heavy = test::to_mesh(test::noisy(clean, 0.3, 4));
+    const double fresh_light = mdn::estimate_noise_sigma(mesh, light.positions, 1);
+    const double fresh_heavy = mdn::estimate_noise_sigma(mesh, heavy.positions, 1);
+    print_message("estimate / truth: %.3f at 0.1, %.3f at 0.3\n", fresh_light / (0.1 * edge),
+                  fresh_heavy / (0.3 * edge));
+    assert_true(std::abs(fresh_light / (0.1 * edge) - 1.0) < 0.15);
+    assert_true(std::abs(fresh_heavy / (0.3 * edge) - 1.0) < 0.15);
+    for (int threads : {1, 2}) {
+        mdn::NoiseEstimator estimator(mesh, threads);
+        const double first = estimator.estimate(light.positions);
+        const double second = estimator.estimate(heavy.positions);
+        const double again = estimator.estimate(light.positions);
+        assert_true(first == fresh_light && again == fresh_light && second == fresh_heavy);
     }
 }
 
@@ -454,6 +481,7 @@ int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_gradient_of_linear_function_is_constant),
         cmocka_unit_test(test_position_gradient_vector_on_degenerate_faces),
+        cmocka_unit_test(test_noise_estimator_keeps_nothing_between_estimates),
         cmocka_unit_test(test_cotangent_laplacian_annihilates_linear_fields_on_a_plane),
         cmocka_unit_test(test_plane_patch_descriptor_is_zero),
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),

@@ -61,7 +61,6 @@ void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, FillVector<uns
     next_walk();
     const unsigned stamp = stamp_;
     unsigned *seen = stamps.data();
-    auto visit = [&](int i) { return first_visit(seen, stamp, i); };
     // The walk is the filter's hot loop: it writes into a buffer sized for the cap (uninitialised)
     // and reads the adjacency through raw pointers (push_back's possible aliasing made the
     // compiler reload every member each step).
@@ -69,7 +68,7 @@ void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, FillVector<uns
     if (out.size() < limit) out.resize(limit);
     int *found = out.data();
     const int *offsets = adjacency.offsets.data(), *items = adjacency.items.data();
-    visit(seed);
+    seen[seed] = stamp;
     found[0] = seed;
     std::size_t count = 1;
     for (std::size_t i = 0; i < count; ++i) {
@@ -77,8 +76,14 @@ void NeighbourhoodWalker::grow_within(const Adjacency &adjacency, FillVector<uns
         for (int s = offsets[from], end = offsets[from + 1]; s < end; ++s) {
             if (count >= limit) goto full;
             const int next = items[s];
-            // The test does not depend on the path, so an element is tested once, on first sight.
-            if (visit(next) && within(next)) found[count++] = next;
+            // Branch-free: whether an element was seen before, and whether it is within, are
+            // coin flips to the branch predictor (most elements are seen from two or three
+            // sides), so both are computed and the slot is kept only if both hold. The test does
+            // not depend on the path, so keeping the first sight's answer is exact.
+            const bool fresh = seen[next] != stamp;
+            seen[next] = stamp;
+            found[count] = next;
+            count += static_cast<std::size_t>(fresh & within(next));
         }
     }
 full:

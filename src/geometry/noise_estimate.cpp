@@ -33,22 +33,22 @@ struct Residual {
 
 // rows: scratch for the fit's design rows (reused across calls, no allocation once grown);
 // the terms are appended to pool.
-bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
-                      const std::vector<int> &ring, std::vector<Vector6> &rows,
-                      FillVector<Term> &pool, Residual &out) {
-    if (ring.size() < 10) return false; // v and at least 9 neighbours for 6 unknowns
+// ring: v's 2-ring, v first, size entries.
+bool quadric_residual(const Points &positions, int v, const Vec3 &normal, const int *ring, int size,
+                      std::vector<Vector6> &rows, FillVector<Term> &pool, Residual &out) {
+    if (size < 10) return false; // v and at least 9 neighbours for 6 unknowns
     const Vec3 e1 = normal.unitOrthogonal(), e2 = normal.cross(e1), pv = point(positions, v);
     // Coordinates in units of the ring's mean distance, so the system is well scaled.
     double radius = 0.0;
-    for (std::size_t k = 1; k < ring.size(); ++k)
+    for (int k = 1; k < size; ++k)
         radius += (point(positions, ring[k]) - pv).norm();
-    radius /= static_cast<double>(ring.size() - 1);
+    radius /= static_cast<double>(size - 1);
     if (!(radius > 0.0)) return false;
     // X^T X holds the moments sum u^a w^b, a + b <= 4: 15 sums instead of 36 products a row.
     double m[5][5] = {}; // m[a][b] = sum u^a w^b
-    rows.resize(ring.size());
+    rows.resize(static_cast<std::size_t>(size));
     const double inverse_radius = 1.0 / radius;
-    for (std::size_t k = 1; k < ring.size(); ++k) {
+    for (int k = 1; k < size; ++k) {
         const Vec3 d = (point(positions, ring[k]) - pv) * inverse_radius;
         const double u = d.dot(e1), w = d.dot(e2), uu = u * u, uw = u * w, ww = w * w;
         rows[k] << 1.0, u, w, uu, uw, ww;
@@ -68,10 +68,10 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
     if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
     const Vector6 intercept = ldlt.solve(Vector6::Unit(0)); // a_j = intercept . x_j
     out.first = static_cast<int>(pool.size());
-    out.count = static_cast<int>(ring.size());
+    out.count = size;
     pool.emplace_back(v, 1.0);
     out.value = 0.0;
-    for (std::size_t k = 1; k < ring.size(); ++k) {
+    for (int k = 1; k < size; ++k) {
         const double a = intercept.dot(rows[k]);
         pool.emplace_back(ring[k], -a);
         out.value -= a * (point(positions, ring[k]) - pv).dot(normal);
@@ -81,76 +81,124 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal,
 
 } // namespace
 
-double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads) {
-    const int n = mesh.vertex_count();
-    const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
-    const Adjacency &nb = mesh.topology.vertex_neighbours;
-    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic); the
-    // quadric residuals of the samples and of their 1-rings are computed once each.
-    const int stride = std::max(1, (n + kMostSamples - 1) / kMostSamples);
-    const int count = (n + stride - 1) / stride;
-    std::vector<int> slot(n, -1), needed;
-    for (int i = 0; i < count; ++i) {
-        const int v = i * stride;
-        if (slot[v] < 0) slot[v] = static_cast<int>(needed.size()), needed.push_back(v);
-        for (int k = nb.begin(v); k < nb.end(v); ++k)
-            if (slot[nb.items[k]] < 0)
-                slot[nb.items[k]] = static_cast<int>(needed.size()), needed.push_back(nb.items[k]);
-    }
-    std::vector<Residual> residuals(needed.size());
-    std::vector<std::uint8_t> valid(needed.size(), 0);
-    std::vector<NeighbourhoodWalker> walkers;
-    for (int i = 0; i < threads; ++i)
-        walkers.emplace_back(mesh);
-    std::vector<std::vector<int>> rings(threads);
-    std::vector<std::vector<Vector6>> rows(threads);
+// The topology-only part of an estimate and the scratch, kept between estimates.
+struct NoiseEstimator::State {
+    State(const Mesh &mesh_in, int threads_in) : mesh(mesh_in), threads(threads_in) {}
+    const Mesh &mesh;
+    int threads;
+    int stride = 1, count = 0;       // every stride-th vertex is a sample; count samples
+    std::vector<int> slot, needed;   // needed: the samples and their 1-rings; slot: index in it
+    Adjacency rings;                 // the 2-ring of needed[i] (empty: skipped), v first
+    std::vector<Residual> residuals; // per needed vertex
+    std::vector<std::uint8_t> valid;
+    std::vector<std::vector<Vector6>> rows; // per thread: a fit's design rows
     // The pools are large (~40 MB at 20,000 samples), so they are FillVectors, which ask for
     // huge pages: far fewer first-touch faults (a pool on 4 KB pages made a call at 416k
     // vertices 1.5x slower on our VM than vectors per vertex from the heap). Reserved for 24
-    // terms a residual (a regular 2-ring has 19), so they rarely grow.
-    std::vector<FillVector<Term>> pools(threads);
-    for (FillVector<Term> &pool : pools)
-        pool.reserve(static_cast<std::size_t>(needed.size()) / threads * 24 + 64);
-    const int needed_count = static_cast<int>(needed.size());
+    // terms a residual (a regular 2-ring has 19), so they rarely grow; kept between estimates.
+    std::vector<FillVector<Term>> pools;
+    // Per thread: each vertex's summed coefficient (all 0 between samples), and the vertices
+    // touched for this sample.
+    struct Coefficients {
+        FillVector<double> sum; // n entries: huge pages at scan size, as the pools
+        std::vector<int> touched;
+    };
+    std::vector<Coefficients> coefficients;
+    std::vector<double> samples;
+};
+
+NoiseEstimator::NoiseEstimator(const Mesh &mesh, int threads)
+    : state_(std::make_unique<State>(mesh, threads)) {
+    State &s = *state_;
+    const int n = mesh.vertex_count();
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic); the
+    // quadric residuals of the samples and of their 1-rings are computed once each.
+    s.stride = std::max(1, (n + kMostSamples - 1) / kMostSamples);
+    s.count = (n + s.stride - 1) / s.stride;
+    s.slot.assign(static_cast<std::size_t>(n), -1);
+    for (int i = 0; i < s.count; ++i) {
+        const int v = i * s.stride;
+        if (s.slot[v] < 0) s.slot[v] = static_cast<int>(s.needed.size()), s.needed.push_back(v);
+        for (int k = nb.begin(v); k < nb.end(v); ++k)
+            if (s.slot[nb.items[k]] < 0)
+                s.slot[nb.items[k]] = static_cast<int>(s.needed.size()),
+                s.needed.push_back(nb.items[k]);
+    }
+    // The 2-rings, walked once per vertex in parallel into per-vertex lists, then packed.
+    const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
+    const int needed_count = static_cast<int>(s.needed.size());
+    std::vector<std::vector<int>> lists(s.needed.size());
+    std::vector<NeighbourhoodWalker> walkers;
+    for (int i = 0; i < threads; ++i)
+        walkers.emplace_back(mesh);
     parallel_for(
         threads, needed_count,
         [&](int i) {
-            const int u = needed[i];
-            if (mesh.topology.vertex_flags[u] & skip) return;
+            const int u = s.needed[i];
+            if (!(mesh.topology.vertex_flags[u] & skip))
+                walkers[thread_index()].vertex_rings(u, 2, lists[i]);
+        },
+        64);
+    s.rings.offsets.assign(s.needed.size() + 1, 0);
+    for (int i = 0; i < needed_count; ++i)
+        s.rings.offsets[i + 1] = s.rings.offsets[i] + static_cast<int>(lists[i].size());
+    s.rings.items.resize(static_cast<std::size_t>(s.rings.offsets.back()));
+    for (int i = 0; i < needed_count; ++i)
+        std::copy(lists[i].begin(), lists[i].end(), s.rings.items.begin() + s.rings.offsets[i]);
+    s.residuals.resize(s.needed.size());
+    s.valid.resize(s.needed.size());
+    s.rows.resize(threads);
+    s.pools.resize(threads);
+    for (FillVector<Term> &pool : s.pools)
+        pool.reserve(s.needed.size() / threads * 24 + 64);
+    s.coefficients.resize(threads);
+}
+
+NoiseEstimator::~NoiseEstimator() = default;
+
+double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads) {
+    return NoiseEstimator(mesh, threads).estimate(positions);
+}
+
+double NoiseEstimator::estimate(const Points &positions) {
+    State &s = *state_;
+    const Mesh &mesh = s.mesh;
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    for (FillVector<Term> &pool : s.pools)
+        pool.clear();
+    std::fill(s.valid.begin(), s.valid.end(), std::uint8_t{0});
+    parallel_for(
+        s.threads, static_cast<int>(s.needed.size()),
+        [&](int i) {
+            if (s.rings.begin(i) == s.rings.end(i)) return; // skipped: boundary, non-manifold
+            const int u = s.needed[i];
             // The area-weighted normal, of the vertices needed only (not all n: at scan size
             // that array's allocation and pass cost more than the fits).
             const Vec3 fan = fan_area_vector(mesh, positions, u);
             const double norm = fan.norm();
             if (!(norm > 0.0)) return;
-            const Vec3 normal = fan / norm;
             const int thread = thread_index();
-            std::vector<int> &ring = rings[thread];
-            walkers[thread].vertex_rings(u, 2, ring);
-            residuals[i].pool = thread;
-            valid[i] = quadric_residual(positions, u, normal, ring, rows[thread], pools[thread],
-                                        residuals[i]);
+            s.residuals[i].pool = thread;
+            s.valid[i] = quadric_residual(
+                positions, u, fan / norm, s.rings.items.data() + s.rings.begin(i),
+                s.rings.end(i) - s.rings.begin(i), s.rows[thread], s.pools[thread], s.residuals[i]);
         },
         64);
 
     // Shape the quadric misses varies smoothly from vertex to vertex, the noise does not: the
     // sample is v's residual less the mean of its 1-ring's, divided by its standard deviation
     // under pure noise, sqrt(sum of squared coefficients) x sigma.
-    std::vector<double> samples(count, -1.0); // -1: no sample
-    // Per thread: each vertex's summed coefficient, and the vertices touched for this sample.
-    struct Coefficients {
-        FillVector<double> sum; // n entries: huge pages at scan size, as the pools
-        std::vector<int> touched;
-    };
-    std::vector<Coefficients> scratch(threads);
+    s.samples.assign(static_cast<std::size_t>(s.count), -1.0); // -1: no sample
     parallel_for(
-        threads, count,
+        s.threads, s.count,
         [&](int i) {
-            const int v = i * stride;
-            if (!valid[slot[v]]) return;
-            Coefficients &c = scratch[thread_index()];
-            if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(n), 0.0);
-            auto add = [&c, &pools](const Residual &r, double scale) {
-                const Term *terms = pools[r.pool].data() + r.first;
+            const int v = i * s.stride;
+            if (!s.valid[s.slot[v]]) return;
+            State::Coefficients &c = s.coefficients[thread_index()];
+            if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(mesh.vertex_count()), 0.0);
+            auto add = [&c, &s](const Residual &r, double scale) {
+                const Term *terms = s.pools[r.pool].data() + r.first;
                 for (int k = 0; k < r.count; ++k) {
                     const auto &[vertex, coefficient] = terms[k];
                     if (c.sum[vertex] == 0.0) c.touched.push_back(vertex);
@@ -159,16 +207,16 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
             };
             int neighbours = 0;
             for (int k = nb.begin(v); k < nb.end(v); ++k)
-                neighbours += valid[slot[nb.items[k]]];
+                neighbours += s.valid[s.slot[nb.items[k]]];
             if (neighbours < 3) return;
             const double w = -1.0 / neighbours;
-            double value = residuals[slot[v]].value;
-            add(residuals[slot[v]], 1.0);
+            double value = s.residuals[s.slot[v]].value;
+            add(s.residuals[s.slot[v]], 1.0);
             for (int k = nb.begin(v); k < nb.end(v); ++k) {
-                const int j = slot[nb.items[k]];
-                if (!valid[j]) continue;
-                value += w * residuals[j].value;
-                add(residuals[j], w);
+                const int j = s.slot[nb.items[k]];
+                if (!s.valid[j]) continue;
+                value += w * s.residuals[j].value;
+                add(s.residuals[j], w);
             }
             // A vertex whose coefficients cancel to exactly 0 may be listed twice: harmless,
             // its square is 0.
@@ -178,9 +226,10 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
                 c.sum[vertex] = 0.0;
             }
             c.touched.clear();
-            if (variance > 0.0) samples[i] = std::abs(value) / std::sqrt(variance);
+            if (variance > 0.0) s.samples[i] = std::abs(value) / std::sqrt(variance);
         },
         64);
+    std::vector<double> &samples = s.samples;
     samples.erase(std::remove(samples.begin(), samples.end(), -1.0), samples.end());
     if (samples.size() < static_cast<std::size_t>(kLeastVertices)) return 0.0;
     const auto at = samples.begin() + static_cast<std::ptrdiff_t>(kQuantile * (samples.size() - 1));

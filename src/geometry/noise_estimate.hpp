@@ -17,9 +17,28 @@
 
 #include "core/mesh.hpp"
 
+#include <memory>
+
 namespace mdn {
 
 // sigma in the units of positions; 0 when no vertex qualifies (fewer than 50 interior ones).
 double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads);
+
+// The same estimate, for a caller that measures one mesh many times (the adaptive rounds): what
+// depends on the topology only (the samples, the vertices their residuals need, those vertices'
+// 2-rings) is found once, and the scratch (residual-term pools, coefficient sums) is kept, so an
+// estimate pays for the fits only. Not shared between threads; mesh must outlive it.
+class NoiseEstimator {
+public:
+    NoiseEstimator(const Mesh &mesh, int threads);
+    ~NoiseEstimator();
+    NoiseEstimator(const NoiseEstimator &) = delete;
+    NoiseEstimator &operator=(const NoiseEstimator &) = delete;
+    double estimate(const Points &positions);
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
 
 } // namespace mdn

@@ -209,9 +209,8 @@ public:
         const bool adaptive = s_.iterations == 0;
         const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
         const double volume = preserves_volume() ? signed_volume(mesh_, input_, threads_) : 0.0;
-        const double input_noise = adaptive || s_.range_follows_noise
-                                       ? estimate_noise_sigma(mesh_, current, threads_)
-                                       : 0.0;
+        const double input_noise =
+            adaptive || s_.range_follows_noise ? measure_noise(current) : 0.0;
         // The range of every round (range_follows_noise: from the input's noise).
         range_ = s_.normal_sigma;
         if (s_.range_follows_noise)
@@ -232,7 +231,7 @@ public:
             }
             round_noise_ = noise;
             if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)
-                round_noise_ = estimate_noise_sigma(mesh_, current, threads_);
+                round_noise_ = measure_noise(current);
             round_ = it;
             iterate(it, current, begin, span);
             if (!boundary_.empty()) slide_boundary(current);
@@ -241,7 +240,7 @@ public:
             // Stop once a round no longer lowers the measured noise by the factor stop_ratio:
             // what further rounds remove is shape (organic detail erodes round by round), not
             // noise (geometry/noise_estimate.hpp).
-            const double left = estimate_noise_sigma(mesh_, current, threads_);
+            const double left = measure_noise(current);
             if (!(left < s_.stop_ratio * noise)) {
                 ++it;
                 break;
@@ -253,6 +252,11 @@ public:
     }
 
 private:
+    double measure_noise(const Points &positions) {
+        if (!noise_estimator_) noise_estimator_.emplace(mesh_, threads_);
+        return noise_estimator_->estimate(positions);
+    }
+
     // A closed mesh (no boundary, nothing non-manifold) has a volume worth keeping.
     bool preserves_volume() const {
         if (!s_.preserve_volume) return false;
@@ -492,6 +496,7 @@ private:
     Points divergence_, next_;
     PatchTable patches_;
     std::vector<double> spread_;
+    std::optional<NoiseEstimator> noise_estimator_; // made on first use, kept for the rounds
 };
 
 } // namespace
