@@ -26,6 +26,8 @@ def run(cli, mesh, rounds, method):
 
 
 def exponent(xs, ys):
+    if len(set(xs)) < 2:
+        return float("nan")  # one size: no growth to fit
     lx, ly = [math.log(x) for x in xs], [math.log(y) for y in ys]
     mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)

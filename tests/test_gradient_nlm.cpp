@@ -311,7 +311,7 @@ void test_rounds_adapt_to_the_noise(void **) {
     const MeshData sphere = mdn::tools::icosphere(4, 1.0);
     const int clean_rounds = rounds_of(sphere, p),
               noisy_rounds = rounds_of(test::noisy(sphere, 0.3, 16), p);
-    const MeshData box = mdn::tools::box(16, 1.0), heavy = test::noisy(box, 0.5, 16);
+    const MeshData box = mdn::tools::box(16, 1.0), heavy = test::noisy(box, 0.7, 16);
     const double adaptive = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
     assert_int_equal(mdn_params_set_int(p, "iterations", 3), MDN_OK);
     const double fixed = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
@@ -347,25 +347,31 @@ void test_linear_field_fit_keeps_curvature(void **) {
     mdn_params_destroy(linear);
 }
 
-// domain_every_round smooths later rounds' domains too, while faces stay folded: under light
-// noise no round leaves a fold on a box (the result is the default's, bit for bit); under heavy
-// noise rounds do, and the result ends closer to the clean box.
-void test_domain_every_round_unfolds_later_rounds(void **) {
+// Later rounds smooth their domains too when more than domain_fold_fraction of the faces are
+// folded: under light noise no round leaves a fold on a box (the default is domain_fold_fraction
+// 1's result, bit for bit); under heavy isotropic noise rounds do, and the default, like 0
+// (smooth while any face is folded), ends closer to the clean box than 1 (the first round only).
+void test_later_domains_smoothed_when_many_faces_fold(void **) {
     const MeshData box = mdn::tools::box(16, 1.0);
-    mdn_params *first = test::params(MDN_METHOD_GRADIENT_NLM),
-               *every = test::params(MDN_METHOD_GRADIENT_NLM);
-    assert_int_equal(mdn_params_set_int(every, "domain_every_round", 1), MDN_OK);
-    const MeshData light = test::noisy(box, 0.2, 31), heavy = test::noisy(box, 0.5, 16);
-    assert_true(test::denoise(light, first).xyz == test::denoise(light, every).xyz);
-    const double first_error =
-                     mdn::tools::compare(box, test::denoise(heavy, first)).mean_normal_error_deg,
-                 every_error =
-                     mdn::tools::compare(box, test::denoise(heavy, every)).mean_normal_error_deg;
-    print_message("box at 0.5: first round's domain smoothed %.3f deg, every round's %.3f deg\n",
-                  first_error, every_error);
-    assert_true(every_error < first_error);
-    mdn_params_destroy(first);
-    mdn_params_destroy(every);
+    mdn_params *automatic = test::params(MDN_METHOD_GRADIENT_NLM),
+               *never = test::params(MDN_METHOD_GRADIENT_NLM),
+               *always = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_double(never, "domain_fold_fraction", 1.0), MDN_OK);
+    assert_int_equal(mdn_params_set_double(always, "domain_fold_fraction", 0.0), MDN_OK);
+    const MeshData light = test::noisy(box, 0.2, 31), heavy = test::noisy(box, 0.7, 16);
+    assert_true(test::bit_identical(test::denoise(light, automatic), test::denoise(light, never)));
+    auto error = [&](const mdn_params *p) {
+        return mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
+    };
+    const double automatic_error = error(automatic), never_error = error(never),
+                 always_error = error(always);
+    print_message("box at 0.7: default %.3f deg, first round's domain only %.3f, every round's "
+                  "while folded %.3f\n",
+                  automatic_error, never_error, always_error);
+    assert_true(automatic_error < never_error && always_error < never_error);
+    mdn_params_destroy(automatic);
+    mdn_params_destroy(never);
+    mdn_params_destroy(always);
 }
 
 // The domain smoothing stops once no face is folded: noise along the normals of a plane folds
@@ -516,7 +522,7 @@ int main() {
         cmocka_unit_test(test_rounds_adapt_to_the_noise),
         cmocka_unit_test(test_domain_smoothing_only_unfolds),
         cmocka_unit_test(test_linear_field_fit_keeps_curvature),
-        cmocka_unit_test(test_domain_every_round_unfolds_later_rounds),
+        cmocka_unit_test(test_later_domains_smoothed_when_many_faces_fold),
         cmocka_unit_test(test_fandisk_quality),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -176,15 +176,15 @@ void test_validation(void **) {
                      MDN_ERROR_INVALID_ARGUMENT);
     assert_true(test::contains(mdn_last_error(), "gradient-nlm"));
     mdn_params_destroy(taubin);
-    mdn_params *every = test::params(MDN_METHOD_GRADIENT_NLM);
-    assert_int_equal(mdn_params_set_int(every, "domain_every_round", 1), MDN_OK);
-    assert_int_equal(mdn_tiling_create(mesh, every, 100, 0, nullptr, nullptr, &tiling),
-                     MDN_ERROR_INVALID_ARGUMENT);
-    assert_true(test::contains(mdn_last_error(), "domain_every_round"));
-    mdn_params_destroy(every);
-
     tiling = plan(mesh, nullptr, 2000);
     const size_t tiles = mdn_tiling_count(tiling);
+    // Later rounds' domain decisions would be each tile's own: tiles make none.
+    mdn_params *first = nullptr;
+    assert_int_equal(mdn_tiling_tile_params(tiling, 0, &first), MDN_OK);
+    double fraction = 0.0;
+    assert_int_equal(mdn_params_get_double(first, "domain_fold_fraction", &fraction), MDN_OK);
+    assert_true(tiles > 1 && fraction == 1.0);
+    mdn_params_destroy(first);
     const TileData d = tile_data(tiling, 1);
     size_t count = 0;
     assert_int_equal(mdn_tiling_tile_size(tiling, tiles, &count, nullptr, nullptr),

@@ -164,10 +164,11 @@ MethodSpec gradient_nlm_row() {
               "against its neighbourhood's), so unfolded input gets none")
         .real("domain_step", &O::domain_step, 1e-3, 1,
               "step size of those steps, a fraction of the umbrella vector")
-        .flag("domain_every_round", &O::domain_every_round,
-              "1 = every iteration's operators are built on a smoothed copy of its mesh as the "
-              "first's are (with domain_until_unfolded: only while faces are folded); 0 = the "
-              "first iteration's only (ignored with reuse_domain)")
+        .real("domain_fold_fraction", &O::domain_fold_fraction, 0, 1,
+              "a later iteration's operators are built on a smoothed copy of its mesh as the "
+              "first's are when more than this fraction of its faces are folded over (heavy "
+              "isotropic noise); 0 = whenever any face is, 1 = never (the first iteration's "
+              "only); ignored with reuse_domain and by tiled runs")
         .flag("reuse_domain", &O::reuse_domain,
               "1 = keep the first iteration's Laplacian and divergence operators for all "
               "iterations (one factorisation); 0 = rebuild them on each iteration's mesh (the "

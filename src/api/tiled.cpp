@@ -26,13 +26,15 @@ const gradient_nlm::Options &options_of(const ParamSet &params) {
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     std::string("tiled denoising supports method gradient-nlm, not ") +
                         params.spec().name);
-    const auto &options = std::any_cast<const gradient_nlm::Options &>(params.options());
-    // Tiles share the first round's smoothing decision (plan_tiles); later rounds' would be
-    // each tile's own.
-    if (options.domain_every_round && options.domain_smoothing > 0 && !options.reuse_domain)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    "tiled denoising does not support domain_every_round yet");
-    return options;
+    return std::any_cast<const gradient_nlm::Options &>(params.options());
+}
+
+// Tiles share the first round's smoothing decision (plan_tiles); a later round's, from the
+// fraction of folded faces, would be each tile's own, so tiles make none (a seam between tiles
+// that decided differently would show).
+ParamSet without_later_domains(ParamSet params) {
+    params.set_double("domain_fold_fraction", 1.0);
+    return params;
 }
 
 // What the plan measures on each tile's own mesh.
@@ -72,7 +74,8 @@ ParamSet scaled_lengths(const ParamSet &params, double scale) {
 int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
                       const Tile &tile, double length_scale, Progress &progress) {
     Mesh piece = tile_mesh(tile, mesh.positions);
-    gradient_nlm::Options options = options_of(scaled_lengths(params, length_scale));
+    gradient_nlm::Options options =
+        options_of(without_later_domains(scaled_lengths(params, length_scale)));
     int rounds = 0;
     options.rounds_taken = &rounds;
     denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
@@ -136,6 +139,7 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
 
 ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile) {
     ParamSet result = scaled_lengths(params, plan.length_scale[tile]);
+    if (plan.tiles.size() > 1) result = without_later_domains(result);
     result.set_int("iterations", plan.rounds);
     if (plan.domain_steps >= 0) {
         result.set_int("domain_smoothing", plan.domain_steps);

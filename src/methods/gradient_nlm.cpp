@@ -97,14 +97,20 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
 // Faces folded over, of those with counted[t] set (nullptr: all): their normal points away
 // from the area-weighted normal of the faces sharing a vertex with them (what tangential noise
 // does to small triangles).
+// frames: frame_normals of g.
+int folded_among(const FaceGradients &g, const std::vector<Vec3> &frames,
+                 const std::vector<std::uint8_t> *counted) {
+    int folded = 0;
+    for (std::size_t t = 0; t < frames.size(); ++t)
+        folded += (!counted || (*counted)[t]) && g.normals[t].dot(frames[t]) < 0.0;
+    return folded;
+}
+
 int folded_faces(const Mesh &mesh, const FaceGradients &g, int threads,
                  const std::vector<std::uint8_t> *counted) {
     std::vector<Vec3> frames;
     frame_normals(mesh, g, threads, frames);
-    int folded = 0;
-    for (int t = 0; t < mesh.triangle_count(); ++t)
-        folded += (!counted || (*counted)[t]) && g.normals[t].dot(frames[t]) < 0.0;
-    return folded;
+    return folded_among(g, frames, counted);
 }
 
 // The face gradients of input smoothed by up to domain_smoothing umbrella steps (held stays).
@@ -358,11 +364,13 @@ private:
         gradient_.resize(m);
         parallel_for(threads_, m,
                      [&](int t) { gradient_[t] = position_gradient_vector(mesh_, g, current, t); });
+        // The range term's normals; they also tell which faces are folded.
+        frame_normals(mesh_, g, threads_, frames_);
         // Memory at scale: a domain from a smoothed copy replaces this mesh's hat-function
         // gradients (only its normals and barycenters are read below), and the first
         // iteration's domain is not needed after it unless reused.
         const bool smoothed_domain =
-            (it == 0 || (s_.domain_every_round && !s_.reuse_domain)) && s_.domain_smoothing > 0;
+            s_.domain_smoothing > 0 && (it == 0 || later_domain_smoothed(g));
         if (smoothed_domain) std::vector<Mat3>().swap(g.gradients);
         if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
@@ -383,10 +391,7 @@ private:
         // it is.
         filtered_.resize(gradient_.size());
         if (s_.search_radius > 0.0) {
-            if (s_.patch_similarity)
-                describe(g, current, mean_edge);
-            else
-                frame_normals(mesh_, g, threads_, frames_);
+            if (s_.patch_similarity) describe(g, current, mean_edge);
             stage(begin, span, 0.35, 0.8);
             filter(g, mean_edge);
         }
@@ -403,6 +408,17 @@ private:
         progress_.report(1.0, "solve");
     }
 
+    // A later round builds its operators on a smoothed copy as the first does when more than
+    // domain_fold_fraction of its faces are folded (frames_ are the round's): a few folds are
+    // local and the filter mends them, but a mesh with many (heavy isotropic noise leaves 0.7-3%
+    // after the first round, light noise and noise along the normals under 0.4%) has operators
+    // built on broken triangles (README: the ablation).
+    bool later_domain_smoothed(const FaceGradients &g) const {
+        if (s_.reuse_domain || !(s_.domain_fold_fraction < 1.0)) return false;
+        return folded_among(g, frames_, nullptr) >
+               s_.domain_fold_fraction * static_cast<double>(mesh_.triangle_count());
+    }
+
     FaceGradients smoothed_copy(const Points &current) const {
         return smoothed_domain(mesh_, current, rim_.empty() ? fixed_ : rim_, s_, threads_, nullptr,
                                nullptr);
@@ -411,7 +427,6 @@ private:
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
         const PatchDescriptor descriptor(s_.patch_samples, s_.patch_radius * mean_edge);
         patches_.set_unit(mean_edge);
-        frame_normals(mesh_, g, threads_, frames_);
         for_faces("descriptors", [&](int t, Scratch &scratch) {
             scratch.walker.face_vertex_rings(t, 2, scratch.items);
             scratch.heights.resize(descriptor.size());

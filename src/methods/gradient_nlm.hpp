@@ -50,11 +50,11 @@ struct Options {
     int domain_smoothing = 2; // most umbrella steps on the first domain mesh; 0 = the paper
     bool domain_until_unfolded = true; // stop those steps once no face is folded over
     double domain_step = 0.5;          // step size of those steps (fraction of the umbrella vector)
-    // Every round's operators on a copy of its mesh smoothed as the first round's are (with
-    // domain_until_unfolded: only while faces are folded, which a round can leave behind), not
-    // only the first round's; ignored with reuse_domain. Off by default: large gains under
-    // heavy noise, losses under light noise (README: the ablation).
-    bool domain_every_round = false;
+    // A later round's operators are built on a copy of its mesh smoothed as the first round's
+    // are (with domain_until_unfolded: only while faces are folded) when more than this fraction
+    // of its faces are folded over; 0 = whenever any is, 1 = never (the first round only).
+    // Ignored with reuse_domain; tiled runs use 1 (each tile would decide on its own faces).
+    double domain_fold_fraction = 0.005;
     bool reuse_domain = false; // keep the first domain (one factorisation); false = the paper
     PoissonFormulation formulation = PoissonFormulation::Galerkin; // LeastSquares = the paper
     SolverKind solver = SolverKind::Auto;
