@@ -410,9 +410,9 @@ private:
 
     // A later round builds its operators on a smoothed copy as the first does when more than
     // domain_fold_fraction of its faces are folded (frames_ are the round's): a few folds are
-    // local and the filter mends them, but a mesh with many (heavy isotropic noise leaves 0.7-3%
-    // after the first round, light noise and noise along the normals under 0.4%) has operators
-    // built on broken triangles (README: the ablation).
+    // local and the filter mends them, but a mesh with many (isotropic noise of 0.5 mean edges
+    // leaves up to 2.7% after the first round, noise of 0.2 and less or along the normals at most
+    // 0.4%) has operators built on broken triangles (README: the ablation).
     bool later_domain_smoothed(const FaceGradients &g) const {
         if (s_.reuse_domain || !(s_.domain_fold_fraction < 1.0)) return false;
         return folded_among(g, frames_, nullptr) >
