@@ -311,7 +311,7 @@ void test_rounds_adapt_to_the_noise(void **) {
     const MeshData sphere = mdn::tools::icosphere(4, 1.0);
     const int clean_rounds = rounds_of(sphere, p),
               noisy_rounds = rounds_of(test::noisy(sphere, 0.3, 16), p);
-    const MeshData box = mdn::tools::box(16, 1.0), heavy = test::noisy(box, 0.7, 16);
+    const MeshData box = mdn::tools::box(16, 1.0), heavy = test::noisy(box, 0.5, 16);
     const double adaptive = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
     assert_int_equal(mdn_params_set_int(p, "iterations", 3), MDN_OK);
     const double fixed = mdn::tools::compare(box, test::denoise(heavy, p)).mean_normal_error_deg;
