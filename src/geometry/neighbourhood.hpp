@@ -47,11 +47,10 @@ private:
     template <class Within>
     void grow_within(const Adjacency &adjacency, FillVector<unsigned> &stamps, int seed, int most,
                      Within &&within, FillVector<int> &out);
-    // Marks element i of stamps as seen in the walk of stamp; false if it already was.
-    static bool first_visit(unsigned *stamps, unsigned stamp, int i) {
-        return stamps[i] == stamp ? false : (stamps[i] = stamp, true);
+    // Marks v as seen in this walk; false if it already was.
+    bool visit_vertex(int v) {
+        return vertex_stamp_[v] == stamp_ ? false : (vertex_stamp_[v] = stamp_, true);
     }
-    bool visit_vertex(int v) { return first_visit(vertex_stamp_.data(), stamp_, v); }
     void next_walk();
 
     const Mesh &mesh_;
