@@ -271,6 +271,40 @@ void test_conjugate_gradient_equals_direct_solve(void **) {
     }
 }
 
+// Auto's conjugate gradients on a system small enough to factorise hand over to the
+// factorisation when they have not converged in kHandOverIterations (a 150 x 150 grid Laplacian,
+// condition number ~5000: Jacobi CG needs ~1000 iterations for 1e-12), giving the direct
+// solution bit for bit; the solver then stays direct for its next matrix, even a well-conditioned
+// one. On that well-conditioned one a fresh Auto solver runs CG (close to the direct solution,
+// not equal to it).
+void test_auto_hands_over_to_the_factorisation(void **) {
+    const int side = 150, n = side * side;
+    const mdn::SparseMatrix hard = grid_laplacian(side, [](int) { return 4.0; });
+    const mdn::SparseMatrix easy = grid_laplacian(side, [](int r) { return 4.5 + 0.01 * (r % 7); });
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(n, 3), guess = Eigen::MatrixXd::Zero(n, 3);
+    auto solved = [&](mdn::SpdSolver &solver, const mdn::SparseMatrix &M) {
+        solver.set_matrix(M);
+        Eigen::MatrixXd x = guess;
+        solver.solve(B, x);
+        return x;
+    };
+    mdn::SpdSolver direct({mdn::SolverKind::Direct, 1e-12, 1});
+    const Eigen::MatrixXd hard_direct = solved(direct, hard), easy_direct = solved(direct, easy);
+    assert_true((hard * hard_direct - B).norm() < 1e-10 * B.norm());
+
+    const mdn::SolverSettings iterative_first{mdn::SolverKind::Auto, 1e-12, 2, 0};
+    mdn::SpdSolver automatic(iterative_first);
+    assert_true(solved(automatic, hard) == hard_direct);
+    assert_true(solved(automatic, easy) == easy_direct);
+
+    mdn::SpdSolver fresh(iterative_first);
+    const Eigen::MatrixXd easy_cg = solved(fresh, easy);
+    print_message("auto on the easy system: %.3g relative to direct\n",
+                  (easy_cg - easy_direct).norm() / easy_direct.norm());
+    assert_true(easy_cg != easy_direct);
+    assert_true((easy_cg - easy_direct).norm() < 1e-9 * easy_direct.norm());
+}
+
 // The progress heartbeat (issue #14): a loop with no report of its own still reaches the
 // callback every Progress::kHeartbeat on the calling thread, in its current stage, and a
 // cancel from a beat stops the loop long before its end, on one thread and on a team.
@@ -486,6 +520,7 @@ int main() {
         cmocka_unit_test(test_plane_patch_descriptor_is_zero),
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
+        cmocka_unit_test(test_auto_hands_over_to_the_factorisation),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
         cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
         cmocka_unit_test(test_ordering_is_eigens_amd_and_beats_the_pulse),

@@ -183,8 +183,10 @@ MethodSpec gradient_nlm_row() {
                 {{"auto", SolverKind::Auto},
                  {"direct", SolverKind::Direct},
                  {"cg", SolverKind::ConjugateGradient}},
-                "linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse "
-                "Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)")
+                "linear solver: auto (cg; up to 100000 vertices the factorisation takes over "
+                "when cg has not converged in 500 iterations; the least-squares formulation: "
+                "direct up to 100000 vertices, then cg), direct (sparse Cholesky), cg "
+                "(Jacobi-preconditioned conjugate gradients, warm-started)")
         .real("solver_tolerance", &O::solver_tolerance, 1e-14, 1e-1,
               "cg: stop when the residual has fallen by this factor from its start (a tolerance "
               "on the update)")

@@ -24,6 +24,13 @@ void compress_pattern(int size, std::vector<std::vector<int>> &columns, int thre
     });
 }
 
+// The Galerkin form's condition number grows like n, not n^2: Auto gives it conjugate gradients
+// at every size (spd_solver.hpp), least squares keeps the factorisation up to kDirectLimit.
+SolverSettings for_formulation(SolverSettings settings, PoissonFormulation formulation) {
+    if (formulation == PoissonFormulation::Galerkin) settings.auto_direct_limit = 0;
+    return settings;
+}
+
 } // namespace
 
 PoissonReconstruction::PoissonReconstruction(
@@ -31,7 +38,7 @@ PoissonReconstruction::PoissonReconstruction(
     double barycenter_weight, PoissonFormulation formulation, const SolverSettings &solver)
     : mesh_(mesh), free_index_(mesh.vertex_count(), -1), fixed_index_(mesh.vertex_count(), -1),
       weight_(barycenter_weight), formulation_(formulation), threads_(solver.threads),
-      solver_(solver) {
+      solver_(for_formulation(solver, formulation)) {
     const int n = mesh.vertex_count();
     int fixed_count = 0;
     for (int v = 0; v < n; ++v) {

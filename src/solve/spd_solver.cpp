@@ -34,12 +34,18 @@ Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
 
 SpdSolver::SpdSolver(const SolverSettings &settings)
     : requested_(settings.kind), kind_(settings.kind), tolerance_(settings.tolerance),
-      threads_(settings.threads) {}
+      threads_(settings.threads), auto_direct_limit_(settings.auto_direct_limit) {}
 
 void SpdSolver::set_matrix(const SparseMatrix &M) {
-    kind_ = requested_ != SolverKind::Auto ? requested_
-            : M.rows() <= kDirectLimit     ? SolverKind::Direct
-                                           : SolverKind::ConjugateGradient;
+    const bool factorisable = M.rows() <= kDirectLimit;
+    kind_ = requested_;
+    if (requested_ == SolverKind::Auto)
+        kind_ = M.rows() <= auto_direct_limit_ || (handed_over_ && factorisable)
+                    ? SolverKind::Direct
+                    : SolverKind::ConjugateGradient;
+    may_hand_over_ =
+        requested_ == SolverKind::Auto && kind_ == SolverKind::ConjugateGradient && factorisable;
+    matrix_ = &M;
     if (kind_ == SolverKind::Direct) {
         cholesky_.factorize(M);
         return;
@@ -47,18 +53,26 @@ void SpdSolver::set_matrix(const SparseMatrix &M) {
     inverse_diagonal_ = M.diagonal().cwiseInverse();
     if (!inverse_diagonal_.allFinite())
         throw Error(MDN_ERROR_NUMERICAL, "the system has a zero diagonal entry");
-    matrix_ = &M;
 }
 
 void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const IterationReport &report) {
-    if (kind_ == SolverKind::Direct)
+    if (kind_ == SolverKind::Direct) {
         X = cholesky_.solve(B);
-    else
-        conjugate_gradient(B, X, report);
+        return;
+    }
+    const int most = may_hand_over_ ? kHandOverIterations : kMaxIterations;
+    if (conjugate_gradient(B, X, report, most)) return;
+    if (!may_hand_over_)
+        throw Error(MDN_ERROR_NUMERICAL, "conjugate gradients did not converge in " +
+                                             std::to_string(most) + " iterations");
+    handed_over_ = true;
+    kind_ = SolverKind::Direct;
+    cholesky_.factorize(*matrix_);
+    X = cholesky_.solve(B);
 }
 
-void SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
-                                   const IterationReport &report) {
+bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
+                                   const IterationReport &report, int most) {
     const Eigen::Index n = B.rows(), k = B.cols();
     // M is symmetric, so its compressed columns are also its compressed rows: the product runs
     // row by row in parallel, summed entry by entry (Eigen's sparse-row-times-dense product
@@ -116,14 +130,14 @@ void SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
         target[c] = std::max(tolerance_ * initial[c], 1e-15 * scale[c]);
 
     std::vector<char> done(k, 0);
-    for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    for (int iteration = 0; iteration < most; ++iteration) {
         const Eigen::VectorXd residual = column_dots(r, r, threads_).cwiseSqrt();
         bool all = true;
         for (Eigen::Index c = 0; c < k; ++c) {
             done[c] = done[c] || residual[c] <= target[c];
             all = all && done[c];
         }
-        if (all) return;
+        if (all) return true;
         // The fraction done: how far the slowest column's residual has fallen towards its
         // target, on a log scale (CG's residual falls roughly geometrically).
         if (report && iteration % kReportEvery == kReportEvery - 1) {
@@ -152,8 +166,7 @@ void SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
             p.row(row) = z.row(row) + p.row(row).cwiseProduct(beta.transpose());
         });
     }
-    throw Error(MDN_ERROR_NUMERICAL, "conjugate gradients did not converge in " +
-                                         std::to_string(kMaxIterations) + " iterations");
+    return false;
 }
 
 } // namespace mdn

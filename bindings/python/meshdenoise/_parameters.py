@@ -47,7 +47,7 @@ class GradientNlmParameters(TypedDict, total=False):
     reuse_domain: int
     #: default galerkin: reconstruction: least-squares (the paper's (K^T K + C^T C) x = K^T d + C^T c) or galerkin (the energy form (K + C^T C) x = d + C^T c: sparser, far faster at scale)
     formulation: Literal['least-squares', 'galerkin']
-    #: default auto: linear solver: auto (direct up to 100000 vertices, then cg), direct (sparse Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)
+    #: default auto: linear solver: auto (cg; up to 100000 vertices the factorisation takes over when cg has not converged in 500 iterations; the least-squares formulation: direct up to 100000 vertices, then cg), direct (sparse Cholesky), cg (Jacobi-preconditioned conjugate gradients, warm-started)
     solver: Literal['auto', 'direct', 'cg']
     #: default 0.0001, in [1e-14, 0.1]: cg: stop when the residual has fallen by this factor from its start (a tolerance on the update)
     solver_tolerance: float
