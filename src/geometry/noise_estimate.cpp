@@ -31,6 +31,17 @@ struct Residual {
     int pool = 0, first = 0, count = 0; // terms: pools[pool][first, first + count), v included
 };
 
+// Whether the fit's 6 x 6 system is far from singular: Eigen's rcond estimate above 1e-10. The
+// estimate costs a quarter of a fit and is needed only near that threshold: LDL^T with diagonal
+// pivoting keeps |L_ij| <= 1, so cond_1(A) <= (6 x 6) x (2^5 x 2^5) x max D / min D, and the
+// estimate (an upper bound of the true rcond) exceeds 1e-10 whenever max D / min D < 2.7e5. It is
+// consulted only from 1e5 on: the same decisions, bit-identical estimates.
+bool well_conditioned(const Eigen::LDLT<Matrix6> &ldlt) {
+    const Vector6 d = ldlt.vectorD();
+    if (d.minCoeff() > 0.0 && d.maxCoeff() < 1e5 * d.minCoeff()) return true;
+    return ldlt.rcond() > 1e-10;
+}
+
 // rows: scratch for the fit's design rows (reused across calls, no allocation once grown);
 // the terms are appended to pool.
 // ring: v's 2-ring, v first, size entries.
@@ -65,7 +76,7 @@ bool quadric_residual(const Points &positions, int v, const Vec3 &normal, const 
         for (int j = 0; j < 6; ++j)
             A(i, j) = m[kU[i] + kU[j]][kW[i] + kW[j]];
     const Eigen::LDLT<Matrix6> ldlt(A);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-10)) return false;
+    if (ldlt.info() != Eigen::Success || !well_conditioned(ldlt)) return false;
     const Vector6 intercept = ldlt.solve(Vector6::Unit(0)); // a_j = intercept . x_j
     out.first = static_cast<int>(pool.size());
     out.count = size;
