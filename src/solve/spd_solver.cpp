@@ -12,23 +12,9 @@ namespace mdn {
 namespace {
 
 using Block = Eigen::MatrixXd;        // n x k, one column per right-hand side
-constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product
+constexpr Eigen::Index kBlock = 4096; // rows per partial sum of a dot product (and per task)
 constexpr int kMaxIterations = 5000;
 constexpr int kReportEvery = 8; // iterations between progress reports
-
-// Column-wise dot products a_j . b_j, summed block by block in a fixed order.
-Eigen::VectorXd column_dots(const Block &a, const Block &b, int threads) {
-    const Eigen::Index n = a.rows(), blocks = (n + kBlock - 1) / kBlock;
-    Eigen::MatrixXd partial(a.cols(), blocks);
-    parallel_for(threads, blocks, [&](Eigen::Index k) {
-        const Eigen::Index first = k * kBlock, count = std::min(kBlock, n - first);
-        partial.col(k) = (a.middleRows(first, count).cwiseProduct(b.middleRows(first, count)))
-                             .colwise()
-                             .sum()
-                             .transpose();
-    });
-    return partial.rowwise().sum(); // sequential over blocks: same order for any thread count
-}
 
 } // namespace
 
@@ -73,65 +59,78 @@ void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const Iterat
 
 bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
                                    const IterationReport &report, int most) {
-    const Eigen::Index n = B.rows(), k = B.cols();
+    const Eigen::Index n = B.rows(), k = B.cols(), blocks = (n + kBlock - 1) / kBlock;
     // M is symmetric, so its compressed columns are also its compressed rows: the product runs
-    // row by row in parallel, summed entry by entry (Eigen's sparse-row-times-dense product
-    // allocates a temporary per row: a third of the solve's time at scan size).
+    // row by row, summed entry by entry (Eigen's sparse-row-times-dense product allocates a
+    // temporary per row: a third of the solve's time at scan size).
     const int *outer = matrix_->outerIndexPtr(), *inner = matrix_->innerIndexPtr();
-    const double *values = matrix_->valuePtr();
-    auto product = [&](const Block &x, Block &out) {
-        out.resize(n, k);
-        // Three columns per pass over a row (the coordinates: one pass).
-        parallel_for(threads_, n, [&](Eigen::Index row) {
-            for (Eigen::Index c = 0; c < k; c += 3) {
-                const Eigen::Index width = std::min<Eigen::Index>(3, k - c);
-                const double *x0 = x.col(c).data();
-                const double *x1 = x.col(c + (width > 1 ? 1 : 0)).data();
-                const double *x2 = x.col(c + (width > 2 ? 2 : 0)).data();
-                double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-                for (int e = outer[row]; e < outer[row + 1]; ++e) {
-                    const double v = values[e];
-                    const int at = inner[e];
-                    s0 += v * x0[at];
-                    s1 += v * x1[at];
-                    s2 += v * x2[at];
-                }
-                const double sums[3] = {s0, s1, s2};
-                for (Eigen::Index w = 0; w < width; ++w)
-                    out(row, c + w) = sums[w];
+    const double *values = matrix_->valuePtr(), *inverse_diagonal = inverse_diagonal_.data();
+    // out.row(row) = (M y).row(row), three columns per pass over the row's entries (the
+    // coordinates: one pass).
+    auto row_product = [&](const Block &y, Eigen::Index row, Block &out) {
+        for (Eigen::Index c = 0; c < k; c += 3) {
+            const Eigen::Index width = std::min<Eigen::Index>(3, k - c);
+            const double *y0 = y.col(c).data();
+            const double *y1 = y.col(c + (width > 1 ? 1 : 0)).data();
+            const double *y2 = y.col(c + (width > 2 ? 2 : 0)).data();
+            double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+            for (int e = outer[row]; e < outer[row + 1]; ++e) {
+                const double v = values[e];
+                const int at = inner[e];
+                s0 += v * y0[at];
+                s1 += v * y1[at];
+                s2 += v * y2[at];
             }
-        });
+            const double sums[3] = {s0, s1, s2};
+            for (Eigen::Index w = 0; w < width; ++w)
+                out(row, c + w) = sums[w];
+        }
     };
-    auto precondition = [&](const Block &r, Block &z) {
-        z.resize(n, k);
-        parallel_for(threads_, n,
-                     [&](Eigen::Index row) { z.row(row) = inverse_diagonal_[row] * r.row(row); });
+    // The iteration is memory-bound at scan size, so each pass over the vectors does all it can
+    // (the product with the dot product it needs, the update of x and r with the two the next
+    // step needs; z = D^-1 r is never stored). pass(first, last, sums) runs on fixed blocks of
+    // kBlock rows in parallel, each adding into its own `width` partial sums; the blocks' sums
+    // are added in order afterwards, so the result does not depend on the number of threads.
+    auto blockwise = [&](Eigen::Index width, auto &&pass) -> Eigen::VectorXd {
+        partial_sums_.setZero(width, blocks);
+        parallel_for(threads_, blocks, [&](Eigen::Index b) {
+            const Eigen::Index first = b * kBlock;
+            pass(first, std::min(n, first + kBlock), partial_sums_.col(b).data());
+        });
+        return partial_sums_.rowwise().sum();
     };
 
-    // Row by row in parallel: in the first solve the vectors' fresh memory is first touched
-    // here, and its page faults made the serial copies the longest silence of a 1.66M-vertex
-    // solve (later solves reuse the vectors).
-    auto rows = [&](Block &out, auto &&row_of) {
-        out.resize(n, k);
-        parallel_for(threads_, n, [&](Eigen::Index row) { out.row(row) = row_of(row); });
-    };
-    Block &x = X, &r = residual_, &z = preconditioned_, &p = direction_, &q = product_;
-    product(x, q);
-    rows(r, [&](Eigen::Index row) { return B.row(row) - q.row(row); });
-    precondition(r, z);
-    rows(p, [&](Eigen::Index row) { return z.row(row); });
-    Eigen::VectorXd rz = column_dots(r, z, threads_);
-    const Eigen::VectorXd initial = column_dots(r, r, threads_).cwiseSqrt();
+    // The vectors are first touched inside the passes (parallel): in the first solve their
+    // fresh memory's page faults made serial copies the longest silence of a 1.66M-vertex solve
+    // (later solves reuse them).
+    Block &x = X, &r = residual_, &p = direction_, &q = product_;
+    r.resize(n, k), p.resize(n, k), q.resize(n, k);
+    // r = B - M x, p = z = D^-1 r; sums r.z, r.r and B.B.
+    const Eigen::VectorXd start =
+        blockwise(3 * k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
+            for (Eigen::Index row = first; row < last; ++row)
+                row_product(x, row, q);
+            for (Eigen::Index c = 0; c < k; ++c)
+                for (Eigen::Index row = first; row < last; ++row) {
+                    const double b = B(row, c), residual = b - q(row, c);
+                    r(row, c) = residual;
+                    p(row, c) = inverse_diagonal[row] * residual;
+                    sums[c] += residual * p(row, c);
+                    sums[k + c] += residual * residual;
+                    sums[2 * k + c] += b * b;
+                }
+        });
+    Eigen::VectorXd rz = start.head(k), residual = start.segment(k, k).cwiseSqrt();
+    const Eigen::VectorXd initial = residual, scale = start.tail(k).cwiseSqrt();
     // A column stops when its residual has fallen by the tolerance (or is zero to rounding
     // relative to its right-hand side).
-    const Eigen::VectorXd scale = column_dots(B, B, threads_).cwiseSqrt();
     Eigen::VectorXd target(k);
     for (Eigen::Index c = 0; c < k; ++c)
         target[c] = std::max(tolerance_ * initial[c], 1e-15 * scale[c]);
 
     std::vector<char> done(k, 0);
+    Eigen::VectorXd alpha(k), beta(k);
     for (int iteration = 0; iteration < most; ++iteration) {
-        const Eigen::VectorXd residual = column_dots(r, r, threads_).cwiseSqrt();
         bool all = true;
         for (Eigen::Index c = 0; c < k; ++c) {
             done[c] = done[c] || residual[c] <= target[c];
@@ -148,22 +147,38 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
                                                       std::log(initial[c] / target[c]));
             report(std::clamp(fraction, 0.0, 1.0));
         }
-        product(p, q);
-        const Eigen::VectorXd pq = column_dots(p, q, threads_);
-        Eigen::VectorXd alpha(k), beta(k);
+        // q = M p; sums p.q.
+        const Eigen::VectorXd pq =
+            blockwise(k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
+                for (Eigen::Index row = first; row < last; ++row)
+                    row_product(p, row, q);
+                for (Eigen::Index c = 0; c < k; ++c)
+                    for (Eigen::Index row = first; row < last; ++row)
+                        sums[c] += p(row, c) * q(row, c);
+            });
         for (Eigen::Index c = 0; c < k; ++c)
             alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
-        parallel_for(threads_, n, [&](Eigen::Index row) {
-            x.row(row) += p.row(row).cwiseProduct(alpha.transpose());
-            r.row(row) -= q.row(row).cwiseProduct(alpha.transpose());
-        });
-        precondition(r, z);
-        const Eigen::VectorXd rz_next = column_dots(r, z, threads_);
+        // x += alpha p, r -= alpha q; sums r.z and r.r of the new r.
+        const Eigen::VectorXd next =
+            blockwise(2 * k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
+                for (Eigen::Index c = 0; c < k; ++c)
+                    for (Eigen::Index row = first; row < last; ++row) {
+                        x(row, c) += alpha[c] * p(row, c);
+                        const double left = r(row, c) -= alpha[c] * q(row, c);
+                        sums[c] += left * inverse_diagonal[row] * left;
+                        sums[k + c] += left * left;
+                    }
+            });
         for (Eigen::Index c = 0; c < k; ++c)
-            beta[c] = rz[c] > 0 ? rz_next[c] / rz[c] : 0.0;
-        rz = rz_next;
-        parallel_for(threads_, n, [&](Eigen::Index row) {
-            p.row(row) = z.row(row) + p.row(row).cwiseProduct(beta.transpose());
+            beta[c] = rz[c] > 0 ? next[c] / rz[c] : 0.0;
+        rz = next.head(k);
+        residual = next.tail(k).cwiseSqrt();
+        // p = z + beta p.
+        parallel_for(threads_, blocks, [&](Eigen::Index b) {
+            const Eigen::Index first = b * kBlock, last = std::min(n, first + kBlock);
+            for (Eigen::Index c = 0; c < k; ++c)
+                for (Eigen::Index row = first; row < last; ++row)
+                    p(row, c) = inverse_diagonal[row] * r(row, c) + beta[c] * p(row, c);
         });
     }
     return false;

@@ -71,7 +71,8 @@ private:
     SparseCholesky cholesky_;
     const SparseMatrix *matrix_ = nullptr;
     Eigen::VectorXd inverse_diagonal_;
-    Eigen::MatrixXd residual_, preconditioned_, direction_, product_; // r, z, p, q of CG
+    Eigen::MatrixXd residual_, direction_, product_; // r, p, q of CG (z = D^-1 r: not stored)
+    Eigen::MatrixXd partial_sums_;                   // per block of rows: its dot products
 };
 
 } // namespace mdn
