@@ -171,7 +171,8 @@ MethodSpec gradient_nlm_row() {
               "only); ignored with reuse_domain and by tiled runs")
         .flag("reuse_domain", &O::reuse_domain,
               "1 = keep the first iteration's Laplacian and divergence operators for all "
-              "iterations (one factorisation); 0 = rebuild them on each iteration's mesh (the "
+              "iterations (one assembly, and one factorisation with solver direct); 0 = rebuild "
+              "them on each iteration's mesh (the "
               "paper)")
         .choice("formulation", &O::formulation,
                 {{"least-squares", PoissonFormulation::LeastSquares},

@@ -55,7 +55,7 @@ struct Options {
     // of its faces are folded over; 0 = whenever any is, 1 = never (the first round only).
     // Ignored with reuse_domain; tiled runs use 1 (each tile would decide on its own faces).
     double domain_fold_fraction = 0.005;
-    bool reuse_domain = false; // keep the first domain (one factorisation); false = the paper
+    bool reuse_domain = false; // keep the first domain (one assembly); false = the paper
     PoissonFormulation formulation = PoissonFormulation::Galerkin; // LeastSquares = the paper
     SolverKind solver = SolverKind::Auto;
     // cg: residual reduction relative to its start. 1e-4 moved the 416k armadillo by 3e-5 mean

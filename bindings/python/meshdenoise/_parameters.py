@@ -43,7 +43,7 @@ class GradientNlmParameters(TypedDict, total=False):
     domain_step: float
     #: default 0.005, in [0, 1]: a later iteration's operators are built on a smoothed copy of its mesh as the first's are when more than this fraction of its faces are folded over (heavy isotropic noise); 0 = whenever any face is, 1 = never (the first iteration's only); ignored with reuse_domain and by tiled runs
     domain_fold_fraction: float
-    #: default 0, in [0, 1]: 1 = keep the first iteration's Laplacian and divergence operators for all iterations (one factorisation); 0 = rebuild them on each iteration's mesh (the paper)
+    #: default 0, in [0, 1]: 1 = keep the first iteration's Laplacian and divergence operators for all iterations (one assembly, and one factorisation with solver direct); 0 = rebuild them on each iteration's mesh (the paper)
     reuse_domain: int
     #: default galerkin: reconstruction: least-squares (the paper's (K^T K + C^T C) x = K^T d + C^T c) or galerkin (the energy form (K + C^T C) x = d + C^T c: sparser, far faster at scale)
     formulation: Literal['least-squares', 'galerkin']
