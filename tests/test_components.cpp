@@ -2,6 +2,7 @@
 // exactly, or to rounding, whatever the triangulation.
 #include "support.hpp"
 
+#include "core/fast_exp.hpp"
 #include "core/progress.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/laplacian.hpp"
@@ -17,6 +18,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -271,6 +273,27 @@ void test_conjugate_gradient_equals_direct_solve(void **) {
     }
 }
 
+// The filter's exp: within 2 ulp of std::exp over its domain [-700, 0] (a million random
+// points and the ends), and exactly 1 at 0 (a face's own weight).
+void test_exp_nonpositive_matches_std_exp(void **) {
+    std::mt19937_64 engine(3);
+    std::uniform_real_distribution<double> wide(-700.0, 0.0), window(-36.0, 0.0);
+    double worst = 0.0;
+    auto check = [&](double x) {
+        const double expected = std::exp(x);
+        worst = std::max(worst, std::abs(mdn::exp_nonpositive(x) - expected) / expected);
+    };
+    for (int i = 0; i < 500000; ++i) {
+        check(wide(engine));
+        check(window(engine));
+    }
+    for (double x : {-700.0, -36.0, -1.0, -1e-300, -0.0})
+        check(x);
+    print_message("exp_nonpositive: largest relative error %.3g\n", worst);
+    assert_true(worst < 2.0 * std::numeric_limits<double>::epsilon());
+    assert_true(mdn::exp_nonpositive(0.0) == 1.0);
+}
+
 // Auto's conjugate gradients on a system small enough to factorise hand over to the
 // factorisation when they have not converged in kHandOverIterations (a 150 x 150 grid Laplacian,
 // condition number ~5000: Jacobi CG needs ~1000 iterations for 1e-12), giving the direct
@@ -521,6 +544,7 @@ int main() {
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
         cmocka_unit_test(test_auto_hands_over_to_the_factorisation),
+        cmocka_unit_test(test_exp_nonpositive_matches_std_exp),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
         cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
         cmocka_unit_test(test_ordering_is_eigens_amd_and_beats_the_pulse),

@@ -41,6 +41,7 @@
 // Every constant is an option (gradient_nlm.hpp): spread_floor, domain_step.
 #include "methods/gradient_nlm.hpp"
 
+#include "core/fast_exp.hpp"
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 #include "geometry/face_gradients.hpp"
@@ -468,7 +469,7 @@ private:
                     exponent += patches_.distance2(t, f) * inverse_h2;
                     if (exponent > kNegligibleExponent) continue;
                 }
-                const double c = std::exp(-exponent);
+                const double c = exp_nonpositive(-exponent);
                 sum.add(c, gradient_[f]);
                 total += c;
                 if (linear)
