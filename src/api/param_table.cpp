@@ -172,8 +172,7 @@ MethodSpec gradient_nlm_row() {
         .flag("reuse_domain", &O::reuse_domain,
               "1 = keep the first iteration's Laplacian and divergence operators for all "
               "iterations (one assembly, and one factorisation with solver direct); 0 = rebuild "
-              "them on each iteration's mesh (the "
-              "paper)")
+              "them on each iteration's mesh (the paper)")
         .choice("formulation", &O::formulation,
                 {{"least-squares", PoissonFormulation::LeastSquares},
                  {"galerkin", PoissonFormulation::Galerkin}},

@@ -23,14 +23,11 @@ SpdSolver::SpdSolver(const SolverSettings &settings)
       threads_(settings.threads), auto_direct_limit_(settings.auto_direct_limit) {}
 
 void SpdSolver::set_matrix(const SparseMatrix &M) {
-    const bool factorisable = M.rows() <= kDirectLimit;
     kind_ = requested_;
     if (requested_ == SolverKind::Auto)
-        kind_ = M.rows() <= auto_direct_limit_ || (handed_over_ && factorisable)
+        kind_ = M.rows() <= auto_direct_limit_ || (handed_over_ && M.rows() <= kDirectLimit)
                     ? SolverKind::Direct
                     : SolverKind::ConjugateGradient;
-    may_hand_over_ =
-        requested_ == SolverKind::Auto && kind_ == SolverKind::ConjugateGradient && factorisable;
     matrix_ = &M;
     if (kind_ == SolverKind::Direct) {
         cholesky_.factorize(M);
@@ -46,9 +43,11 @@ void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const Iterat
         X = cholesky_.solve(B);
         return;
     }
-    const int most = may_hand_over_ ? kHandOverIterations : kMaxIterations;
+    // Auto's conjugate gradients on a system small enough to factorise may hand over.
+    const bool may_hand_over = requested_ == SolverKind::Auto && matrix_->rows() <= kDirectLimit;
+    const int most = may_hand_over ? kHandOverIterations : kMaxIterations;
     if (conjugate_gradient(B, X, report, most)) return;
-    if (!may_hand_over_)
+    if (!may_hand_over)
         throw Error(MDN_ERROR_NUMERICAL, "conjugate gradients did not converge in " +
                                              std::to_string(most) + " iterations");
     handed_over_ = true;
@@ -173,9 +172,8 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
             beta[c] = rz[c] > 0 ? next[c] / rz[c] : 0.0;
         rz = next.head(k);
         residual = next.tail(k).cwiseSqrt();
-        // p = z + beta p.
-        parallel_for(threads_, blocks, [&](Eigen::Index b) {
-            const Eigen::Index first = b * kBlock, last = std::min(n, first + kBlock);
+        // p = z + beta p (no sums).
+        blockwise(0, [&](Eigen::Index first, Eigen::Index last, double *) {
             for (Eigen::Index c = 0; c < k; ++c)
                 for (Eigen::Index row = first; row < last; ++row)
                     p(row, c) = inverse_diagonal[row] * r(row, c) + beta[c] * p(row, c);

@@ -66,8 +66,7 @@ private:
     double tolerance_;
     int threads_;
     Eigen::Index auto_direct_limit_;
-    bool may_hand_over_ = false; // Auto's CG on a system small enough to factorise
-    bool handed_over_ = false;   // a solve of this solver did hand over: later ones factorise
+    bool handed_over_ = false; // a solve of this solver did hand over: later ones factorise
     SparseCholesky cholesky_;
     const SparseMatrix *matrix_ = nullptr;
     Eigen::VectorXd inverse_diagonal_;
