@@ -111,8 +111,8 @@ struct NoiseEstimator::State {
     // Per thread: each vertex's summed coefficient (all 0 between samples), and the vertices
     // touched for this sample.
     struct Coefficients {
-        FillVector<double> sum; // n entries: huge pages at scan size, as the pools
-        std::vector<int> touched;
+        FillVector<double> sum;  // n entries: huge pages at scan size, as the pools
+        FillVector<int> touched; // room for every term of a sample
     };
     std::vector<Coefficients> coefficients;
     std::vector<double> samples;
@@ -208,18 +208,28 @@ double NoiseEstimator::estimate(const Points &positions) {
             if (!s.valid[s.slot[v]]) return;
             State::Coefficients &c = s.coefficients[thread_index()];
             if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(mesh.vertex_count()), 0.0);
-            auto add = [&c, &s](const Residual &r, double scale) {
+            int neighbours = 0, terms_in_all = s.residuals[s.slot[v]].count;
+            for (int k = nb.begin(v); k < nb.end(v); ++k) {
+                const int j = s.slot[nb.items[k]];
+                neighbours += s.valid[j];
+                terms_in_all += s.valid[j] ? s.residuals[j].count : 0;
+            }
+            if (neighbours < 3) return;
+            // Sized for every term, so the first touch of a vertex is recorded without a branch
+            // (which one is first is a coin flip to the predictor).
+            if (c.touched.size() < static_cast<std::size_t>(terms_in_all))
+                c.touched.resize(static_cast<std::size_t>(terms_in_all));
+            double *sum = c.sum.data();
+            int *touched = c.touched.data(), touched_count = 0;
+            auto add = [&](const Residual &r, double scale) {
                 const Term *terms = s.pools[r.pool].data() + r.first;
                 for (int k = 0; k < r.count; ++k) {
                     const auto &[vertex, coefficient] = terms[k];
-                    if (c.sum[vertex] == 0.0) c.touched.push_back(vertex);
-                    c.sum[vertex] += scale * coefficient;
+                    touched[touched_count] = vertex;
+                    touched_count += sum[vertex] == 0.0;
+                    sum[vertex] += scale * coefficient;
                 }
             };
-            int neighbours = 0;
-            for (int k = nb.begin(v); k < nb.end(v); ++k)
-                neighbours += s.valid[s.slot[nb.items[k]]];
-            if (neighbours < 3) return;
             const double w = -1.0 / neighbours;
             double value = s.residuals[s.slot[v]].value;
             add(s.residuals[s.slot[v]], 1.0);
@@ -232,11 +242,10 @@ double NoiseEstimator::estimate(const Points &positions) {
             // A vertex whose coefficients cancel to exactly 0 may be listed twice: harmless,
             // its square is 0.
             double variance = 0.0;
-            for (int vertex : c.touched) {
-                variance += c.sum[vertex] * c.sum[vertex];
-                c.sum[vertex] = 0.0;
+            for (int k = 0; k < touched_count; ++k) {
+                variance += sum[touched[k]] * sum[touched[k]];
+                sum[touched[k]] = 0.0;
             }
-            c.touched.clear();
             if (variance > 0.0) s.samples[i] = std::abs(value) / std::sqrt(variance);
         },
         64);

@@ -69,8 +69,9 @@ constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 struct Scratch {
     explicit Scratch(const Mesh &mesh) : walker(mesh) {}
     NeighbourhoodWalker walker;
-    std::vector<int> items; // a descriptor's vertex rings
-    FillVector<int> window; // the filter's search window
+    std::vector<int> items;     // a descriptor's vertex rings
+    FillVector<int> window;     // the filter's search window
+    FillVector<double> weights; // the filter's, one per window face
     std::vector<double> heights;
 };
 
@@ -460,16 +461,27 @@ private:
             GradientSum sum;
             double total = 0.0;
             LinearFit fit(frames_[t]);
-            for (int f : scratch.window) {
-                // Weights below e^-kNegligibleExponent (t's own weight is 1) are skipped.
-                // The range term compares frame normals (see the top of this file).
-                double exponent = (frames_[t] - frames_[f]).squaredNorm() * inverse_normal2;
-                if (exponent > kNegligibleExponent) continue;
-                if (s_.patch_similarity) {
-                    exponent += patches_.distance2(t, f) * inverse_h2;
-                    if (exponent > kNegligibleExponent) continue;
-                }
-                const double c = exp_nonpositive(-exponent);
+            // Three passes over the window, faster than one (the gathers of frame normals, exp's
+            // dependency chain and the sums no longer wait on each other): the exponents, the
+            // weights (-1 marks one below e^-kNegligibleExponent, skipped; t's own is 1), the
+            // sums. The range term compares frame normals (see the top of this file).
+            const int count = static_cast<int>(scratch.window.size());
+            const int *window = scratch.window.data();
+            scratch.weights.resize(static_cast<std::size_t>(count));
+            double *weights = scratch.weights.data();
+            const Vec3 frame = frames_[t];
+            for (int i = 0; i < count; ++i)
+                weights[i] = (frame - frames_[window[i]]).squaredNorm() * inverse_normal2;
+            if (s_.patch_similarity)
+                for (int i = 0; i < count; ++i)
+                    if (weights[i] <= kNegligibleExponent)
+                        weights[i] += patches_.distance2(t, window[i]) * inverse_h2;
+            for (int i = 0; i < count; ++i)
+                weights[i] = weights[i] > kNegligibleExponent ? -1.0 : exp_nonpositive(-weights[i]);
+            for (int i = 0; i < count; ++i) {
+                if (weights[i] < 0.0) continue;
+                const int f = window[i];
+                const double c = weights[i];
                 sum.add(c, gradient_[f]);
                 total += c;
                 if (linear)
