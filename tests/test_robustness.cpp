@@ -384,7 +384,7 @@ void test_hostile_shapes_stay_linear(void **) {
         assert_true(mesh.topology.face_neighbours.items.size() <=
                     6 * static_cast<std::size_t>(mesh.triangle_count()));
         mdn::NeighbourhoodWalker walker(mesh);
-        std::vector<mdn::Vec3> centres(mesh.triangle_count());
+        mdn::Vec3Array centres(mesh.triangle_count());
         for (int t = 0; t < mesh.triangle_count(); ++t)
             centres[t] = (mdn::point(mesh.positions, mesh.triangles[t][0]) +
                           mdn::point(mesh.positions, mesh.triangles[t][1]) +

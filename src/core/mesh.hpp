@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -14,6 +15,10 @@
 namespace mdn {
 
 using Vec3 = Eigen::Vector3d;
+// A vector per vertex or face. At scan size these arrays are hundreds of MB: as FillVectors they
+// are first touched by the parallel loops that fill them and sit on huge pages (one fault per
+// 2 MB instead of per 4 KB: at 1.66M vertices 4 KB faults cost seconds on our VM).
+using Vec3Array = FillVector<Vec3>;
 // n x 3, one row per vertex, rows contiguous (xyz xyz ...), like callers' buffers.
 using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Triangle = std::array<int, 3>;
@@ -31,6 +36,32 @@ struct Adjacency {
     int end(int i) const { return offsets[i + 1]; }
     int size(int i) const { return offsets[i + 1] - offsets[i]; }
 };
+
+// Lists made in parallel and packed in order: list(i, buffer) appends element i's items to
+// buffer (and may reorder what it appended). A block of 256 elements shares one buffer: a
+// std::vector per element cost more in allocations than the lists' own work.
+template <class List> void pack_lists(int threads, int count, List &&list, Adjacency &out) {
+    constexpr int kBlock = 256;
+    std::vector<std::vector<int>> blocks(static_cast<std::size_t>((count + kBlock - 1) / kBlock));
+    out.offsets.resize(static_cast<std::size_t>(count) + 1);
+    out.offsets[0] = 0;
+    parallel_for( // chunks of kBlock: a block's buffer is filled by one thread, in order
+        threads, count,
+        [&](int i) {
+            std::vector<int> &buffer = blocks[static_cast<std::size_t>(i / kBlock)];
+            const std::size_t before = buffer.size();
+            list(i, buffer);
+            out.offsets[i + 1] = static_cast<int>(buffer.size() - before); // summed below
+        },
+        kBlock);
+    for (int i = 0; i < count; ++i)
+        out.offsets[i + 1] += out.offsets[i];
+    out.items.resize(static_cast<std::size_t>(out.offsets[count]));
+    parallel_for(threads, static_cast<int>(blocks.size()), [&](int b) {
+        std::copy(blocks[b].begin(), blocks[b].end(), out.items.begin() + out.offsets[b * kBlock]);
+        std::vector<int>().swap(blocks[b]);
+    });
+}
 
 enum VertexFlag : std::uint8_t {
     kVertexBoundary = 1,    // on an edge with one triangle

@@ -27,13 +27,20 @@ std::optional<Normalization> Normalization::of(const Mesh &mesh) {
     return Normalization(0.5 * lo + 0.5 * hi, std::ldexp(1.0, exponent));
 }
 
+// Both copies are fresh n x 3 matrices: on huge pages (core/parallel.hpp), a serial first touch
+// costs little.
 Points Normalization::apply(const Points &positions) const {
-    return ((positions.rowwise() - centre_.transpose()) / scale_).eval();
+    Points out;
+    resize_for_fill(out, positions.rows(), positions.cols());
+    out = (positions.rowwise() - centre_.transpose()) / scale_;
+    return out;
 }
 
 Points Normalization::undo(const Points &result, const Points &normalized_input,
                            const Points &original, const VertexMask &fixed) const {
-    Points out = original;
+    Points out;
+    resize_for_fill(out, original.rows(), original.cols());
+    out = original;
     for (Eigen::Index v = 0; v < result.rows(); ++v)
         if (!fixed[v]) out.row(v) += (result.row(v) - normalized_input.row(v)) * scale_;
     return out;

@@ -121,10 +121,14 @@ T parallel_sum(int threads, std::int64_t count, const T &zero, Term &&term) {
 // huge pages where they are enabled; a no-op elsewhere.
 void prefer_huge_pages(void *data, std::size_t bytes);
 
+// m.resize(rows, cols) for a matrix that a loop fills next: a fresh allocation of kLargeBytes or
+// more is first asked for huge pages (Eigen's matrices do not use UninitializedAllocator, below).
+template <class Matrix, class Index> void resize_for_fill(Matrix &m, Index rows, Index cols);
+
 // to = from, row by row in parallel: the first touch of a fresh matrix's pages runs inside a
 // loop that beats (a serial copy of 40 MB is 0.25-0.4 s of page faults on a VM).
 template <class Matrix> void copy_rows(int threads, const Matrix &from, Matrix &to) {
-    to.resize(from.rows(), from.cols());
+    resize_for_fill(to, from.rows(), from.cols());
     parallel_for(threads, from.rows(), [&](auto row) { to.row(row) = from.row(row); });
 }
 
@@ -163,6 +167,13 @@ template <class T> struct UninitializedAllocator : std::allocator<T> {
 
 // A vector for large arrays that a parallel loop fills after resize (UninitializedAllocator).
 template <class T> using FillVector = std::vector<T, UninitializedAllocator<T>>;
+
+template <class Matrix, class Index> void resize_for_fill(Matrix &m, Index rows, Index cols) {
+    const void *before = m.data();
+    m.resize(rows, cols);
+    const std::size_t bytes = sizeof(*m.data()) * static_cast<std::size_t>(m.size());
+    if (m.data() != before && bytes >= kLargeBytes) prefer_huge_pages(m.data(), bytes);
+}
 
 // Runs body(begin, end) over [0, count) in chunks of about chunk_size items (body parallelises
 // each chunk itself); between chunks calls between_chunks(done_fraction) on the calling thread

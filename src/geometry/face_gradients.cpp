@@ -55,11 +55,11 @@ Vec3 position_gradient_vector(const Mesh &mesh, const FaceGradients &g, const Po
     return std::sqrt(std::min(area / g.areas[t], 1.0)) * g.normals[t];
 }
 
-void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
-                int threads, Points &out) {
+void divergence(const Mesh &mesh, const FaceGradients &g, const Mat3Array &field, int threads,
+                Points &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
-    out.resize(n, 3);
+    resize_for_fill(out, n, 3);
     parallel_for(threads, n, [&](int v) {
         Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
         for (int s = vf.begin(v); s < vf.end(v); ++s) {

@@ -14,6 +14,7 @@
 namespace mdn {
 
 using Mat3 = Eigen::Matrix3d;
+using Mat3Array = FillVector<Mat3>; // a matrix per face (as Vec3Array, core/mesh.hpp)
 
 struct FaceGradients {
     // Per face t = (a, b, c): unit normal, effective area S(t), barycenter, and the gradients of
@@ -23,10 +24,10 @@ struct FaceGradients {
     // corners coincide contributes nothing. gradients[t].col(k) is grad phi of corner k: a
     // matrix, not an array of vectors, so resizing leaves the memory to the parallel loop that
     // fills it (an aggregate would be zeroed first, serially: 0.65 s at 3.3M faces).
-    std::vector<Vec3> normals;
-    std::vector<double> areas;
-    std::vector<Vec3> barycenters;
-    std::vector<Mat3> gradients;
+    Vec3Array normals;
+    FillVector<double> areas;
+    Vec3Array barycenters;
+    Mat3Array gradients;
 
     static constexpr double kAreaFloor = 5e-4;
 };
@@ -48,7 +49,7 @@ inline Mat3 position_gradient_matrix(const Vec3 &r) {
 
 // Divergence of a per-face 3x3 field W (column k a vector field), integrated per vertex:
 // out.row(i) = sum_{t around i} S(t) grad phi_i(t)^T W(t). Parallel over vertices, deterministic.
-void divergence(const Mesh &mesh, const FaceGradients &g, const std::vector<Mat3> &field,
-                int threads, Points &out);
+void divergence(const Mesh &mesh, const FaceGradients &g, const Mat3Array &field, int threads,
+                Points &out);
 
 } // namespace mdn

@@ -23,7 +23,7 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
     const bool uniform = kind == EdgeWeights::Uniform;
     FaceGradients g;
     if (!uniform) compute_face_gradients(mesh, positions, threads, g);
-    weights.resize(static_cast<Eigen::Index>(nb.items.size()));
+    resize_for_fill(weights, static_cast<Eigen::Index>(nb.items.size()), Eigen::Index{1});
     const Adjacency &vf = mesh.topology.vertex_faces;
     const int n = mesh.vertex_count();
     parallel_for(threads, n, [&](int v) {
@@ -45,7 +45,7 @@ void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd &wei
                    const VertexMask &fixed, int threads, Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
-    out.resize(n, 3);
+    resize_for_fill(out, n, 3);
     parallel_for(threads, n, [&](int v) {
         if (fixed[v] || nb.size(v) == 0) {
             out.row(v) = p.row(v);

@@ -43,8 +43,7 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b) 
     return count ? sum / static_cast<double>(count) : 0.0;
 }
 
-void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
-                         std::vector<Eigen::Vector3d> &out) {
+void edge_length_moments(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(mesh.vertex_count());
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
@@ -74,8 +73,7 @@ Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v) {
     return sum;
 }
 
-void vertex_normals(const Mesh &mesh, const Points &positions, int threads,
-                    std::vector<Vec3> &out) {
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out) {
     out.resize(mesh.vertex_count());
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
         const Vec3 sum = fan_area_vector(mesh, positions, v);

@@ -15,7 +15,7 @@ Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v);
 
 // Area-weighted vertex normals, unit (zero for a vertex whose faces have no area). Parallel per
 // vertex, deterministic.
-void vertex_normals(const Mesh &mesh, const Points &positions, int threads, std::vector<Vec3> &out);
+void vertex_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out);
 
 // Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for
 // closed, consistently oriented meshes. Parallel over faces with threads, the same for any
@@ -27,8 +27,7 @@ double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);
 
 // Per vertex: (count, sum, sum of squares) of the lengths of its edges, from which the spread
 // of edge lengths around a vertex, or a face (the sum over its corners), follows.
-void edge_length_moments(const Mesh &mesh, const Points &positions, int threads,
-                         std::vector<Eigen::Vector3d> &out);
+void edge_length_moments(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out);
 
 // The standard deviation of the lengths summarised by moments, at least floor.
 double edge_length_spread(const Eigen::Vector3d &moments, double floor);

@@ -90,8 +90,8 @@ full:
     out.resize(count);
 }
 
-void NeighbourhoodWalker::faces_within(int t, const std::vector<Vec3> &centres, double radius,
-                                       int most, FillVector<int> &out) {
+void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double radius, int most,
+                                       FillVector<int> &out) {
     const double r2 = radius * radius;
     const Vec3 centre = centres[t];
     const Vec3 *centre_of = centres.data();

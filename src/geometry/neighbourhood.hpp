@@ -33,7 +33,7 @@ public:
     // Faces connected to face t through shared edges whose centres lie within radius of t's,
     // t first, at most `most` (most_faces_within). centres: one point per face.
     // (out: a FillVector, so sizing it for the cap costs nothing per walk.)
-    void faces_within(int t, const std::vector<Vec3> &centres, double radius, int most,
+    void faces_within(int t, const Vec3Array &centres, double radius, int most,
                       FillVector<int> &out);
     // Vertices connected to v through edges that lie within radius of v, v first, at most
     // `most` (most_vertices_within).

@@ -136,35 +136,22 @@ NoiseEstimator::NoiseEstimator(const Mesh &mesh, int threads)
                 s.slot[nb.items[k]] = static_cast<int>(s.needed.size()),
                 s.needed.push_back(nb.items[k]);
     }
-    // The 2-rings, walked once per vertex in parallel, a block of vertices into one buffer
-    // (a list per vertex cost more in allocations than the walks), then packed in order.
+    // The 2-rings, walked once per vertex in parallel, packed.
     const std::uint8_t skip = kVertexBoundary | kVertexNonManifold | kVertexIsolated;
-    const std::int64_t needed_count = static_cast<std::int64_t>(s.needed.size());
-    constexpr std::int64_t kBlock = 256;
-    std::vector<std::vector<int>> blocks(
-        static_cast<std::size_t>((needed_count + kBlock - 1) / kBlock));
     std::vector<NeighbourhoodWalker> walkers;
     for (int i = 0; i < threads; ++i)
         walkers.emplace_back(mesh);
-    s.rings.offsets.assign(s.needed.size() + 1, 0);
-    parallel_blocks(threads, needed_count, kBlock, [&](std::int64_t first, std::int64_t last) {
-        NeighbourhoodWalker &walker = walkers[thread_index()];
-        std::vector<int> ring;
-        for (std::int64_t i = first; i < last; ++i) { // (one call may cover several blocks)
+    std::vector<std::vector<int>> rings(static_cast<std::size_t>(threads));
+    pack_lists(
+        threads, static_cast<int>(s.needed.size()),
+        [&](int i, std::vector<int> &out) {
             const int u = s.needed[i];
-            ring.clear();
-            if (!(mesh.topology.vertex_flags[u] & skip)) walker.vertex_rings(u, 2, ring);
-            s.rings.offsets[i + 1] = static_cast<int>(ring.size()); // a size until the sum below
-            std::vector<int> &buffer = blocks[static_cast<std::size_t>(i / kBlock)];
-            buffer.insert(buffer.end(), ring.begin(), ring.end());
-        }
-    });
-    for (std::int64_t i = 0; i < needed_count; ++i)
-        s.rings.offsets[i + 1] += s.rings.offsets[i];
-    s.rings.items.resize(static_cast<std::size_t>(s.rings.offsets.back()));
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-        std::copy(blocks[b].begin(), blocks[b].end(),
-                  s.rings.items.begin() + s.rings.offsets[static_cast<std::int64_t>(b) * kBlock]);
+            if (mesh.topology.vertex_flags[u] & skip) return;
+            std::vector<int> &ring = rings[thread_index()];
+            walkers[thread_index()].vertex_rings(u, 2, ring);
+            out.insert(out.end(), ring.begin(), ring.end());
+        },
+        s.rings);
     s.residuals.resize(s.needed.size());
     s.valid.resize(s.needed.size());
     s.rows.resize(threads);

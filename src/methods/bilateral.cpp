@@ -23,7 +23,7 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
     const double closeness = -0.5 / (sigma_c * sigma_c), similarity = -0.5 / (sigma_s * sigma_s);
 
     Points current = input, next;
-    std::vector<Vec3> normals;
+    Vec3Array normals;
     for (int it = 0; it < iterations; ++it) {
         progress.enter(static_cast<double>(it) / iterations,
                        static_cast<double>(it + 1) / iterations);

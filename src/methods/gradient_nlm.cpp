@@ -78,9 +78,9 @@ struct Scratch {
 // Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
 // Summed per vertex first (a face sharing an edge with t counts twice, t three times), so a hub
 // of valence k costs O(k), not O(k^2).
-void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::vector<Vec3> &out) {
+void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, Vec3Array &out) {
     const Adjacency &vf = mesh.topology.vertex_faces;
-    std::vector<Vec3> fans(mesh.vertex_count());
+    Vec3Array fans(mesh.vertex_count());
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
         Vec3 sum = Vec3::Zero();
         for (int s = vf.begin(v); s < vf.end(v); ++s)
@@ -100,7 +100,7 @@ void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, std::v
 // from the area-weighted normal of the faces sharing a vertex with them (what tangential noise
 // does to small triangles).
 // frames: frame_normals of g.
-int folded_among(const FaceGradients &g, const std::vector<Vec3> &frames,
+int folded_among(const FaceGradients &g, const Vec3Array &frames,
                  const std::vector<std::uint8_t> *counted) {
     int folded = 0;
     for (std::size_t t = 0; t < frames.size(); ++t)
@@ -110,7 +110,7 @@ int folded_among(const FaceGradients &g, const std::vector<Vec3> &frames,
 
 int folded_faces(const Mesh &mesh, const FaceGradients &g, int threads,
                  const std::vector<std::uint8_t> *counted) {
-    std::vector<Vec3> frames;
+    Vec3Array frames;
     frame_normals(mesh, g, threads, frames);
     return folded_among(g, frames, counted);
 }
@@ -213,7 +213,8 @@ public:
     }
 
     void run(Points &out) {
-        Points current = input_;
+        Points current;
+        copy_rows(threads_, input_, current);
         const bool adaptive = s_.iterations == 0;
         const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
         const double volume = preserves_volume() ? signed_volume(mesh_, input_, threads_) : 0.0;
@@ -278,7 +279,7 @@ private:
     // reconstruction's shrinkage concentrates at sharp edges, which a uniform offset cannot
     // undo exactly, but the total is kept.
     void restore_volume(double target, Points &current) const {
-        std::vector<Vec3> normals;
+        Vec3Array normals;
         vertex_normals(mesh_, current, threads_, normals);
         const double free_area =
             parallel_sum(threads_, mesh_.triangle_count(), 0.0, [&](std::int64_t t) {
@@ -373,7 +374,7 @@ private:
         // iteration's domain is not needed after it unless reused.
         const bool smoothed_domain =
             s_.domain_smoothing > 0 && (it == 0 || later_domain_smoothed(g));
-        if (smoothed_domain) std::vector<Mat3>().swap(g.gradients);
+        if (smoothed_domain) Mat3Array().swap(g.gradients);
         if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
         // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
@@ -436,7 +437,7 @@ private:
                                 scratch.heights.data());
             patches_.store(t, scratch.heights.data());
         });
-        std::vector<Eigen::Vector3d> moments;
+        Vec3Array moments;
         edge_length_moments(mesh_, current, threads_, moments);
         spread_.resize(mesh_.triangle_count());
         for (int t = 0; t < mesh_.triangle_count(); ++t) {
@@ -517,9 +518,9 @@ private:
     PoissonReconstruction poisson_;
     std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;
-    std::vector<Vec3> gradient_; // G per face as its vector (face_gradients.hpp)
-    std::vector<Mat3> filtered_;
-    std::vector<Vec3> frames_;
+    Vec3Array gradient_; // G per face as its vector (face_gradients.hpp)
+    Mat3Array filtered_;
+    Vec3Array frames_;
     FaceGradients round_gradients_; // of the mesh entering the round
     Points divergence_, next_;
     PatchTable patches_;

@@ -21,7 +21,7 @@ namespace mdn {
 // and vertices with a zero normal or no weighted neighbour stay. Parallel over vertices in chunks
 // with progress reports between them; deterministic.
 template <class Weight>
-void normal_offset_step(const Mesh &mesh, const Points &p, const std::vector<Vec3> &normals,
+void normal_offset_step(const Mesh &mesh, const Points &p, const Vec3Array &normals,
                         const VertexMask &fixed, double radius, int most, int threads,
                         Progress &progress, const char *stage, Weight &&weight, Points &out) {
     const int n = mesh.vertex_count();

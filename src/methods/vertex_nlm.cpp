@@ -28,8 +28,7 @@ namespace {
 
 // The patch frame: the mean of the vertex normals over the 1-ring, less noisy than the vertex's
 // own (a tilted frame adds a height ramp to the patch larger than the noise).
-void frame_normals(const Mesh &mesh, const std::vector<Vec3> &normals, int threads,
-                   std::vector<Vec3> &out) {
+void frame_normals(const Mesh &mesh, const Vec3Array &normals, int threads, Vec3Array &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     out.resize(normals.size());
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
@@ -58,8 +57,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
     std::vector<std::vector<double>> heights(threads, std::vector<double>(descriptor.size()));
 
     Points current = input, next;
-    std::vector<Vec3> normals, frames;
-    std::vector<Eigen::Vector3d> moments;
+    Vec3Array normals, frames;
+    Vec3Array moments;
     std::vector<double> inverse_h2(mesh.vertex_count());
     for (int it = 0; it < iterations; ++it) {
         const double begin = static_cast<double>(it) / iterations, span = 1.0 / iterations;

@@ -8,19 +8,19 @@ namespace mdn {
 
 namespace {
 
-// Sets pattern to the square pattern whose column j holds the sorted rows columns[j] (values
-// left unset), in place (no copy of a large matrix); the lists are freed as they are copied.
-void compress_pattern(int size, std::vector<std::vector<int>> &columns, int threads,
-                      SparseMatrix &pattern) {
-    std::vector<int> outer(static_cast<std::size_t>(size) + 1, 0);
-    for (int j = 0; j < size; ++j)
-        outer[j + 1] = outer[j] + static_cast<int>(columns[j].size());
+// Sets pattern to the square pattern whose column j holds the sorted rows of columns' list j
+// (values left unset; their first touch is the assembly's, on huge pages at scan size).
+void compress_pattern(const Adjacency &columns, int threads, SparseMatrix &pattern) {
+    const int size = static_cast<int>(columns.offsets.size()) - 1;
     pattern.resize(size, size);
-    pattern.resizeNonZeros(outer[size]);
-    std::copy(outer.begin(), outer.end(), pattern.outerIndexPtr());
+    pattern.resizeNonZeros(columns.offsets[size]);
+    const std::size_t entries = columns.items.size();
+    prefer_huge_pages(pattern.innerIndexPtr(), entries * sizeof(int));
+    prefer_huge_pages(pattern.valuePtr(), entries * sizeof(double));
+    std::copy(columns.offsets.begin(), columns.offsets.end(), pattern.outerIndexPtr());
     parallel_for(threads, size, [&](int j) {
-        std::copy(columns[j].begin(), columns[j].end(), pattern.innerIndexPtr() + outer[j]);
-        std::vector<int>().swap(columns[j]);
+        std::copy(columns.items.begin() + columns.begin(j), columns.items.begin() + columns.end(j),
+                  pattern.innerIndexPtr() + columns.begin(j));
     });
 }
 
@@ -55,37 +55,41 @@ PoissonReconstruction::PoissonReconstruction(
 
     // K's pattern: column v holds the corners of the triangles around v (v among them).
     const Adjacency &vf = mesh.topology.vertex_faces;
-    heartbeat(); // the index arrays and the column lists are serial allocations: 0.1 s each
-    std::vector<std::vector<int>> columns(static_cast<std::size_t>(n));
-    heartbeat();
-    parallel_for(threads_, n, [&](int v) {
-        std::vector<int> &rows = columns[v];
-        for (int s = vf.begin(v); s < vf.end(v); ++s)
-            for (int a : mesh.triangles[vf.items[s]])
-                rows.push_back(a);
-        std::sort(rows.begin(), rows.end());
-        rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-    });
-    compress_pattern(n, columns, threads_, stiffness_);
+    heartbeat(); // the index arrays are serial allocations: 0.1 s
+    Adjacency columns;
+    pack_lists(
+        threads_, n,
+        [&](int v, std::vector<int> &rows) {
+            const std::size_t first = rows.size();
+            for (int s = vf.begin(v); s < vf.end(v); ++s)
+                for (int a : mesh.triangles[vf.items[s]])
+                    rows.push_back(a);
+            std::sort(rows.begin() + first, rows.end());
+            rows.erase(std::unique(rows.begin() + first, rows.end()), rows.end());
+        },
+        columns);
+    compress_pattern(columns, threads_, stiffness_);
 
     // The normal matrix's pattern: the free rows each column's sums reach, and the diagonal.
     const int unknowns = static_cast<int>(free_vertex_.size());
-    std::vector<std::vector<int>> normal_columns(static_cast<std::size_t>(unknowns));
     std::vector<std::vector<int>> marks(static_cast<std::size_t>(resolve_threads(threads_)));
-    parallel_for(threads_, unknowns, [&](int j) {
-        std::vector<int> &mark = marks[thread_index()];
-        if (mark.empty()) mark.assign(static_cast<std::size_t>(n), -1);
-        normal_column_rows(j, mark, normal_columns[j]);
-        std::sort(normal_columns[j].begin(), normal_columns[j].end());
-    });
-    compress_pattern(unknowns, normal_columns, threads_, normal_);
+    pack_lists(
+        threads_, unknowns,
+        [&](int j, std::vector<int> &rows) {
+            std::vector<int> &mark = marks[thread_index()];
+            if (mark.empty()) mark.assign(static_cast<std::size_t>(n), -1);
+            const std::size_t first = rows.size();
+            normal_column_rows(j, mark, rows);
+            std::sort(rows.begin() + first, rows.end());
+        },
+        columns);
+    compress_pattern(columns, threads_, normal_);
 }
 
 void PoissonReconstruction::normal_column_rows(int j, std::vector<int> &mark,
                                                std::vector<int> &rows) const {
     const int vj = free_vertex_[j];
     const int *outer = stiffness_.outerIndexPtr(), *inner = stiffness_.innerIndexPtr();
-    rows.clear();
     auto add = [&](int u) {
         if (free_index_[u] >= 0 && mark[u] != j) mark[u] = j, rows.push_back(free_index_[u]);
     };
@@ -130,9 +134,9 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     const double barycenter = weight_ / 3.0, barycenter2 = barycenter * barycenter;
     const int *normal_outer = normal_.outerIndexPtr(), *normal_inner = normal_.innerIndexPtr();
     double *normal = normal_.valuePtr();
-    std::vector<std::vector<double>> sums(static_cast<std::size_t>(resolve_threads(threads_)));
+    std::vector<FillVector<double>> sums(static_cast<std::size_t>(resolve_threads(threads_)));
     parallel_for(threads_, unknowns, [&](int j) {
-        std::vector<double> &sum = sums[thread_index()];
+        FillVector<double> &sum = sums[thread_index()];
         if (sum.empty()) sum.assign(static_cast<std::size_t>(n), 0.0);
         const int vj = free_vertex_[j];
         // Only free rows are summed: they are the pattern, which the gather clears again.
@@ -165,14 +169,14 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     solver_.set_matrix(normal_);
 }
 
-void PoissonReconstruction::solve(const Points &divergence, const std::vector<Vec3> &targets,
+void PoissonReconstruction::solve(const Points &divergence, const Vec3Array &targets,
                                   const Points &anchor, Points &out,
                                   const SpdSolver::IterationReport &report) {
     const int n = mesh_.vertex_count(), m = mesh_.triangle_count();
     const int unknowns = static_cast<int>(free_vertex_.size());
     // Every write to the fresh n x 3 result runs in parallel loops (with their heartbeat): a
     // serial pass over it page-faulted for 0.25 s at 1.66M vertices without a progress report.
-    out.resize(n, 3);
+    resize_for_fill(out, n, 3);
     parallel_for(threads_, n, [&](int v) {
         if (fixed_index_[v] >= 0) out.row(v) = fixed_positions_.row(fixed_index_[v]);
     });
@@ -182,8 +186,8 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     const double barycenter = weight_ / 3.0;
     // The residuals the fixed vertices leave: d - K_B x_B per vertex, c - C_B x_B per face.
     Points &vertex_residual = vertex_residual_, &face_residual = face_residual_;
-    vertex_residual.resize(n, 3);
-    face_residual.resize(m, 3);
+    resize_for_fill(vertex_residual, n, 3);
+    resize_for_fill(face_residual, m, 3);
     parallel_for(threads_, n, [&](int r) {
         Eigen::RowVector3d d = divergence.row(r);
         for (int s = outer[r]; s < outer[r + 1]; ++s)
@@ -199,8 +203,8 @@ void PoissonReconstruction::solve(const Points &divergence, const std::vector<Ve
     });
     const Adjacency &vf = mesh_.topology.vertex_faces;
     Eigen::MatrixXd &rhs = rhs_, &x = unknowns_; // x starts from the anchor (the guess)
-    rhs.resize(unknowns, 3);
-    x.resize(unknowns, 3);
+    resize_for_fill(rhs, unknowns, 3);
+    resize_for_fill(x, unknowns, 3);
     parallel_for(threads_, unknowns, [&](int j) {
         const int vj = free_vertex_[j];
         Eigen::RowVector3d b = Eigen::RowVector3d::Zero();

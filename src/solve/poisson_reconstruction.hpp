@@ -49,11 +49,11 @@ public:
     // anchor: the positions the anchor term pulls towards (the mesh entering the iteration).
     // Writes all positions to out, the fixed ones unchanged. report: as SpdSolver::solve's.
     // The right-hand side's arrays are kept for the next solve (fresh ones cost page faults).
-    void solve(const Points &divergence, const std::vector<Vec3> &targets, const Points &anchor,
+    void solve(const Points &divergence, const Vec3Array &targets, const Points &anchor,
                Points &out, const SpdSolver::IterationReport &report = {});
 
 private:
-    // The free rows u of column j (free index) of the normal matrix, unsorted, once each;
+    // Appends the free rows u of column j (free index) of the normal matrix, unsorted, once each;
     // mark: per vertex, the last column that saw it.
     void normal_column_rows(int j, std::vector<int> &mark, std::vector<int> &rows) const;
 

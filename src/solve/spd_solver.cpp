@@ -103,7 +103,7 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
     // fresh memory's page faults made serial copies the longest silence of a 1.66M-vertex solve
     // (later solves reuse them).
     Block &x = X, &r = residual_, &p = direction_, &q = product_;
-    r.resize(n, k), p.resize(n, k), q.resize(n, k);
+    resize_for_fill(r, n, k), resize_for_fill(p, n, k), resize_for_fill(q, n, k);
     // r = B - M x, p = z = D^-1 r; sums r.z, r.r and B.B.
     const Eigen::VectorXd start =
         blockwise(3 * k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
