@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/OrderingMethods>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <limits>
@@ -294,6 +295,36 @@ void test_exp_nonpositive_matches_std_exp(void **) {
     assert_true(mdn::exp_nonpositive(0.0) == 1.0);
 }
 
+// pack_lists gives the lists of a serial loop, in order, for any thread count: 1000 elements (not
+// a multiple of its 256-element blocks), lists of 0-6 items whose order within a list the
+// callback changes after appending (as the Poisson pattern sorts), and no elements at all.
+void test_pack_lists_matches_a_serial_loop(void **) {
+    auto list = [](int i, std::vector<int> &out) {
+        const std::size_t first = out.size();
+        for (int k = 0; k < i % 7; ++k)
+            out.push_back(1000 * i - k);
+        std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    };
+    std::vector<int> expected_offsets{0}, expected_items;
+    for (int i = 0; i < 1000; ++i) {
+        list(i, expected_items);
+        expected_offsets.push_back(static_cast<int>(expected_items.size()));
+    }
+    for (int threads : {1, 2, 3}) {
+        const mdn::TeamScope team(threads);
+        mdn::Adjacency packed;
+        mdn::pack_lists(threads, 1000, list, packed);
+        assert_true(std::equal(packed.offsets.begin(), packed.offsets.end(),
+                               expected_offsets.begin(), expected_offsets.end()));
+        assert_true(std::equal(packed.items.begin(), packed.items.end(), expected_items.begin(),
+                               expected_items.end()));
+        mdn::pack_lists(threads, 0, list, packed);
+        assert_int_equal(packed.offsets.size(), 1);
+        assert_int_equal(packed.offsets[0], 0);
+        assert_int_equal(packed.items.size(), 0);
+    }
+}
+
 // Auto's conjugate gradients on a system small enough to factorise hand over to the
 // factorisation when they have not converged in kHandOverIterations (a 150 x 150 grid Laplacian,
 // condition number ~5000: Jacobi CG needs ~1000 iterations for 1e-12), giving the direct
@@ -545,6 +576,7 @@ int main() {
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),
         cmocka_unit_test(test_auto_hands_over_to_the_factorisation),
         cmocka_unit_test(test_exp_nonpositive_matches_std_exp),
+        cmocka_unit_test(test_pack_lists_matches_a_serial_loop),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
         cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
         cmocka_unit_test(test_ordering_is_eigens_amd_and_beats_the_pulse),
