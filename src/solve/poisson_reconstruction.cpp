@@ -18,10 +18,12 @@ void compress_pattern(const Adjacency &columns, int threads, SparseMatrix &patte
     prefer_huge_pages(pattern.innerIndexPtr(), entries * sizeof(int));
     prefer_huge_pages(pattern.valuePtr(), entries * sizeof(double));
     std::copy(columns.offsets.begin(), columns.offsets.end(), pattern.outerIndexPtr());
-    parallel_for(threads, size, [&](int j) {
-        std::copy(columns.items.begin() + columns.begin(j), columns.items.begin() + columns.end(j),
-                  pattern.innerIndexPtr() + columns.begin(j));
-    });
+    // The lists lie one after another as the pattern's rows do: one copy, in parallel blocks.
+    parallel_blocks(threads, static_cast<std::int64_t>(entries), std::int64_t{1} << 16,
+                    [&](std::int64_t first, std::int64_t last) {
+                        std::copy(columns.items.begin() + first, columns.items.begin() + last,
+                                  pattern.innerIndexPtr() + first);
+                    });
 }
 
 // The Galerkin form's condition number grows like n, not n^2: Auto gives it conjugate gradients
