@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopenmesh-dev libcmocka-dev)
 case "${1:-test}" in
-  test) packages+=(libcgal-dev python3 python3-numpy python3-pip python3-setuptools python3-wheel valgrind clang libclang-rt-14-dev clang-format abigail-tools dpkg-dev fakeroot groff-base python3-venv python3-distributed) ;;
+  test) packages+=(doxygen libcgal-dev python3 python3-numpy python3-pip python3-setuptools python3-wheel valgrind clang libclang-rt-14-dev clang-format abigail-tools dpkg-dev fakeroot groff-base python3-venv python3-distributed) ;;
   bench) packages+=(libcgal-dev python3 python3-numpy python3-matplotlib python3-distributed) ;;
 esac
 missing=()

@@ -7,8 +7,12 @@
 Vertices are an (n, 3) numpy array (float32 or float64; the result has the same dtype) or a
 sequence of [x, y, z] (the result is a list of lists); triangles an (m, 3) integer array or a
 sequence of index triples. See Mesh for repeated runs, Params for parameter sets, methods() and
-parameters() for introspection. The library is located as described in meshdenoise._capi
-(first the environment variable MESHDENOISE_LIBRARY).
+parameters() for introspection, denoise_tiled() for meshes too large for one process, and
+the modules meshdenoise.batch (a directory of scans on a Dask cluster) and meshdenoise.meshio
+(OFF and PLY files in numpy). DEFAULT_METHOD is the name of the method denoise() runs when none
+is given (default_method(), read from the library when first asked for). Every failing call
+raises a MeshDenoiseError subclass carrying the library's message. The library is located as
+described in meshdenoise._capi (first the environment variable MESHDENOISE_LIBRARY).
 """
 
 from ._capi import library_path
@@ -18,7 +22,7 @@ from ._tiled import denoise_tiled
 from ._errors import (CancelledError, InternalError, InvalidArgumentError, InvalidMeshError,
                       MeshDenoiseError, NumericalError, OutOfMemoryError)
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "CancelledError", "DEFAULT_METHOD", "InternalError", "InvalidArgumentError",
