@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the Rust workspace's tests and its OFF example, first against the build tree's library
+# Builds the crates' documentation (cargo doc: no warning, no undocumented public item), then
+# runs the Rust workspace's tests and its OFF example, first against the build tree's library
 # (MESHDENOISE_LIB_DIR; the tests also with the `static` feature), then against a copy installed
 # with cmake --install: once more through MESHDENOISE_LIB_DIR, and once through pkg-config alone.
 # Each binary carries an rpath (set by build.rs), so nothing needs LD_LIBRARY_PATH; ldd checks
@@ -54,6 +55,16 @@ example() { # example LABEL EXPECTED_LIBDIR [cargo environment...]
   then echo "FAIL: the example accepted a missing file" >&2; exit 1; fi
   echo "example ($label) ok"
 }
+
+echo "== documentation: cargo doc, every warning an error (both crates deny missing_docs)"
+doc_log=$work/doc.log
+if ! MESHDENOISE_LIB_DIR="$built_libdir" RUSTDOCFLAGS="-D warnings" \
+     "$cargo" doc --offline --no-deps >"$doc_log" 2>&1 || grep -q '^warning' "$doc_log"; then
+  cat "$doc_log" >&2
+  echo "FAIL: cargo doc warned or failed" >&2
+  exit 1
+fi
+echo "cargo doc ok"
 
 echo "== against the build tree: $built_libdir"
 MESHDENOISE_LIB_DIR="$built_libdir" "$cargo" test --offline

@@ -30,6 +30,7 @@
 //! progress callback cancels the C call and is resumed once it has returned. [`Mesh`] and
 //! [`Params`] are `Send` (a handle may move between threads) but not `Sync` (the library forbids
 //! two threads on one handle at once).
+#![deny(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
 pub use meshdenoise_sys as sys;
@@ -52,11 +53,13 @@ pub enum Status {
     InvalidArgument,
     /// NaN/Inf, bad index, too few elements, unsupported topology.
     InvalidMesh,
+    /// An allocation failed; nothing was changed.
     OutOfMemory,
     /// The solve failed or produced non-finite values.
     Numerical,
     /// The progress callback asked to stop.
     Cancelled,
+    /// A bug in the library: please report it with the message.
     Internal,
     /// A status this binding does not know (from a newer library).
     Unknown(i32),
@@ -104,7 +107,9 @@ impl fmt::Display for Status {
 /// A failed call: the status and the library's message naming the offending value.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Error {
+    /// What kind of failure (the C `mdn_status`).
     pub status: Status,
+    /// The library's message (`mdn_last_error()`), or the binding's own for a check it makes.
     pub message: String,
 }
 
@@ -275,15 +280,20 @@ pub enum ParamType {
 /// A parameter's value, typed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
+    /// An integer parameter's value.
     Int(i64),
+    /// A real parameter's value.
     Double(f64),
+    /// A choice parameter's option name.
     Choice(&'static str),
 }
 
 /// The description of one parameter, from the C introspection functions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamInfo {
+    /// The parameter's name, as the setters take it.
     pub name: &'static str,
+    /// Its type.
     pub kind: ParamType,
     /// The default (a choice: the index of its default option).
     pub default: f64,
@@ -319,6 +329,7 @@ impl Params {
         self.raw.as_ptr()
     }
 
+    /// The method these parameters belong to.
     pub fn method(&self) -> Method {
         self.method
     }
@@ -520,6 +531,7 @@ mod sealed {
 
 /// A position type the library reads: f32 (widened exactly) or f64.
 pub trait Scalar: sealed::Sealed + Copy {
+    /// The C type tag (`MDN_FLOAT32` or `MDN_FLOAT64`).
     const RAW: sys::mdn_scalar;
 }
 impl Scalar for f32 {
@@ -531,6 +543,7 @@ impl Scalar for f64 {
 
 /// An index type the library reads: u32 or u64.
 pub trait Index: sealed::Sealed + Copy {
+    /// The C type tag (`MDN_UINT32` or `MDN_UINT64`).
     const RAW: sys::mdn_index;
 }
 impl Index for u32 {
@@ -621,6 +634,7 @@ impl Mesh {
         self.raw.as_ptr()
     }
 
+    /// The number of vertices.
     pub fn vertex_count(&self) -> usize {
         // SAFETY: live handle.
         unsafe { sys::mdn_mesh_vertex_count(self.raw.as_ptr()) }
@@ -656,6 +670,7 @@ impl Mesh {
         })
     }
 
+    /// The number of triangles.
     pub fn triangle_count(&self) -> usize {
         // SAFETY: live handle.
         unsafe { sys::mdn_mesh_triangle_count(self.raw.as_ptr()) }
