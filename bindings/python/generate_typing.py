@@ -51,6 +51,8 @@ def generate():
                 lines.append("#   %s: %s" % (field, doc))
             lines.append("%s = TypedDict(%r, {%s}, total=False)" % (
                 name, name, ", ".join("%r: %s" % (f, k) for f, k, _ in fields)))
+            lines.append('%s.__doc__ = "%s: every parameter optional; defaults from the library."'
+                         % (name, method))
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 

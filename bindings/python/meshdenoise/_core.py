@@ -223,6 +223,8 @@ class Params(_Owned):
 
     # ---- values ----
     def __getitem__(self, name):
+        """The value of parameter name: an int, a float, or a choice's option name
+        (params["iterations"] or params.get("iterations"))."""
         with self._lock:
             handle, lib, cname = self._live(), _capi.lib(), self._c_name(name)
             kind = self._type(cname)
@@ -241,6 +243,9 @@ class Params(_Owned):
     get = __getitem__
 
     def __setitem__(self, name, value):
+        """Sets parameter name (params["iterations"] = 20 or params.set("iterations", 20)): an
+        integer for int parameters, a number for real ones, an option name or index for a
+        choice. A value outside the bounds raises InvalidArgumentError and is never clamped."""
         with self._lock:
             handle, lib, cname = self._mutable(), _capi.lib(), self._c_name(name)
             kind = self._type(cname)
@@ -500,6 +505,7 @@ class Mesh(_Owned):
     # ---- contents ----
     @property
     def vertex_count(self):
+        """The number of vertices."""
         with self._lock:
             return _capi.lib().mdn_mesh_vertex_count(self._live())
 
@@ -543,6 +549,7 @@ class Mesh(_Owned):
 
     @property
     def triangle_count(self):
+        """The number of triangles."""
         with self._lock:
             return _capi.lib().mdn_mesh_triangle_count(self._live())
 

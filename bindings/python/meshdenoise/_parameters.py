@@ -109,6 +109,7 @@ class VertexNlmParameters(TypedDict, total=False):
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
 TaubinParameters = TypedDict('TaubinParameters', {'iterations': int, 'lambda': float, 'mu': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'threads': int}, total=False)
+TaubinParameters.__doc__ = "taubin: every parameter optional; defaults from the library."
 
 
 # laplacian: every parameter optional; defaults from the library.
@@ -118,3 +119,4 @@ TaubinParameters = TypedDict('TaubinParameters', {'iterations': int, 'lambda': f
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
 LaplacianParameters = TypedDict('LaplacianParameters', {'iterations': int, 'lambda': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'threads': int}, total=False)
+LaplacianParameters.__doc__ = "laplacian: every parameter optional; defaults from the library."

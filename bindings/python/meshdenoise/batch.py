@@ -44,6 +44,8 @@ def _value(text):
 
 
 def parse_params(pairs):
+    """{name: value} from NAME=VALUE strings (the --param arguments); values become int, float
+    or, failing both, a choice's option name."""
     params = {}
     for pair in pairs:
         name, separator, value = pair.partition("=")
@@ -77,6 +79,8 @@ def run(client, scans, out, method, params, stream=sys.stdout):
 
 
 def print_summary(results, stream):
+    """Writes the Markdown table of run()'s results (one row per file, failures with their
+    error) and a count line to stream."""
     stream.write("| file | vertices | seconds | peak RSS MiB | result |\n|---|---|---|---|---|\n")
     for name, result in results.items():
         if isinstance(result, BaseException):
@@ -92,6 +96,8 @@ def print_summary(results, stream):
 
 
 def main(argv=None):
+    """The command line (python3 -m meshdenoise.batch, meshdenoise-batch): argv without the
+    program name (default sys.argv[1:]); returns the exit status, 1 if any file failed."""
     parser = argparse.ArgumentParser(prog="python3 -m meshdenoise.batch",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("scans", help="directory of .off and .ply meshes")

@@ -30,6 +30,8 @@ def _tokens(handle):
 
 
 def read_off(path):
+    """(vertices (n, 3) float64, triangles (m, 3) int64) of an OFF file; polygons are fanned
+    into triangles. A malformed or truncated file raises ValueError naming it."""
     try:
         return _read_off(path)
     except StopIteration:
@@ -110,6 +112,8 @@ def _read_binary_element(handle, count, properties, order):
 
 
 def read_ply(path):
+    """(vertices (n, 3) float64, triangles (m, 3) int64) of an ASCII or binary PLY file;
+    polygons are fanned into triangles. A malformed file raises ValueError naming it."""
     with open(path, "rb") as handle:
         encoding, elements = _ply_header(handle, path)
         vertices, triangles = None, None
@@ -162,6 +166,7 @@ def write_ply(path, vertices, triangles):
 
 
 def write_off(path, vertices, triangles):
+    """Writes an OFF file: every coordinate as the shortest exact decimal (%.17g)."""
     with open(path, "w") as handle:
         handle.write("OFF\n%d %d 0\n" % (len(vertices), len(triangles)))
         np.savetxt(handle, np.asarray(vertices, dtype=float), fmt="%.17g")
@@ -181,6 +186,7 @@ def read_mesh(path):
 
 
 def write_mesh(path, vertices, triangles):
+    """Writes an OFF or PLY file, chosen by the extension (write_off, write_ply)."""
     extension = os.path.splitext(path)[1].lower()
     if extension not in WRITERS:
         raise ValueError("%s: unsupported format (OFF and PLY are written)" % path)
