@@ -85,13 +85,29 @@ add_test(NAME test_install_consumers
 # holds this lock; bindings/CMakeLists.txt takes it too.
 set_tests_properties(test_install_consumers PROPERTIES RESOURCE_LOCK build_tree_install)
 
-# README's parameter table and C example stay true.
+# The documents stay true. test_readme: README's quick starts compile and run as written, and it
+# stays within 250 lines; test_parameters_doc: docs/parameters.md is the CLI's
+# --parameters-markdown (the library's table); test_doc_links: every relative link of README.md
+# and docs/*.md names a tracked file (and an anchor there); test_no_history: no tracked file
+# speaks of how the project was developed (a numbered work session).
 if(TARGET meshdenoise_cli)
   add_test(NAME test_readme
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_readme.sh ${PROJECT_SOURCE_DIR}/README.md
                    $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/include
-                   $<TARGET_FILE_DIR:meshdenoise>)
+                   $<TARGET_FILE_DIR:meshdenoise> ${CMAKE_CXX_COMPILER})
+  add_test(NAME test_parameters_doc
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_parameters_doc.sh
+                   $<TARGET_FILE:meshdenoise_cli> ${PROJECT_SOURCE_DIR}/docs/parameters.md)
 endif()
+add_test(NAME test_doc_links COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_links.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME test_no_history
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_history.sh ${PROJECT_SOURCE_DIR})
+
+# The API reference (scripts/docs.sh): Doxygen over the public headers fails on any
+# undocumented function, type, enum value or macro. scripts/install_deps.sh installs doxygen;
+# without it this test fails and says so.
+add_test(NAME api_reference
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs.sh ${CMAKE_CURRENT_BINARY_DIR}/api-reference)
 
 # The committed .clang-format is applied to every C/C++ file.
 add_test(NAME test_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})

@@ -112,6 +112,7 @@ const OptionDoc kOptions[] = {
                              "with one number per vertex"},
     {"--version", "the library's version"},
     {"--man-page", "print this manual as a man page (troff)"},
+    {"--parameters-markdown", "print the parameter reference as Markdown (docs/parameters.md)"},
     {"-h, --help", "this help"},
 };
 const char kSynopsis[] = "meshdenoise INPUT [-o OUTPUT] [options] [--PARAMETER VALUE ...]\n"
@@ -247,17 +248,38 @@ void print_man_page() {
                         method.name);
     });
     std::printf(".SH EXIT STATUS\n%s.\n.SH SEE ALSO\nThe README (share/doc/meshdenoise/README.md) "
-                "describes the methods, the C API "
-                "and the bindings.\n",
+                "and the documents under docs/ there describe the methods, "
+                "the C API and the bindings.\n",
                 troff(kExitCodes).c_str());
 }
 
-// The parameter table as Markdown, for README (tests/check_readme.sh keeps the two equal).
+// The parameter reference as Markdown: docs/parameters.md is this output, verbatim
+// (tests/check_docs.sh fails when the two differ).
 void print_markdown() {
+    std::printf("# Parameters\n\n"
+                "<!-- Generated from the library's parameter table by `meshdenoise "
+                "--parameters-markdown`; do not edit. Regenerate with\n"
+                "     build/src/tools/meshdenoise --parameters-markdown > docs/parameters.md -->"
+                "\n\n"
+                "Every parameter of every method, with its type, default and range, as the "
+                "library defines\nthem. The default method is `%s`. A parameter is set by "
+                "name: `mdn_params_set_int`,\n`mdn_params_set_double` or "
+                "`mdn_params_set_choice` in C, `Params::set` in C++, a keyword\nargument in "
+                "Python, `Params::set_int`/`set_double`/`set_choice` in Rust, `--name value` on "
+                "the\ncommand line. A value outside its range is rejected, never clamped. "
+                "Lengths are in mean edge\nlengths of the mesh, so results do not depend on "
+                "its scale. A preset (`mdn_params_apply_preset`,\n`--preset`) resets every "
+                "parameter to its default, then applies the preset's values.\n",
+                mdn_method_name(mdn_default_method()));
     for_each_method([](const MethodInfo &method) {
-        std::printf(
-            "\n**%s**\n\n| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n",
-            method.name);
+        std::printf("\n## %s\n\n", method.name);
+        if (!method.presets.empty()) {
+            std::printf("Presets:");
+            for (std::size_t i = 0; i < method.presets.size(); ++i)
+                std::printf("%s `%s`", i ? "," : "", method.presets[i]);
+            std::printf(".\n\n");
+        }
+        std::printf("| parameter | type | default | range | meaning |\n|---|---|---|---|---|\n");
         for (const ParamInfo &p : method.params) {
             std::printf("| `%s` | %s | ", p.name, type_name(p.type));
             if (p.type == MDN_PARAM_CHOICE) {
