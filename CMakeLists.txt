@@ -157,13 +157,30 @@ install(DIRECTORY include/meshdenoise DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         COMPONENT development)
 install(EXPORT meshdenoiseTargets NAMESPACE meshdenoise::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise COMPONENT development)
-install(FILES LICENSE README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
+install(FILES LICENSE THIRD-PARTY.md README.md CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR}
         COMPONENT documentation)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT documentation
+        FILES_MATCHING PATTERN "*.md")
+# The API reference (scripts/docs.sh: Doxygen over the public headers) when doxygen is found:
+# built with the project into docs/html, installed as share/doc/meshdenoise/html.
+find_program(MDN_DOXYGEN doxygen)
+if(MDN_DOXYGEN)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/docs/html/index.html
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/docs.sh ${CMAKE_CURRENT_BINARY_DIR}/docs
+    DEPENDS include/meshdenoise/meshdenoise.h include/meshdenoise/meshdenoise.hpp Doxyfile
+            scripts/docs.sh
+    COMMENT "Writing the API reference (Doxygen) into docs/html" VERBATIM)
+  add_custom_target(api_docs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/docs/html/index.html)
+  install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/docs/html DESTINATION ${CMAKE_INSTALL_DOCDIR}
+          COMPONENT documentation OPTIONAL)
+else()
+  message(STATUS "doxygen not found: no API reference (apt-get install doxygen)")
+endif()
 configure_package_config_file(cmake/meshdenoiseConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/meshdenoise)
-# README, "Compatibility": within a major version (0 included) releases only add, so a request
-# for 0.1 is met by any 0.y >= 0.1 and by no 1.x (whose SONAME differs).
+# docs/compatibility.md: within a major version (0 included) releases only add, so a request
+# for 0.2 is met by any 0.y >= 0.2 and by no 1.x (whose SONAME differs).
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfigVersion.cmake
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoiseConfig.cmake

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Debian packages of meshdenoise, built with dpkg-deb from CMake's install components
-# (README, "Linking"):
+# (docs/building.md):
 #   libmeshdenoise0      the shared object (component runtime)
 #   libmeshdenoise-dev   headers, archive, the .so link, pkg-config and CMake files, README and
 #                        CHANGELOG (component development + documentation)
@@ -40,7 +40,7 @@ install_component libmeshdenoise0 runtime
 install_component libmeshdenoise-dev development documentation
 install_component meshdenoise-tools tools
 # Debian's places: documents under the package's own name, man pages compressed, no licence
-# copy beside the copyright file.
+# copy beside the copyright file (which carries LICENSE and THIRD-PARTY.md).
 dev_doc=$stage/libmeshdenoise-dev/usr/share/doc
 mv "$dev_doc/meshdenoise" "$dev_doc/libmeshdenoise-dev" && rm "$dev_doc/libmeshdenoise-dev/LICENSE"
 gzip -9n "$stage/meshdenoise-tools/usr/share/man/man1/meshdenoise.1"
@@ -60,13 +60,34 @@ depends() { # depends BINARY... : the Depends line of those binaries
 package() { # package NAME SECTION DEPENDS SUMMARY DESCRIPTION
   local name=$1 dir=$stage/$1
   mkdir -p "$dir/DEBIAN" "$dir/usr/share/doc/$name"
+  # Machine-readable copyright: our licence, then THIRD-PARTY.md (the code compiled into the
+  # binaries that is not ours, with its licence) as the header's comment, and the licences it
+  # names that Debian keeps in /usr/share/common-licenses.
   {
     echo "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/"
     echo "Upstream-Name: meshdenoise"
+    echo "Comment:"
+    sed 's/^$/./; s/^/ /' "$root/THIRD-PARTY.md"
     echo
     echo "Files: *"
+    echo "Copyright: 2026, the meshdenoise authors"
     echo "License: BSD-3-Clause"
     sed 's/^$/./; s/^/ /' "$root/LICENSE"
+    echo
+    echo "License: MPL-2.0"
+    echo " Eigen (compiled into the library). The full text is in"
+    echo " /usr/share/common-licenses/MPL-2.0."
+    echo
+    echo "License: GPL-3+ with GCC-exception-3.1"
+    echo " GCC's C++ runtime (libstdc++, libgcc), whose header templates are compiled in."
+    echo " The GPL is in /usr/share/common-licenses/GPL-3; the GCC Runtime Library Exception"
+    echo " lets code compiled with GCC be distributed under any licence."
+    if [ "$name" = meshdenoise-tools ]; then
+      echo
+      echo "License: BSD-3-Clause-OpenMesh"
+      echo " OpenMesh (header templates compiled into the CLI, which links libOpenMeshCore),"
+      echo " BSD-3-Clause; see /usr/share/doc/libopenmesh-dev/copyright."
+    fi
   } >"$dir/usr/share/doc/$name/copyright"
   cat >"$dir/DEBIAN/control" <<EOF
 Package: $name

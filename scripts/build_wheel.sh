@@ -54,6 +54,8 @@ stage=$(mktemp -d)
 trap 'rm -rf "$stage"' EXIT
 source=$root/bindings/python
 cp -r "$source/meshdenoise" "$source/pyproject.toml" "$source/README.md" "$stage/"
+# The licences go into the wheel's .dist-info (pyproject.toml's license-files).
+cp "$root/LICENSE" "$root/THIRD-PARTY.md" "$stage/"
 find "$stage" -name __pycache__ -prune -exec rm -rf {} +
 cp -L "$library" "$stage/meshdenoise/libmeshdenoise.so.0"
 # The platform tag of a wheel whose platform-specific part setuptools does not see (package data).
@@ -63,7 +65,7 @@ mkdir -p "$dist"
 PIP_NO_INDEX=1 PIP_DISABLE_PIP_VERSION_CHECK=1 PYTHONDONTWRITEBYTECODE=1 \
   "$python" -m pip wheel --no-deps --no-build-isolation -q -w "$dist" "$stage"
 version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$source/pyproject.toml")
-# One version (README, "Compatibility"): the package's is the header's.
+# One version (docs/compatibility.md): the package's is the header's.
 header_version=$(sed -n 's/^#define MDN_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
                    "$root/include/meshdenoise/meshdenoise.h" | paste -sd.)
 [ "$version" = "$header_version" ] ||

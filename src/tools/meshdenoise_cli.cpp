@@ -34,7 +34,7 @@ struct MeshHandle {
     ~MeshHandle() { mdn_mesh_destroy(mesh); }
 };
 
-// Exit codes (README, "Command line"): what failed, for scripts that handle failures.
+// Exit codes (docs/usage.md, "The command line"): what failed, for scripts that handle failures.
 enum Exit { kUsage = 2, kInput = 3, kOutput = 4, kDenoise = 5 };
 
 [[noreturn]] void fail(const std::string &message, Exit code = kUsage) {

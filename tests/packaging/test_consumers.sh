@@ -35,11 +35,18 @@ man=$(find "$prefix/share/man/man1" -name 'meshdenoise.1*' | head -n 1)
 case "$man" in *.gz) page=$(gzip -dc "$man") ;; *) page=$(cat "$man") ;; esac
 grep -q '^\.SH PARAMETERS' <<<"$page" && grep -q 'patch_similarity' <<<"$page" ||
   fail "the man page lacks the parameter table"
-for doc in copyright README.md CHANGELOG.md; do
+for doc in copyright README.md CHANGELOG.md THIRD-PARTY.md docs/parameters.md; do
   name=$doc
   [ "$doc" = copyright ] && [ "$prefix" != /usr ] && name=LICENSE
   test -f "$docdir/$name" || test -f "$docdir/$name.gz" || fail "no $docdir/$name"
 done
+# The licence notices of the code in the binaries that is not ours (THIRD-PARTY.md).
+if [ "$prefix" = /usr ]; then
+  for package in libmeshdenoise0 libmeshdenoise-dev meshdenoise-tools; do
+    grep -q 'MPL-2.0' "/usr/share/doc/$package/copyright" && grep -q 'Eigen' "/usr/share/doc/$package/copyright" ||
+      fail "/usr/share/doc/$package/copyright does not name Eigen's MPL-2.0"
+  done
+fi
 
 mkdir -p "$work"
 rpath=()

@@ -14,6 +14,15 @@ rm -rf "$work"
 mkdir -p "$work/run"
 wheel=$("$root/scripts/build_wheel.sh" "$build" "$work/dist")
 echo "built $wheel"
+# The licences travel with the wheel: LICENSE and THIRD-PARTY.md (the C++ runtime and Eigen in
+# the bundled library) in its .dist-info, beside the library itself.
+if command -v unzip >/dev/null; then listing=$(unzip -l "$wheel"); else listing=$(python3 -m zipfile -l "$wheel"); fi
+for member in 'meshdenoise-[0-9.]*\.dist-info/LICENSE' 'meshdenoise-[0-9.]*\.dist-info/THIRD-PARTY\.md' \
+              'meshdenoise/libmeshdenoise\.so\.0'; do
+  grep -Eq "(^|[[:space:]])$member([[:space:]]|$)" <<<"$listing" ||
+    { echo "$listing" >&2; echo "FAIL: the wheel has no $member" >&2; exit 1; }
+done
+echo "wheel carries LICENSE and THIRD-PARTY.md in its .dist-info"
 # The tests and the example they run, apart from the sources (no in-place package beside them).
 mkdir "$work/src"
 cp -r "$source/tests" "$source/example.py" "$work/src/"
