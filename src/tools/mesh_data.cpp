@@ -92,6 +92,31 @@ MeshData icosphere(int level, double radius) {
     return data;
 }
 
+MeshData uv_sphere(int rings, int segments, double radius) {
+    MeshData data;
+    const double pi = std::acos(-1.0);
+    add_vertex(data, 0, 0, radius);
+    add_vertex(data, 0, 0, -radius);
+    for (int i = 1; i < rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            const double theta = pi * i / rings, phi = 2 * pi * j / segments;
+            add_vertex(data, radius * std::sin(theta) * std::cos(phi),
+                       radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta));
+        }
+    const auto v = [&](int i, int j) {
+        return static_cast<std::uint32_t>(2 + (i - 1) * segments + j % segments);
+    };
+    for (int j = 0; j < segments; ++j) {
+        data.triangles.insert(data.triangles.end(), {0, v(1, j), v(1, j + 1)});
+        data.triangles.insert(data.triangles.end(), {1, v(rings - 1, j + 1), v(rings - 1, j)});
+    }
+    for (int i = 1; i + 1 < rings; ++i)
+        for (int j = 0; j < segments; ++j)
+            data.triangles.insert(data.triangles.end(), {v(i, j), v(i + 1, j), v(i + 1, j + 1),
+                                                         v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    return data;
+}
+
 MeshData torus(double major_radius, double minor_radius, int nu, int nv) {
     MeshData data;
     const double pi = std::acos(-1.0);
@@ -200,6 +225,14 @@ double bounding_box_diagonal(const MeshData &data) {
     return std::isfinite(d) ? d : 0.0;
 }
 
+std::optional<MeshData> generated_shape(const std::string &name) {
+    if (name == "box") return box(24, 1.0);
+    if (name == "sphere") return icosphere(4, 1.0);
+    if (name == "torus") return torus(1.0, 0.35, 96, 36);
+    if (name == "uvsphere") return uv_sphere(48, 96, 1.0);
+    return std::nullopt;
+}
+
 double signed_volume(const MeshData &data) {
     double volume = 0.0;
     for (std::size_t f = 0; f < data.triangles.size(); f += 3)
@@ -213,7 +246,7 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed,
     const std::vector<bool> used = used_vertices(data);
     const double sigma = level * mean_edge_length(data);
     std::vector<Point> normals(data.vertex_count(), Point{0, 0, 0});
-    if (direction == NoiseDirection::Normal)
+    if (direction != NoiseDirection::Isotropic)
         for (std::size_t f = 0; f < data.triangles.size(); f += 3) {
             const Point p0 = at(data, data.triangles[f]);
             const Point area = cross(minus(at(data, data.triangles[f + 1]), p0),
@@ -225,8 +258,46 @@ void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed,
     std::mt19937_64 engine(seed);
     const double pi = std::acos(-1.0);
     auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
+    auto gaussian = [&] {
+        return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2 * pi * uniform());
+    };
+    // Scanner: the six views, the axes of a random rotation (a normalised random quaternion),
+    // each with its registration shift.
+    Point views[6];
+    double shifts[6];
+    if (direction == NoiseDirection::Scanner) {
+        double q[4], length = 0;
+        for (double &c : q) {
+            c = gaussian();
+            length += c * c;
+        }
+        length = std::sqrt(length);
+        const double w = q[0] / length, x = q[1] / length, y = q[2] / length, z = q[3] / length;
+        const Point axes[3] = {{1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)},
+                               {2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)},
+                               {2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)}};
+        for (int k = 0; k < 6; ++k) {
+            for (int c = 0; c < 3; ++c)
+                views[k][c] = (k % 2 ? -1.0 : 1.0) * axes[k / 2][c];
+            shifts[k] = 0.3 * sigma * gaussian();
+        }
+    }
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
         if (!used[v]) continue;
+        if (direction == NoiseDirection::Scanner) {
+            const double length = std::sqrt(dot(normals[v], normals[v]));
+            int seen = 0;
+            double facing = -2.0;
+            for (int k = 0; k < 6; ++k) {
+                const double c = length > 0 ? dot(normals[v], views[k]) / length : 0.0;
+                if (c > facing) facing = c, seen = k;
+            }
+            double offset = sigma * gaussian() / std::max(facing, 0.5) + shifts[seen];
+            if (uniform() < 0.002) offset += (uniform() < 0.5 ? -5.0 : 5.0) * sigma;
+            for (int c = 0; c < 3; ++c)
+                data.xyz[3 * v + c] += offset * views[seen][c];
+            continue;
+        }
         if (direction == NoiseDirection::Normal) {
             const double length = std::sqrt(dot(normals[v], normals[v]));
             const double r = std::sqrt(-2.0 * std::log(uniform())), angle = 2 * pi * uniform();

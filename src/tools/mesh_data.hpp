@@ -90,12 +90,19 @@ bool has_binary_form(const std::string &extension);
 // ---- shapes generated in code ----
 // Subdivided icosahedron on a sphere: 10 * 4^level + 2 vertices.
 MeshData icosphere(int level, double radius);
+// Latitude-longitude sphere: the two poles and rings - 1 rings of segments vertices (thin
+// triangles at the poles, as CAD exports and parametric surfaces have).
+MeshData uv_sphere(int rings, int segments, double radius);
 // Torus around z, major radius R, minor radius r, nu x nv quads split in two.
 MeshData torus(double major_radius, double minor_radius, int nu, int nv);
 // Closed box [-h, h]^3 (h = size / 2) with each face an n x n grid: sharp 90 degree edges.
 MeshData box(int n, double size);
 // Open flat square [0, size]^2 at z = 0, an n x n grid: a patch with a boundary.
 MeshData grid_patch(int n, double size);
+
+// The CLI's --generate shapes by name: box (box(24, 1)), sphere (icosphere(4, 1)), torus
+// (torus(1, 0.35, 96, 36)), uvsphere (uv_sphere(48, 96, 1)); none for another name.
+std::optional<MeshData> generated_shape(const std::string &name);
 
 // Splits every triangle into four at its edge midpoints (shared edges get one midpoint):
 // 4x the triangles, about 4x the vertices, the same surface.
@@ -104,8 +111,12 @@ void subdivide_midpoints(MeshData &data);
 // ---- noise: Gaussian, sigma = level x mean edge length, on vertices that triangles use;
 // deterministic for a seed (own Box-Muller over mt19937_64, portable across libstdc++).
 // Isotropic: sigma per coordinate. Normal: one N(0, sigma^2) offset along each vertex's
-// area-weighted normal (the scanner-like kind: depth noise).
-enum class NoiseDirection { Isotropic, Normal };
+// area-weighted normal (depth noise). Scanner: what a structured-light or laser scan merged
+// from six views shows: each vertex seen by the view (along a random frame's six axis
+// directions) that faces it most, its noise along that view's direction with sigma / max(cos,
+// 0.5) (grazing views are noisier), each view shifted by its own registration error (0.3 sigma
+// along its direction: steps where views meet), and one vertex in 500 an outlier (5 sigma).
+enum class NoiseDirection { Isotropic, Normal, Scanner };
 void add_gaussian_noise(MeshData &data, double level, std::uint64_t seed,
                         NoiseDirection direction = NoiseDirection::Isotropic);
 

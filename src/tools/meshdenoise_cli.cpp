@@ -96,13 +96,16 @@ const OptionDoc kOptions[] = {
     {"--preset NAME", "start from a named preset of the method (e.g. paper)"},
     {"--subdivide K", "first split every triangle into 4, K times (scaling tests)"},
     {"--add-noise LEVEL", "first add Gaussian noise, sigma = LEVEL x mean edge length"},
-    {"--noise-direction D", "isotropic (default: sigma per coordinate) or normal (along the "
-                            "vertex normals, like a scanner's depth noise)"},
+    {"--noise-direction D", "isotropic (default: sigma per coordinate), normal (along the "
+                            "vertex normals, like a scanner's depth noise) or scanner (depth "
+                            "noise of six merged views: registration steps, grazing views "
+                            "noisier, a few outliers)"},
     {"--seed S", "seed of --add-noise (default 1)"},
     {"--noisy-output FILE", "also write the noisy mesh"},
     {"--clean-output FILE", "also write the mesh before noise (the reference for "
                             "meshdenoise-eval)"},
-    {"--generate SHAPE", "use a mesh made in code: box (sharp edges), sphere, torus"},
+    {"--generate SHAPE", "use a mesh made in code: box (sharp edges), sphere, torus, uvsphere "
+                         "(latitude-longitude: thin triangles at the poles)"},
     {"-q, --quiet", "no progress bar"},
     {"--tsv", "print the summary as one line of tab-separated key=value"},
     {"--binary, --ascii", "the outputs' encoding for PLY and STL (default: the input's, else "
@@ -382,10 +385,8 @@ int on_progress(void *user, double fraction, const char *stage) {
 }
 
 MeshData generate(const std::string &shape) {
-    if (shape == "box") return mdn::tools::box(24, 1.0);
-    if (shape == "sphere") return mdn::tools::icosphere(4, 1.0);
-    if (shape == "torus") return mdn::tools::torus(1.0, 0.35, 96, 36);
-    fail("unknown shape '" + shape + "' (box, sphere, torus)");
+    if (std::optional<MeshData> mesh = mdn::tools::generated_shape(shape)) return *mesh;
+    fail("unknown shape '" + shape + "' (box, sphere, torus, uvsphere)");
 }
 
 // Everything the command line asks for.
@@ -438,8 +439,10 @@ Request parse(int argc, char **argv) {
                 r.noise_direction = mdn::tools::NoiseDirection::Isotropic;
             else if (d == "normal")
                 r.noise_direction = mdn::tools::NoiseDirection::Normal;
+            else if (d == "scanner")
+                r.noise_direction = mdn::tools::NoiseDirection::Scanner;
             else
-                fail("--noise-direction expects isotropic or normal, got '" + d + "'");
+                fail("--noise-direction expects isotropic, normal or scanner, got '" + d + "'");
         } else if (arg == "--subdivide")
             r.subdivisions = static_cast<int>(parse_integer(flag, value(), 0, 8));
         else if (arg == "--seed")
