@@ -31,6 +31,9 @@ HELD_OUT = ["blade", "camel", "cheese", "anchor_dense", "bull", "elephant-with-h
 # (name, method, extra CLI arguments). "default" is the reference of the ratios.
 VARIANTS = [
     ("default", "gradient-nlm", []),
+    ("filter alone (shape prismatic)", "gradient-nlm", ["--shape", "prismatic"]),
+    ("fixed weights (shape freeform)", "gradient-nlm", ["--shape", "freeform"]),
+    ("no fusion solve", "gradient-nlm", ["--fusion_solve", "0"]),
     ("patch similarity on (paper)", "gradient-nlm", ["--patch_similarity", "1"]),
     ("no range term", "gradient-nlm", ["--normal_sigma", "0"]),
     ("no re-projection", "gradient-nlm", ["--reproject", "0"]),

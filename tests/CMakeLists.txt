@@ -36,6 +36,7 @@ mdn_add_cmocka_test(test_comparison_methods)
 mdn_add_cmocka_test(test_robustness)
 mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_tiles)
+mdn_add_cmocka_test(test_fusion)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
 if(TARGET mdn_tools) # one test reads a mesh file
   mdn_add_cmocka_test(test_gradient_nlm)

@@ -26,6 +26,7 @@ double max_deviation(const MeshData &a, const MeshData &b) {
 
 mdn_params *unfiltered() {
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_choice(p, "shape", "prismatic"), MDN_OK);
     assert_int_equal(mdn_params_set_double(p, "search_radius", 0.0), MDN_OK);
     assert_int_equal(mdn_params_set_int(p, "domain_smoothing", 0), MDN_OK);
     assert_int_equal(mdn_params_set_int(p, "reproject", 0), MDN_OK);
@@ -308,6 +309,7 @@ int rounds_of(const MeshData &m, const mdn_params *p) {
 // and on a box under heavy noise they beat three fixed rounds.
 void test_rounds_adapt_to_the_noise(void **) {
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_choice(p, "shape", "prismatic"), MDN_OK);
     const MeshData sphere = mdn::tools::icosphere(4, 1.0);
     const int clean_rounds = rounds_of(sphere, p),
               noisy_rounds = rounds_of(test::noisy(sphere, 0.3, 16), p);

@@ -1,6 +1,7 @@
 #include "api/param_table.hpp"
 
 #include "methods/bilateral.hpp"
+#include "methods/fusion.hpp"
 #include "methods/gradient_nlm.hpp"
 #include "methods/laplacian.hpp"
 #include "methods/taubin.hpp"
@@ -195,12 +196,31 @@ MethodSpec gradient_nlm_row() {
         .flag("preserve_volume", &O::preserve_volume,
               "closed meshes: after each round one common offset along the vertex normals "
               "restores the input's enclosed volume (0 = the paper)")
+        .choice("shape", &O::shape,
+                {{"auto", gradient_nlm::Shape::Auto},
+                 {"freeform", gradient_nlm::Shape::Freeform},
+                 {"prismatic", gradient_nlm::Shape::Prismatic}},
+                "what the surface is: auto (the default: this filter, its first round, Taubin, "
+                "Laplacian and the input fused face by face by a learned model, then one Poisson "
+                "reconstruction from the fused field), freeform (the same candidates with fixed "
+                "weights suited to organic scans) or prismatic (this filter alone, for CAD "
+                "parts; every other parameter here applies to it and to the fusion's filter "
+                "candidate)")
+        .flag("fusion_solve", &O::fusion_solve,
+              "shape auto and freeform: 1 = one Poisson reconstruction with barycenter "
+              "constraints from the fused normals and barycenters; 0 = the candidates' "
+              "positions blended with the weights are the result")
+        .real("noise_level", &O::noise_level, 0, 100,
+              "shape auto: the input's noise in mean edge lengths as the fusion's model reads "
+              "it (one of its features); 0 = measured (mdn_mesh_estimate_noise; tiled runs "
+              "pass the whole mesh's)")
         .common("1 = vertices on open boundaries keep their positions; 0 = they are denoised "
                 "too, sliding along the surface normal and the boundary curve, never across it "
                 "(vertices on non-manifold edges and bow-tie vertices are always fixed)");
-    return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &gradient_nlm::run, rows,
+    return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &fusion::run, rows,
                   {{"paper",
-                    {{"iterations", 3},
+                    {{"shape", 2},
+                     {"iterations", 3},
                      {"patch_similarity", 1},
                      {"preserve_volume", 0},
                      {"fix_boundary", 1},

@@ -2,6 +2,7 @@
 
 #include "core/denoise.hpp"
 #include "geometry/measures.hpp"
+#include "geometry/noise_estimate.hpp"
 #include "methods/gradient_nlm.hpp"
 
 #include <algorithm>
@@ -76,10 +77,10 @@ int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vecto
     Mesh piece = tile_mesh(tile, mesh.positions);
     gradient_nlm::Options options =
         options_of(without_later_domains(scaled_lengths(params, length_scale)));
-    int rounds = 0;
-    options.rounds_taken = &rounds;
+    gradient_nlm::RunRecord record;
+    options.record = &record;
     denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
-    return rounds;
+    return record.rounds;
 }
 
 } // namespace
@@ -120,6 +121,9 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
         plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
     }
     plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params, plan.rounds);
+    if (options.shape == gradient_nlm::Shape::Auto && !(options.noise_level > 0.0) &&
+        mean_edge > 0.0)
+        plan.noise_level = estimate_noise_sigma(mesh, mesh.positions, 1) / mean_edge;
     std::vector<std::uint8_t> folded(static_cast<std::size_t>(options.domain_smoothing), 0);
     for (std::size_t k = 0; k < count; ++k) {
         plan.tiles.push_back(builder.build(cores[k], cores[k + 1], plan.halo_width * mean_edge));
@@ -141,6 +145,7 @@ ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t t
     ParamSet result = scaled_lengths(params, plan.length_scale[tile]);
     if (plan.tiles.size() > 1) result = without_later_domains(result);
     result.set_int("iterations", plan.rounds);
+    if (plan.noise_level > 0.0) result.set_double("noise_level", plan.noise_level);
     if (plan.domain_steps >= 0) {
         result.set_int("domain_smoothing", plan.domain_steps);
         result.set_int("domain_until_unfolded", 0);

@@ -21,6 +21,9 @@ struct TilePlan {
     // fold check; -1 = not pinned (a single tile).
     int domain_steps = -1;
     double halo_width = 0.0; // in mean edge lengths of the whole mesh
+    // The whole mesh's noise in its mean edges, for the fusion's model in every tile (0 = each
+    // measures its own: a single tile, or a noise_level given).
+    double noise_level = 0.0;
 };
 
 // The halo a run with params needs, in mean edge lengths, for `rounds` rounds: per round the

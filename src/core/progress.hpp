@@ -24,10 +24,19 @@ public:
 
     Progress(mdn_progress_fn callback, void *user) : callback_(callback), user_(user) {}
 
-    // The sub-range [begin, end) of the overall fraction that the next reports refer to.
+    // The sub-range [begin, end) of the overall fraction that the next reports refer to (of the
+    // outer range, below).
     void enter(double begin, double end) {
-        begin_ = begin;
-        end_ = end;
+        begin_ = outer_begin_ + (outer_end_ - outer_begin_) * begin;
+        end_ = outer_begin_ + (outer_end_ - outer_begin_) * end;
+    }
+
+    // Makes [begin, end) of the overall fraction the whole range of the next enter() calls, so
+    // that a method run inside another (a fusion's candidates) reports a part of its progress.
+    void set_outer_range(double begin, double end) {
+        outer_begin_ = begin;
+        outer_end_ = end;
+        enter(0.0, 1.0);
     }
 
     // Reports that fraction (0..1) of the current sub-range is done.
@@ -61,6 +70,7 @@ private:
     mdn_progress_fn callback_;
     void *user_;
     double begin_ = 0.0, end_ = 1.0, last_ = 0.0;
+    double outer_begin_ = 0.0, outer_end_ = 1.0;
     const char *stage_ = "prepare"; // before the method's first report
     Clock::time_point last_call_ = Clock::now();
     bool calling_ = false;

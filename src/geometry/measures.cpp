@@ -82,4 +82,30 @@ void vertex_normals(const Mesh &mesh, const Points &positions, int threads, Vec3
     });
 }
 
+bool is_closed(const Mesh &mesh) {
+    for (std::uint8_t flags : mesh.topology.vertex_flags)
+        if (flags & (kVertexBoundary | kVertexNonManifold)) return false;
+    return true;
+}
+
+void restore_volume(const Mesh &mesh, const VertexMask &fixed, double target, int threads,
+                    Points &positions) {
+    Vec3Array normals;
+    vertex_normals(mesh, positions, threads, normals);
+    const double free_area = parallel_sum(threads, mesh.triangle_count(), 0.0, [&](std::int64_t t) {
+        const Triangle &tri = mesh.triangles[static_cast<std::size_t>(t)];
+        const Vec3 p0 = point(positions, tri[0]);
+        const double area =
+            0.5 * (point(positions, tri[1]) - p0).cross(point(positions, tri[2]) - p0).norm();
+        const int free = !fixed[tri[0]] + !fixed[tri[1]] + !fixed[tri[2]];
+        return free * (area / 3.0);
+    });
+    const double volume = signed_volume(mesh, positions, threads);
+    if (!(free_area > 0.0) || !std::isfinite(volume)) return;
+    const double delta = (target - volume) / free_area;
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        if (!fixed[v]) positions.row(v) += delta * normals[v].transpose();
+    });
+}
+
 } // namespace mdn

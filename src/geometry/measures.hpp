@@ -22,6 +22,17 @@ void vertex_normals(const Mesh &mesh, const Points &positions, int threads, Vec3
 // thread count.
 double signed_volume(const Mesh &mesh, const Points &positions, int threads = 1);
 
+// Whether the mesh bounds a volume: no open boundary, nothing non-manifold.
+bool is_closed(const Mesh &mesh);
+
+// One common offset delta along the vertex normals of the vertices not in fixed restores the
+// enclosed volume target: V(delta) = V + delta x (area of the free vertices' stars) to first
+// order. A reconstruction's shrinkage concentrates at sharp edges, which a uniform offset cannot
+// undo exactly, but the total is kept. Leaves positions as they are when they enclose no
+// measurable volume.
+void restore_volume(const Mesh &mesh, const VertexMask &fixed, double target, int threads,
+                    Points &positions);
+
 // Mean distance |a_i - b_i| over the vertices that triangles use.
 double mean_vertex_distance(const Mesh &mesh, const Points &a, const Points &b);
 

@@ -244,7 +244,9 @@ public:
             round_ = it;
             iterate(it, current, begin, span);
             if (!boundary_.empty()) slide_boundary(current);
-            if (volume != 0.0) restore_volume(volume, current);
+            if (volume != 0.0) restore_volume(mesh_, fixed_, volume, threads_, current);
+            if (it == 0 && s_.record && s_.record->keep_first_round)
+                copy_rows(threads_, current, s_.record->first_round);
             if (!adaptive || it + 1 == rounds) continue;
             // Stop once a round no longer lowers the measured noise by the factor stop_ratio:
             // what further rounds remove is shape (organic detail erodes round by round), not
@@ -256,7 +258,10 @@ public:
             }
             noise = left;
         }
-        if (s_.rounds_taken) *s_.rounds_taken = it;
+        if (s_.record) {
+            s_.record->rounds = it;
+            s_.record->input_noise = input_noise;
+        }
         out.swap(current);
     }
 
@@ -266,37 +271,8 @@ private:
         return noise_estimator_->estimate(positions);
     }
 
-    // A closed mesh (no boundary, nothing non-manifold) has a volume worth keeping.
-    bool preserves_volume() const {
-        if (!s_.preserve_volume) return false;
-        for (std::uint8_t flags : mesh_.topology.vertex_flags)
-            if (flags & (kVertexBoundary | kVertexNonManifold)) return false;
-        return true;
-    }
-
-    // One common offset delta along the vertex normals restores the enclosed volume:
-    // V(delta) = V + delta x (area of the free vertices' stars) to first order. The
-    // reconstruction's shrinkage concentrates at sharp edges, which a uniform offset cannot
-    // undo exactly, but the total is kept.
-    void restore_volume(double target, Points &current) const {
-        Vec3Array normals;
-        vertex_normals(mesh_, current, threads_, normals);
-        const double free_area =
-            parallel_sum(threads_, mesh_.triangle_count(), 0.0, [&](std::int64_t t) {
-                const Triangle &tri = mesh_.triangles[static_cast<std::size_t>(t)];
-                const Vec3 p0 = point(current, tri[0]);
-                const double area =
-                    0.5 * (point(current, tri[1]) - p0).cross(point(current, tri[2]) - p0).norm();
-                const int free = !fixed_[tri[0]] + !fixed_[tri[1]] + !fixed_[tri[2]];
-                return free * (area / 3.0);
-            });
-        const double volume = signed_volume(mesh_, current, threads_);
-        if (!(free_area > 0.0) || !std::isfinite(volume)) return;
-        const double delta = (target - volume) / free_area;
-        parallel_for(threads_, mesh_.vertex_count(), [&](int v) {
-            if (!fixed_[v]) current.row(v) += delta * normals[v].transpose();
-        });
-    }
+    // A closed mesh has a volume worth keeping.
+    bool preserves_volume() const { return s_.preserve_volume && is_closed(mesh_); }
 
     // The free boundary vertices with their two neighbours along the boundary (a vertex where
     // several boundary loops meet has more and is left as the solve puts it).

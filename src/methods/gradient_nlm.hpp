@@ -23,6 +23,15 @@ enum class HRule { EdgeSpread = 0, Noise = 1 };
 // round by round but also pulls the normals next to a sharp edge back to their face's plane;
 // the linear fit is unbiased on curved surfaces and keeps the rounding of such edges.
 enum class FieldFit { Mean = 0, Linear = 1 };
+// The surface the default is told it denoises (methods/fusion.hpp).
+enum class Shape { Auto = 0, Freeform = 1, Prismatic = 2 };
+
+struct RunRecord {
+    int rounds = 0;         // rounds made
+    double input_noise = 0; // the input's measured noise (normalised units; 0 = not measured)
+    bool keep_first_round = false;
+    Points first_round; // with keep_first_round: the positions after the first round
+};
 
 struct Options {
     // Rounds of filter + reconstruction (paper: 2-3); 0 = adaptive: after each round the noise
@@ -70,9 +79,21 @@ struct Options {
     // normal and the boundary curve, never across it.
     bool fix_boundary = false;
     int threads = 0; // most threads inside the call; 0 = what the runtime offers
-    // Not a parameter: where run() records the number of rounds it made, so that tiles can be
-    // given the count an adaptive run chooses (api/tiled.cpp); nullptr = not recorded.
-    int *rounds_taken = nullptr;
+    // What the default fuses (methods/fusion.hpp): auto = the learned per-face fusion of several
+    // candidates, freeform and prismatic = fixed settings for a user who knows the surface
+    // (prismatic: this filter alone, the rounds as set above).
+    Shape shape = Shape::Auto;
+    // auto and freeform: reconstruct the fused field by the Poisson solve (false: the blended
+    // positions are the result, the ablation's "no fusion solve").
+    bool fusion_solve = true;
+    // auto: the input's noise as the fusion's model sees it, in mean edges; 0 = measured
+    // (geometry/noise_estimate.hpp). Tiles are given the whole mesh's, so that every tile's
+    // model sees the same.
+    double noise_level = 0.0;
+    // Not a parameter: where run() records what it measured and made, for the fusion (the
+    // first round's result, the input's noise) and for tiles (the rounds an adaptive run
+    // chooses, api/tiled.cpp); nullptr = not recorded.
+    RunRecord *record = nullptr;
 };
 
 // input: n x 3 positions (normalised, core/normalization.hpp); fixed: the vertices that stay;

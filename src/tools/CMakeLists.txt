@@ -49,3 +49,10 @@ if(CGAL_FOUND)
 else()
   message(STATUS "CGAL not found: meshdenoise-eval is not built (apt-get install libcgal-dev)")
 endif()
+
+# The fusion model's training data (bench/train_fusion.py): the library's candidates and face
+# features through its internal headers. Not installed.
+add_executable(meshdenoise_fusion_data fusion_data.cpp)
+set_target_properties(meshdenoise_fusion_data PROPERTIES OUTPUT_NAME meshdenoise-fusion-data)
+target_compile_options(meshdenoise_fusion_data PRIVATE ${MDN_WARNINGS})
+target_link_libraries(meshdenoise_fusion_data PRIVATE mdn_tools mdn_internal meshdenoise_static)

@@ -55,6 +55,12 @@ class GradientNlmParameters(TypedDict, total=False):
     barycenter_weight: float
     #: default 1, in [0, 1]: closed meshes: after each round one common offset along the vertex normals restores the input's enclosed volume (0 = the paper)
     preserve_volume: int
+    #: default auto: what the surface is: auto (the default: this filter, its first round, Taubin, Laplacian and the input fused face by face by a learned model, then one Poisson reconstruction from the fused field), freeform (the same candidates with fixed weights suited to organic scans) or prismatic (this filter alone, for CAD parts; every other parameter here applies to it and to the fusion's filter candidate)
+    shape: Literal['auto', 'freeform', 'prismatic']
+    #: default 1, in [0, 1]: shape auto and freeform: 1 = one Poisson reconstruction with barycenter constraints from the fused normals and barycenters; 0 = the candidates' positions blended with the weights are the result
+    fusion_solve: int
+    #: default 0, in [0, 100]: shape auto: the input's noise in mean edge lengths as the fusion's model reads it (one of its features); 0 = measured (mdn_mesh_estimate_noise; tiled runs pass the whole mesh's)
+    noise_level: float
     #: default 0, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they are denoised too, sliding along the surface normal and the boundary curve, never across it (vertices on non-manifold edges and bow-tie vertices are always fixed)
     fix_boundary: int
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor

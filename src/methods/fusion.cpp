@@ -1,0 +1,348 @@
+// The fused default (fusion.hpp). After the candidates and their weights:
+//  - the fused field: per face t the tangent projector I - m m^T of the unit normal
+//    m = normalise(sum_k w_k(t) n_k(t)), n_k(t) candidate k's face normal;
+//  - Poisson reconstruction with barycenter constraints (Wu et al. 2011, Eqs. 5-9) from the
+//    fused field, on the adapted filter's mesh with its barycenters as the targets, then, on a
+//    closed mesh, the input's volume restored (geometry/measures.hpp).
+// The solve turns a per-face choice of normals into one surface whose positions stay where the
+// filter put them. Measured on the six validation meshes of bench/fusion/training_meshes.txt
+// (sigma 0.1, 0.2, 0.3; isotropic and scanner noise): targets at the barycenters of the blended
+// candidates instead gave 26.03 against 25.56 deg mean normal error (P2S 6% lower), and on a
+// latitude-longitude sphere the smoothers' tangential drift and uneven shrinkage (the Python
+// example: mean distance to the sphere 0.0072 against 0.0024).
+// fusion_solve 0 (the ablation) blends the candidates' positions instead: each vertex with the
+// mean of its faces' weights.
+#include "methods/fusion.hpp"
+
+#include "core/parallel.hpp"
+#include "geometry/face_gradients.hpp"
+#include "geometry/measures.hpp"
+#include "geometry/noise_estimate.hpp"
+#include "methods/fusion_model.hpp"
+#include "methods/laplacian.hpp"
+#include "methods/taubin.hpp"
+#include "solve/poisson_reconstruction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+namespace mdn::fusion {
+namespace {
+
+constexpr double kCandidateShare = 0.85; // of the progress: the candidates; the rest the fusion
+constexpr int kFarFromBoundary = 10;     // rings: the boundary distance feature's cap
+constexpr int kWideSmoothing = 4;        // neighbourhood averages of the second context scale
+
+double angle(const Vec3 &a, const Vec3 &b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
+
+// Twice the area vector of each face, (p1 - p0) x (p2 - p0).
+Vec3 area_vector(const Points &p, const Triangle &t) {
+    const Vec3 p0 = point(p, t[0]);
+    return (point(p, t[1]) - p0).cross(point(p, t[2]) - p0);
+}
+
+// Per face: the unit area-weighted normal of the faces sharing a vertex with it (each counted
+// once per shared vertex), the local reference the face's bending is measured against.
+void frame_normals(const Mesh &mesh, const Points &p, int threads, Vec3Array &out) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    Vec3Array fans(static_cast<std::size_t>(mesh.vertex_count()));
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        Vec3 sum = Vec3::Zero();
+        for (int s = vf.begin(v); s < vf.end(v); ++s)
+            sum += area_vector(p, mesh.triangles[vf.items[s]]);
+        fans[v] = sum;
+    });
+    out.resize(static_cast<std::size_t>(mesh.triangle_count()));
+    parallel_for(threads, mesh.triangle_count(), [&](int t) {
+        const Triangle &tri = mesh.triangles[t];
+        const Vec3 sum = fans[tri[0]] + fans[tri[1]] + fans[tri[2]];
+        const double norm = sum.norm();
+        out[t] = norm > 0.0 ? Vec3(sum / norm) : Vec3::Zero();
+    });
+}
+
+// One neighbourhood average of per-face rows of width columns (source and target distinct):
+// each vertex the mean of its faces' rows, then each face the mean of its corners'.
+void average_over_neighbourhood(const Mesh &mesh, const std::vector<float> &source, int width,
+                                int threads, std::vector<float> &vertex_scratch,
+                                std::vector<float> &target) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    const std::size_t w = static_cast<std::size_t>(width);
+    vertex_scratch.assign(static_cast<std::size_t>(mesh.vertex_count()) * w, 0.0f);
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        float *row = &vertex_scratch[static_cast<std::size_t>(v) * w];
+        const int count = vf.size(v);
+        if (count == 0) return;
+        for (int s = vf.begin(v); s < vf.end(v); ++s) {
+            const float *face = &source[static_cast<std::size_t>(vf.items[s]) * w];
+            for (std::size_t j = 0; j < w; ++j)
+                row[j] += face[j];
+        }
+        for (std::size_t j = 0; j < w; ++j)
+            row[j] /= static_cast<float>(count);
+    });
+    target.resize(source.size());
+    parallel_for(threads, mesh.triangle_count(), [&](int t) {
+        const Triangle &tri = mesh.triangles[t];
+        float *row = &target[static_cast<std::size_t>(t) * w];
+        for (std::size_t j = 0; j < w; ++j)
+            row[j] = (vertex_scratch[tri[0] * w + j] + vertex_scratch[tri[1] * w + j] +
+                      vertex_scratch[tri[2] * w + j]) /
+                     3.0f;
+    });
+}
+
+// Rings from each vertex to the nearest open-boundary vertex, at most kFarFromBoundary.
+std::vector<int> boundary_rings(const Mesh &mesh) {
+    const int n = mesh.vertex_count();
+    std::vector<int> rings(static_cast<std::size_t>(n), kFarFromBoundary);
+    std::deque<int> queue;
+    for (int v = 0; v < n; ++v)
+        if (mesh.topology.is(v, kVertexBoundary)) {
+            rings[v] = 0;
+            queue.push_back(v);
+        }
+    const Adjacency &nb = mesh.topology.vertex_neighbours;
+    while (!queue.empty()) {
+        const int v = queue.front();
+        queue.pop_front();
+        if (rings[v] + 1 >= kFarFromBoundary) continue;
+        for (int s = nb.begin(v); s < nb.end(v); ++s)
+            if (rings[nb.items[s]] > rings[v] + 1) {
+                rings[nb.items[s]] = rings[v] + 1;
+                queue.push_back(nb.items[s]);
+            }
+    }
+    return rings;
+}
+
+// Each vertex the candidates' positions blended with the mean of its faces' weights (fixed and
+// unused vertices stay).
+void blend_positions(const Mesh &mesh, const Candidates &candidates,
+                     const std::vector<double> &weights, const VertexMask &fixed, int threads,
+                     Points &out) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    const Points &input = candidates.positions[kInput];
+    out.resize(mesh.vertex_count(), 3);
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        if (vf.size(v) == 0 || fixed[v]) {
+            out.row(v) = input.row(v);
+            return;
+        }
+        double w[kCandidateCount] = {};
+        for (int s = vf.begin(v); s < vf.end(v); ++s)
+            for (int k = 0; k < kCandidateCount; ++k)
+                w[k] += weights[static_cast<std::size_t>(vf.items[s]) * kCandidateCount + k];
+        Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+        for (int k = 0; k < kCandidateCount; ++k)
+            sum += w[k] * candidates.positions[k].row(v);
+        out.row(v) = sum / static_cast<double>(vf.size(v));
+    });
+}
+
+} // namespace
+
+void face_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out) {
+    out.resize(static_cast<std::size_t>(mesh.triangle_count()));
+    parallel_for(threads, mesh.triangle_count(), [&](int t) {
+        const Vec3 a = area_vector(positions, mesh.triangles[t]);
+        const double norm = a.norm();
+        out[t] = norm > 0.0 ? Vec3(a / norm) : Vec3::Zero();
+    });
+}
+
+void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                     const gradient_nlm::Options &options, Progress &progress, Candidates &out) {
+    const int threads = resolve_threads(options.threads);
+    gradient_nlm::Options adapted = options;
+    adapted.shape = gradient_nlm::Shape::Prismatic;
+    gradient_nlm::RunRecord record;
+    record.keep_first_round = true;
+    adapted.record = &record;
+    progress.set_outer_range(0.0, 0.8 * kCandidateShare);
+    gradient_nlm::run(mesh, input, fixed, adapted, progress, out.positions[kAdapted]);
+    out.positions[kFirstRound].swap(record.first_round);
+    out.rounds = record.rounds;
+    if (options.record) options.record->rounds = record.rounds;
+    const double mean_edge = mean_edge_length(mesh, input, threads);
+    if (options.noise_level > 0.0) {
+        out.noise = options.noise_level;
+    } else {
+        const double noise = record.input_noise > 0.0 ? record.input_noise
+                                                      : estimate_noise_sigma(mesh, input, threads);
+        out.noise = mean_edge > 0.0 ? noise / mean_edge : 0.0;
+    }
+
+    // The smoothers hold the open boundary, as their own defaults do (they would shrink it).
+    VertexMask held = fixed;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        if (mesh.topology.is(v, kVertexBoundary)) held[v] = 1;
+    taubin::Options taubin_options;
+    taubin_options.threads = options.threads;
+    progress.set_outer_range(0.8 * kCandidateShare, 0.9 * kCandidateShare);
+    taubin::run(mesh, input, held, taubin_options, progress, out.positions[kTaubin]);
+    laplacian::Options laplacian_options;
+    laplacian_options.threads = options.threads;
+    progress.set_outer_range(0.9 * kCandidateShare, kCandidateShare);
+    laplacian::run(mesh, input, held, laplacian_options, progress, out.positions[kLaplacian]);
+    copy_rows(threads, input, out.positions[kInput]);
+    progress.set_outer_range(0.0, 1.0);
+}
+
+void face_features(const Mesh &mesh, const Candidates &candidates, int threads,
+                   std::vector<float> &out) {
+    const int m = mesh.triangle_count();
+    const Points &input = candidates.positions[kInput];
+    std::array<Vec3Array, kCandidateCount> normals;
+    for (int k = 0; k < kCandidateCount; ++k)
+        face_normals(mesh, candidates.positions[k], threads, normals[k]);
+    Vec3Array input_frames, adapted_frames, taubin_frames;
+    frame_normals(mesh, input, threads, input_frames);
+    frame_normals(mesh, candidates.positions[kAdapted], threads, adapted_frames);
+    frame_normals(mesh, candidates.positions[kTaubin], threads, taubin_frames);
+    const double mean_edge = mean_edge_length(mesh, input, threads);
+    const double inverse_edge = mean_edge > 0.0 ? 1.0 / mean_edge : 0.0;
+    const Points &adapted = candidates.positions[kAdapted];
+    const double mean_area =
+        parallel_sum(
+            threads, m, 0.0,
+            [&](std::int64_t t) {
+                return area_vector(adapted, mesh.triangles[static_cast<std::size_t>(t)]).norm();
+            }) /
+        std::max(m, 1);
+
+    const std::size_t local_width = kLocalFeatures;
+    std::vector<float> local(static_cast<std::size_t>(m) * local_width);
+    parallel_for(threads, m, [&](int t) {
+        float *f = &local[static_cast<std::size_t>(t) * local_width];
+        int j = 0;
+        for (int k = kAdapted; k < kCandidateCount; ++k)
+            f[j++] = static_cast<float>(angle(normals[k][t], normals[kInput][t]));
+        for (int a = kAdapted; a < kCandidateCount; ++a)
+            for (int b = a + 1; b < kCandidateCount; ++b)
+                f[j++] = static_cast<float>(angle(normals[a][t], normals[b][t]));
+        f[j++] = static_cast<float>(angle(normals[kInput][t], input_frames[t]));
+        f[j++] = static_cast<float>(angle(normals[kAdapted][t], adapted_frames[t]));
+        f[j++] = static_cast<float>(angle(normals[kTaubin][t], taubin_frames[t]));
+        const Triangle &tri = mesh.triangles[t];
+        for (int k = kAdapted; k < kCandidateCount; ++k) {
+            double moved = 0.0;
+            for (int c = 0; c < 3; ++c)
+                moved += (candidates.positions[k].row(tri[c]) - input.row(tri[c])).norm();
+            f[j++] = static_cast<float>(moved / 3.0 * inverse_edge);
+        }
+        const double area = area_vector(adapted, tri).norm();
+        f[j++] = static_cast<float>(mean_area > 0.0 && area > 0.0
+                                        ? std::clamp(std::log(area / mean_area), -5.0, 5.0)
+                                        : -5.0);
+    });
+
+    std::vector<float> near, wide, scratch, next;
+    average_over_neighbourhood(mesh, local, kLocalFeatures, threads, scratch, near);
+    wide = near;
+    for (int pass = 1; pass < kWideSmoothing; ++pass) {
+        average_over_neighbourhood(mesh, wide, kLocalFeatures, threads, scratch, next);
+        wide.swap(next);
+    }
+    const std::vector<int> rings = boundary_rings(mesh);
+
+    out.resize(static_cast<std::size_t>(m) * kFeatureCount);
+    parallel_for(threads, m, [&](int t) {
+        const std::size_t at = static_cast<std::size_t>(t);
+        float *f = &out[at * kFeatureCount];
+        std::copy_n(&local[at * local_width], kLocalFeatures, f);
+        std::copy_n(&near[at * local_width], kLocalFeatures, f + kLocalFeatures);
+        std::copy_n(&wide[at * local_width], kLocalFeatures, f + 2 * kLocalFeatures);
+        const Triangle &tri = mesh.triangles[t];
+        const int boundary = std::min({rings[tri[0]], rings[tri[1]], rings[tri[2]]});
+        f[3 * kLocalFeatures] = static_cast<float>(candidates.noise);
+        f[3 * kLocalFeatures + 1] = static_cast<float>(candidates.rounds);
+        f[3 * kLocalFeatures + 2] = static_cast<float>(boundary) / kFarFromBoundary;
+    });
+}
+
+void fusion_weights(const std::vector<float> &features, gradient_nlm::Shape shape, int threads,
+                    std::vector<double> &out) {
+    const fusion_model::Model &model = fusion_model::kModel;
+    const int m = static_cast<int>(features.size() / kFeatureCount);
+    out.resize(static_cast<std::size_t>(m) * kCandidateCount);
+    if (shape == gradient_nlm::Shape::Freeform) {
+        double fixed[kCandidateCount];
+        fusion_model::softmax(model.freeform, kCandidateCount, fixed);
+        for (int t = 0; t < m; ++t)
+            std::copy_n(fixed, kCandidateCount,
+                        &out[static_cast<std::size_t>(t) * kCandidateCount]);
+        return;
+    }
+    parallel_for(threads, m, [&](int t) {
+        const std::size_t at = static_cast<std::size_t>(t);
+        fusion_model::evaluate(model, &features[at * kFeatureCount], &out[at * kCandidateCount]);
+    });
+}
+
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+         const gradient_nlm::Options &options, Progress &progress, Points &out) {
+    if (options.shape == gradient_nlm::Shape::Prismatic) {
+        gradient_nlm::run(mesh, input, fixed, options, progress, out);
+        return;
+    }
+    const int threads = resolve_threads(options.threads);
+    const int m = mesh.triangle_count();
+    Candidates candidates;
+    make_candidates(mesh, input, fixed, options, progress, candidates);
+    progress.set_outer_range(kCandidateShare, 1.0);
+    progress.enter(0.0, 0.3);
+    progress.report(0.0, "fuse");
+    std::vector<double> weights;
+    {
+        std::vector<float> features;
+        if (options.shape == gradient_nlm::Shape::Auto)
+            face_features(mesh, candidates, threads, features);
+        else
+            features.resize(static_cast<std::size_t>(m) * kFeatureCount);
+        fusion_weights(features, options.shape, threads, weights);
+    }
+    std::array<Vec3Array, kCandidateCount> normals;
+    for (int k = 0; k < kCandidateCount; ++k)
+        face_normals(mesh, candidates.positions[k], threads, normals[k]);
+
+    // The fused field, per face.
+    Mat3Array field(static_cast<std::size_t>(m));
+    parallel_for(threads, m, [&](int t) {
+        const double *w = &weights[static_cast<std::size_t>(t) * kCandidateCount];
+        Vec3 normal = Vec3::Zero();
+        for (int k = 0; k < kCandidateCount; ++k)
+            normal += w[k] * normals[k][t];
+        const double norm = normal.norm();
+        normal = norm > 0.0 ? Vec3(normal / norm) : normals[kAdapted][t];
+        field[t] = Mat3::Identity() - normal * normal.transpose();
+    });
+
+    progress.enter(0.3, 1.0);
+    progress.report(0.0, "solve");
+    if (options.fusion_solve) {
+        // The adapted filter's mesh is the domain, its barycenters the targets and its
+        // positions the start: the fused normals decide the shape, the filter's positions
+        // anchor it (the smoothers' positions drift along the surface and shrink it unevenly).
+        const Points &adapted = candidates.positions[kAdapted];
+        PoissonReconstruction poisson(mesh, fixed, input, options.barycenter_weight,
+                                      options.formulation,
+                                      {options.solver, options.solver_tolerance, threads});
+        FaceGradients domain;
+        compute_face_gradients(mesh, adapted, threads, domain);
+        poisson.set_domain(domain);
+        Points divergence_field;
+        divergence(mesh, domain, field, threads, divergence_field);
+        poisson.solve(divergence_field, domain.barycenters, adapted, out,
+                      [&](double fraction) { progress.report(fraction, "solve"); });
+    } else {
+        blend_positions(mesh, candidates, weights, fixed, threads, out);
+    }
+    if (options.preserve_volume && is_closed(mesh))
+        restore_volume(mesh, fixed, signed_volume(mesh, input, threads), threads, out);
+    progress.report(1.0, "solve");
+    progress.set_outer_range(0.0, 1.0);
+}
+
+} // namespace mdn::fusion

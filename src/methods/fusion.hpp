@@ -1,0 +1,68 @@
+// The default of gradient-nlm (shape auto): several cheap candidate denoisings of the same
+// input, a small learned model (methods/fusion_model.hpp) that weighs them face by face from what
+// the input and the candidates show, and the paper's Poisson reconstruction with barycenter
+// constraints (solve/poisson_reconstruction.hpp) from the fused field. The filters fail in
+// different places (the adapted filter rounds organic detail, Taubin and Laplacian blur sharp
+// edges), so a per-region choice beats every one of them; the model learns that choice from
+// examples (bench/train_fusion.py), never from the benchmark meshes.
+#pragma once
+
+#include "core/mesh.hpp"
+#include "core/progress.hpp"
+#include "methods/gradient_nlm.hpp"
+
+#include <array>
+#include <vector>
+
+namespace mdn::fusion {
+
+// The candidates, in the model's order.
+enum Candidate : int {
+    kInput = 0,  // the input itself: what a clean region wants
+    kAdapted,    // gradient-nlm with adaptive rounds (shape prismatic)
+    kFirstRound, // its first round, a by-product
+    kTaubin,     // Taubin's lambda|mu smoothing at its defaults
+    kLaplacian,  // Laplacian smoothing at its defaults
+    kCandidateCount
+};
+
+struct Candidates {
+    std::array<Points, kCandidateCount> positions;
+    double noise = 0.0; // the input's measured noise, in mean edges
+    int rounds = 0;     // the rounds the adapted filter made
+};
+
+// Runs every candidate on input (normalised coordinates; fixed as for any method, and the
+// smoothing candidates also hold the open boundary, as their own defaults do). Progress: the
+// whole of progress's current outer range.
+void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                     const gradient_nlm::Options &options, Progress &progress, Candidates &out);
+
+// What the model sees of a face: angles between the candidates' normals and the input's, the
+// candidates' disagreement, the local bending of the input and of two candidates, how far each
+// candidate moved the corners (mean edges), the face's size; those averaged over two
+// neighbourhoods (about 2 and 5 rings); the measured noise, the rounds made and the distance to
+// an open boundary. Angles in radians, lengths in mean edges: invariant to rotation and scale.
+constexpr int kLocalFeatures = 18;
+constexpr int kFeatureCount = 3 * kLocalFeatures + 3;
+
+// Per face kFeatureCount values, face t's at out[t * kFeatureCount ...]. Deterministic for any
+// thread count.
+void face_features(const Mesh &mesh, const Candidates &candidates, int threads,
+                   std::vector<float> &out);
+
+// Per face kCandidateCount weights summing to 1 (face t's at t * kCandidateCount): the model's
+// for shape auto, a fixed vector for freeform.
+void fusion_weights(const std::vector<float> &features, gradient_nlm::Shape shape, int threads,
+                    std::vector<double> &out);
+
+// Per face unit normals of positions (a face without area: zero).
+void face_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out);
+
+// The gradient-nlm method with its shape: prismatic runs the filter alone
+// (gradient_nlm::run); auto and freeform fuse the candidates and reconstruct. Shapes and
+// conventions as gradient_nlm::run.
+void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
+         const gradient_nlm::Options &options, Progress &progress, Points &out);
+
+} // namespace mdn::fusion
