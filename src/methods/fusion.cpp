@@ -5,11 +5,11 @@
 //    fused field, on the adapted filter's mesh with its barycenters as the targets, then, on a
 //    closed mesh, the input's volume restored (geometry/measures.hpp).
 // The solve turns a per-face choice of normals into one surface whose positions stay where the
-// filter put them. Measured on the six validation meshes of bench/fusion/training_meshes.txt
-// (sigma 0.1, 0.2, 0.3; isotropic and scanner noise): targets at the barycenters of the blended
-// candidates instead gave 26.03 against 25.56 deg mean normal error (P2S 6% lower), and on a
-// latitude-longitude sphere the smoothers' tangential drift and uneven shrinkage (the Python
-// example: mean distance to the sphere 0.0072 against 0.0024).
+// filter put them. The alternative, the blended candidates' mesh and barycenters, measured the
+// same on the six validation meshes of bench/fusion/training_meshes.txt (sigma 0.1, 0.2, 0.3,
+// isotropic and scanner noise, 36 cases: normal error ratio 1.000, P2S 0.984), but on a
+// latitude-longitude sphere the smoothers' tangential drift and uneven shrinkage stay in it
+// (the Python example: mean distance to the sphere 0.0072 against 0.0024).
 // fusion_solve 0 (the ablation) blends the candidates' positions instead: each vertex with the
 // mean of its faces' weights.
 #include "methods/fusion.hpp"
