@@ -22,23 +22,30 @@ void test_inference_matches_training_framework(void **) {
     double worst = 0.0;
     for (int f = 0; f < kReferenceFaces; ++f) {
         double weights[mdn::fusion::kCandidateCount];
-        mdn::fusion_model::evaluate(model, &kReferenceFeatures[f * model.inputs], weights);
+        mdn::fusion_model::evaluate(model, &kReferenceFeatures[f * model.inputs], 1, weights);
         for (int k = 0; k < model.outputs; ++k)
             worst =
                 std::max(worst, std::abs(weights[k] - kReferenceWeights[f * model.outputs + k]));
     }
+    // All at once, as the default evaluates blocks of faces.
+    std::vector<double> block(static_cast<std::size_t>(kReferenceFaces) * model.outputs);
+    mdn::fusion_model::evaluate(model, kReferenceFeatures, kReferenceFaces, block.data());
+    for (std::size_t i = 0; i < block.size(); ++i)
+        worst = std::max(worst, std::abs(block[i] - kReferenceWeights[i]));
     print_message("largest difference from torch: %.3g\n", worst);
     assert_true(worst <= 1e-6);
 }
 
-std::vector<float> features_of(const MeshData &data) {
+mdn::fusion::FaceFeatures features_of(const MeshData &data) {
     const mdn::Mesh mesh = test::to_mesh(data);
     const mdn::VertexMask fixed = mdn::fixed_vertices(mesh.topology, false);
     mdn::Progress progress(nullptr, nullptr);
     mdn::fusion::Candidates candidates;
     mdn::fusion::make_candidates(mesh, mesh.positions, fixed, {}, progress, candidates);
-    std::vector<float> features;
-    mdn::fusion::face_features(mesh, candidates, 2, features);
+    mdn::fusion::CandidateNormals normals;
+    mdn::fusion::candidate_normals(mesh, candidates, 2, normals);
+    mdn::fusion::FaceFeatures features;
+    mdn::fusion::face_features(mesh, candidates, normals, 2, features);
     return features;
 }
 
@@ -55,11 +62,16 @@ void test_features_invariant_and_weights_a_partition(void **) {
         for (int c = 0; c < 3; ++c)
             moved.xyz[3 * v + c] = q[c];
     }
-    const std::vector<float> a = features_of(noisy), b = features_of(moved);
-    assert_int_equal(a.size(), b.size());
+    const mdn::fusion::FaceFeatures a = features_of(noisy), b = features_of(moved);
+    assert_int_equal(a.face_count(), b.face_count());
     double worst = 0.0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        worst = std::max(worst, static_cast<double>(std::abs(a[i] - b[i])));
+    for (int t = 0; t < a.face_count(); ++t) {
+        float row_a[mdn::fusion::kFeatureCount], row_b[mdn::fusion::kFeatureCount];
+        a.row(t, row_a);
+        b.row(t, row_b);
+        for (int i = 0; i < mdn::fusion::kFeatureCount; ++i)
+            worst = std::max(worst, static_cast<double>(std::abs(row_a[i] - row_b[i])));
+    }
     print_message("largest feature difference after rotation and scaling: %.3g\n", worst);
     assert_true(worst < 2e-3);
     std::vector<double> weights;

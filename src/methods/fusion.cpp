@@ -33,6 +33,7 @@ namespace {
 constexpr double kCandidateShare = 0.85; // of the progress: the candidates; the rest the fusion
 constexpr int kFarFromBoundary = 10;     // rings: the boundary distance feature's cap
 constexpr int kWideSmoothing = 4;        // neighbourhood averages of the second context scale
+constexpr int kModelBlock = 128;         // faces a matrix product of the model takes
 
 double angle(const Vec3 &a, const Vec3 &b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
 
@@ -190,17 +191,27 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     progress.set_outer_range(0.0, 1.0);
 }
 
-void face_features(const Mesh &mesh, const Candidates &candidates, int threads,
-                   std::vector<float> &out) {
+void candidate_normals(const Mesh &mesh, const Candidates &candidates, int threads,
+                       CandidateNormals &out) {
+    for (int k = 0; k < kCandidateCount; ++k)
+        face_normals(mesh, candidates.positions[k], threads, out[k]);
+}
+
+void FaceFeatures::row(int t, float *out) const {
+    const std::size_t at = static_cast<std::size_t>(t) * kLocalFeatures;
+    std::copy_n(&local[at], kLocalFeatures, out);
+    std::copy_n(&near[at], kLocalFeatures, out + kLocalFeatures);
+    std::copy_n(&wide[at], kLocalFeatures, out + 2 * kLocalFeatures);
+    out[3 * kLocalFeatures] = noise;
+    out[3 * kLocalFeatures + 1] = rounds;
+    out[3 * kLocalFeatures + 2] = static_cast<float>(boundary[static_cast<std::size_t>(t)]) /
+                                  static_cast<float>(kFarFromBoundary);
+}
+
+void face_features(const Mesh &mesh, const Candidates &candidates, const CandidateNormals &normals,
+                   int threads, FaceFeatures &out) {
     const int m = mesh.triangle_count();
     const Points &input = candidates.positions[kInput];
-    std::array<Vec3Array, kCandidateCount> normals;
-    for (int k = 0; k < kCandidateCount; ++k)
-        face_normals(mesh, candidates.positions[k], threads, normals[k]);
-    Vec3Array input_frames, adapted_frames, taubin_frames;
-    frame_normals(mesh, input, threads, input_frames);
-    frame_normals(mesh, candidates.positions[kAdapted], threads, adapted_frames);
-    frame_normals(mesh, candidates.positions[kTaubin], threads, taubin_frames);
     const double mean_edge = mean_edge_length(mesh, input, threads);
     const double inverse_edge = mean_edge > 0.0 ? 1.0 / mean_edge : 0.0;
     const Points &adapted = candidates.positions[kAdapted];
@@ -213,59 +224,59 @@ void face_features(const Mesh &mesh, const Candidates &candidates, int threads,
         std::max(m, 1);
 
     const std::size_t local_width = kLocalFeatures;
-    std::vector<float> local(static_cast<std::size_t>(m) * local_width);
-    parallel_for(threads, m, [&](int t) {
-        float *f = &local[static_cast<std::size_t>(t) * local_width];
-        int j = 0;
-        for (int k = kAdapted; k < kCandidateCount; ++k)
-            f[j++] = static_cast<float>(angle(normals[k][t], normals[kInput][t]));
-        for (int a = kAdapted; a < kCandidateCount; ++a)
-            for (int b = a + 1; b < kCandidateCount; ++b)
-                f[j++] = static_cast<float>(angle(normals[a][t], normals[b][t]));
-        f[j++] = static_cast<float>(angle(normals[kInput][t], input_frames[t]));
-        f[j++] = static_cast<float>(angle(normals[kAdapted][t], adapted_frames[t]));
-        f[j++] = static_cast<float>(angle(normals[kTaubin][t], taubin_frames[t]));
-        const Triangle &tri = mesh.triangles[t];
-        for (int k = kAdapted; k < kCandidateCount; ++k) {
-            double moved = 0.0;
-            for (int c = 0; c < 3; ++c)
-                moved += (candidates.positions[k].row(tri[c]) - input.row(tri[c])).norm();
-            f[j++] = static_cast<float>(moved / 3.0 * inverse_edge);
-        }
-        const double area = area_vector(adapted, tri).norm();
-        f[j++] = static_cast<float>(mean_area > 0.0 && area > 0.0
-                                        ? std::clamp(std::log(area / mean_area), -5.0, 5.0)
-                                        : -5.0);
-    });
+    out.local.resize(static_cast<std::size_t>(m) * local_width);
+    {
+        Vec3Array input_frames, adapted_frames, taubin_frames;
+        frame_normals(mesh, input, threads, input_frames);
+        frame_normals(mesh, adapted, threads, adapted_frames);
+        frame_normals(mesh, candidates.positions[kTaubin], threads, taubin_frames);
+        parallel_for(threads, m, [&](int t) {
+            float *f = &out.local[static_cast<std::size_t>(t) * local_width];
+            int j = 0;
+            for (int k = kAdapted; k < kCandidateCount; ++k)
+                f[j++] = static_cast<float>(angle(normals[k][t], normals[kInput][t]));
+            for (int a = kAdapted; a < kCandidateCount; ++a)
+                for (int b = a + 1; b < kCandidateCount; ++b)
+                    f[j++] = static_cast<float>(angle(normals[a][t], normals[b][t]));
+            f[j++] = static_cast<float>(angle(normals[kInput][t], input_frames[t]));
+            f[j++] = static_cast<float>(angle(normals[kAdapted][t], adapted_frames[t]));
+            f[j++] = static_cast<float>(angle(normals[kTaubin][t], taubin_frames[t]));
+            const Triangle &tri = mesh.triangles[t];
+            for (int k = kAdapted; k < kCandidateCount; ++k) {
+                double moved = 0.0;
+                for (int c = 0; c < 3; ++c)
+                    moved += (candidates.positions[k].row(tri[c]) - input.row(tri[c])).norm();
+                f[j++] = static_cast<float>(moved / 3.0 * inverse_edge);
+            }
+            const double area = area_vector(adapted, tri).norm();
+            f[j++] = static_cast<float>(mean_area > 0.0 && area > 0.0
+                                            ? std::clamp(std::log(area / mean_area), -5.0, 5.0)
+                                            : -5.0);
+        });
+    }
 
-    std::vector<float> near, wide, scratch, next;
-    average_over_neighbourhood(mesh, local, kLocalFeatures, threads, scratch, near);
-    wide = near;
+    std::vector<float> scratch, next;
+    average_over_neighbourhood(mesh, out.local, kLocalFeatures, threads, scratch, out.near);
+    out.wide = out.near;
     for (int pass = 1; pass < kWideSmoothing; ++pass) {
-        average_over_neighbourhood(mesh, wide, kLocalFeatures, threads, scratch, next);
-        wide.swap(next);
+        average_over_neighbourhood(mesh, out.wide, kLocalFeatures, threads, scratch, next);
+        out.wide.swap(next);
     }
     const std::vector<int> rings = boundary_rings(mesh);
-
-    out.resize(static_cast<std::size_t>(m) * kFeatureCount);
+    out.boundary.resize(static_cast<std::size_t>(m));
     parallel_for(threads, m, [&](int t) {
-        const std::size_t at = static_cast<std::size_t>(t);
-        float *f = &out[at * kFeatureCount];
-        std::copy_n(&local[at * local_width], kLocalFeatures, f);
-        std::copy_n(&near[at * local_width], kLocalFeatures, f + kLocalFeatures);
-        std::copy_n(&wide[at * local_width], kLocalFeatures, f + 2 * kLocalFeatures);
         const Triangle &tri = mesh.triangles[t];
-        const int boundary = std::min({rings[tri[0]], rings[tri[1]], rings[tri[2]]});
-        f[3 * kLocalFeatures] = static_cast<float>(candidates.noise);
-        f[3 * kLocalFeatures + 1] = static_cast<float>(candidates.rounds);
-        f[3 * kLocalFeatures + 2] = static_cast<float>(boundary) / kFarFromBoundary;
+        out.boundary[static_cast<std::size_t>(t)] =
+            static_cast<std::uint8_t>(std::min({rings[tri[0]], rings[tri[1]], rings[tri[2]]}));
     });
+    out.noise = static_cast<float>(candidates.noise);
+    out.rounds = static_cast<float>(candidates.rounds);
 }
 
-void fusion_weights(const std::vector<float> &features, gradient_nlm::Shape shape, int threads,
+void fusion_weights(const FaceFeatures &features, gradient_nlm::Shape shape, int threads,
                     std::vector<double> &out) {
     const fusion_model::Model &model = fusion_model::kModel;
-    const int m = static_cast<int>(features.size() / kFeatureCount);
+    const int m = features.face_count();
     out.resize(static_cast<std::size_t>(m) * kCandidateCount);
     if (shape == gradient_nlm::Shape::Freeform) {
         double fixed[kCandidateCount];
@@ -275,9 +286,15 @@ void fusion_weights(const std::vector<float> &features, gradient_nlm::Shape shap
                         &out[static_cast<std::size_t>(t) * kCandidateCount]);
         return;
     }
-    parallel_for(threads, m, [&](int t) {
-        const std::size_t at = static_cast<std::size_t>(t);
-        fusion_model::evaluate(model, &features[at * kFeatureCount], &out[at * kCandidateCount]);
+    // Blocks of kModelBlock faces, the same partition for any thread count.
+    const int blocks = (m + kModelBlock - 1) / kModelBlock;
+    parallel_for(threads, blocks, [&](int b) {
+        const int first = b * kModelBlock, count = std::min(kModelBlock, m - first);
+        float rows[kModelBlock * kFeatureCount];
+        for (int i = 0; i < count; ++i)
+            features.row(first + i, rows + i * kFeatureCount);
+        fusion_model::evaluate(model, rows, count,
+                               &out[static_cast<std::size_t>(first) * kCandidateCount]);
     });
 }
 
@@ -294,18 +311,17 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     progress.set_outer_range(kCandidateShare, 1.0);
     progress.enter(0.0, 0.3);
     progress.report(0.0, "fuse");
+    CandidateNormals normals;
+    candidate_normals(mesh, candidates, threads, normals);
     std::vector<double> weights;
     {
-        std::vector<float> features;
+        FaceFeatures features;
         if (options.shape == gradient_nlm::Shape::Auto)
-            face_features(mesh, candidates, threads, features);
+            face_features(mesh, candidates, normals, threads, features);
         else
-            features.resize(static_cast<std::size_t>(m) * kFeatureCount);
+            features.boundary.resize(static_cast<std::size_t>(m));
         fusion_weights(features, options.shape, threads, weights);
     }
-    std::array<Vec3Array, kCandidateCount> normals;
-    for (int k = 0; k < kCandidateCount; ++k)
-        face_normals(mesh, candidates.positions[k], threads, normals[k]);
 
     // The fused field, per face.
     Mat3Array field(static_cast<std::size_t>(m));

@@ -12,6 +12,7 @@
 #include "methods/gradient_nlm.hpp"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace mdn::fusion {
@@ -46,18 +47,33 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
 constexpr int kLocalFeatures = 18;
 constexpr int kFeatureCount = 3 * kLocalFeatures + 3;
 
-// Per face kFeatureCount values, face t's at out[t * kFeatureCount ...]. Deterministic for any
-// thread count.
-void face_features(const Mesh &mesh, const Candidates &candidates, int threads,
-                   std::vector<float> &out);
+// The features of every face, kept as their parts (a face's row is gathered when the model
+// reads it: at scan size the rows themselves would be the run's largest array).
+struct FaceFeatures {
+    std::vector<float> local, near, wide; // kLocalFeatures a face each
+    std::vector<std::uint8_t> boundary;   // rings to an open boundary, at most 10
+    float noise = 0.0f, rounds = 0.0f;
 
-// Per face kCandidateCount weights summing to 1 (face t's at t * kCandidateCount): the model's
-// for shape auto, a fixed vector for freeform.
-void fusion_weights(const std::vector<float> &features, gradient_nlm::Shape shape, int threads,
-                    std::vector<double> &out);
+    int face_count() const { return static_cast<int>(boundary.size()); }
+    // Face t's kFeatureCount values, the model's input order.
+    void row(int t, float *out) const;
+};
 
 // Per face unit normals of positions (a face without area: zero).
 void face_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out);
+
+using CandidateNormals = std::array<Vec3Array, kCandidateCount>;
+void candidate_normals(const Mesh &mesh, const Candidates &candidates, int threads,
+                       CandidateNormals &out);
+
+// Deterministic for any thread count. normals: candidate_normals of candidates.
+void face_features(const Mesh &mesh, const Candidates &candidates, const CandidateNormals &normals,
+                   int threads, FaceFeatures &out);
+
+// Per face kCandidateCount weights summing to 1 (face t's at t * kCandidateCount): the model's
+// for shape auto, a fixed vector for freeform (features unused, only its face count).
+void fusion_weights(const FaceFeatures &features, gradient_nlm::Shape shape, int threads,
+                    std::vector<double> &out);
 
 // The gradient-nlm method with its shape: prismatic runs the filter alone
 // (gradient_nlm::run); auto and freeform fuse the candidates and reconstruct. Shapes and

@@ -1,5 +1,7 @@
 #include "methods/fusion_model.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,23 +16,24 @@ void softmax(const double *logits, int count, double *weights) {
         weights[k] /= total;
 }
 
-void evaluate(const Model &model, const float *features, double *weights) {
-    double a[kMostUnits], b[kMostUnits];
-    for (int i = 0; i < model.inputs; ++i)
-        a[i] = (static_cast<double>(features[i]) - model.mean[i]) * model.scale[i];
-    double *in = a, *out = b;
+void evaluate(const Model &model, const float *features, int count, double *weights) {
+    using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Matrix units(count, model.inputs);
+    for (int f = 0; f < count; ++f)
+        for (int i = 0; i < model.inputs; ++i)
+            units(f, i) = (static_cast<double>(features[f * model.inputs + i]) - model.mean[i]) *
+                          model.scale[i];
     for (int l = 0; l < model.layer_count; ++l) {
         const Layer &layer = model.layers[l];
-        for (int o = 0; o < layer.outputs; ++o) {
-            const double *row = layer.weights + o * layer.inputs;
-            double sum = layer.bias[o];
-            for (int i = 0; i < layer.inputs; ++i)
-                sum += row[i] * in[i];
-            out[o] = l + 1 < model.layer_count ? std::max(sum, 0.0) : sum;
-        }
-        std::swap(in, out);
+        const Eigen::Map<const Matrix> w(layer.weights, layer.outputs, layer.inputs);
+        const Eigen::Map<const Eigen::RowVectorXd> bias(layer.bias, layer.outputs);
+        Matrix next = units * w.transpose();
+        next.rowwise() += bias;
+        if (l + 1 < model.layer_count) next = next.cwiseMax(0.0);
+        units.swap(next);
     }
-    softmax(in, model.outputs, weights);
+    for (int f = 0; f < count; ++f)
+        softmax(units.row(f).data(), model.outputs, weights + f * model.outputs);
 }
 
 } // namespace mdn::fusion_model

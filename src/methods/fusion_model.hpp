@@ -26,12 +26,11 @@ struct Model {
 
 extern const Model kModel;
 
-// The most units of any layer (scratch sizes).
-constexpr int kMostUnits = 64;
-
-// weights: model.outputs values summing to 1, the softmax of the last layer. features:
-// model.inputs.
-void evaluate(const Model &model, const float *features, double *weights);
+// The weights of count faces: features holds model.inputs values a face, weights receives
+// model.outputs a face, summing to 1 (the softmax of the last layer). Each layer is one matrix
+// product over the faces, so callers pass blocks of faces (a fixed partition into blocks gives
+// the same bits every time).
+void evaluate(const Model &model, const float *features, int count, double *weights);
 
 // The softmax of logits (count values) into weights.
 void softmax(const double *logits, int count, double *weights);

@@ -74,18 +74,20 @@ int main(int argc, char **argv) {
         mdn::Progress progress(nullptr, nullptr);
         mdn::fusion::Candidates candidates;
         mdn::fusion::make_candidates(mesh, input, fixed, options, progress, candidates);
-        std::vector<float> features;
-        mdn::fusion::face_features(mesh, candidates, threads, features);
+        mdn::fusion::CandidateNormals normals;
+        mdn::fusion::candidate_normals(mesh, candidates, threads, normals);
+        mdn::fusion::FaceFeatures features;
+        mdn::fusion::face_features(mesh, candidates, normals, threads, features);
 
         std::ofstream out(argv[5], std::ios::binary);
         const std::int32_t header[3] = {mesh.triangle_count(), mdn::fusion::kFeatureCount,
                                         mdn::fusion::kCandidateCount};
         out.write(reinterpret_cast<const char *>(header), sizeof header);
-        out.write(reinterpret_cast<const char *>(features.data()),
-                  static_cast<std::streamsize>(features.size() * sizeof(float)));
-        std::array<mdn::Vec3Array, mdn::fusion::kCandidateCount> normals;
-        for (int k = 0; k < mdn::fusion::kCandidateCount; ++k)
-            mdn::fusion::face_normals(mesh, candidates.positions[k], threads, normals[k]);
+        float row[mdn::fusion::kFeatureCount];
+        for (int t = 0; t < mesh.triangle_count(); ++t) {
+            features.row(t, row);
+            out.write(reinterpret_cast<const char *>(row), sizeof row);
+        }
         for (int t = 0; t < mesh.triangle_count(); ++t)
             for (int k = 0; k < mdn::fusion::kCandidateCount; ++k)
                 for (int c = 0; c < 3; ++c) {
