@@ -142,12 +142,18 @@ class Mlp:
     def parameters(self):
         return [p for layer in self.layers for p in layer.parameters()]
 
+    # --ablate: a candidate left out gets no weight (its logit pushed to -inf).
+    dropped = None
+
     def __call__(self, x):
         h = (x - self.mean) * self.scale
         for i, layer in enumerate(self.layers):
             h = layer(h)
             if i + 1 < len(self.layers):
                 h = self.torch.relu(h)
+        if self.dropped is not None:
+            h = h.clone()
+            h[:, self.dropped] = -1e30
         return self.torch.softmax(h, dim=1)
 
 
@@ -243,6 +249,9 @@ def main():
     ap.add_argument("--rate", type=float, default=1e-2, help="Adam's initial learning rate")
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--cache", default=os.path.join(ROOT, ".cache/fusion"))
+    ap.add_argument("--ablate", action="store_true",
+                    help="what each candidate buys: a model trained without each in turn "
+                         "(bench/results/fusion_ablation.md); writes no model")
     ap.add_argument("--untrained", action="store_true",
                     help="write a model that always picks the adapted filter (bootstrapping)")
     args = ap.parse_args()
@@ -264,6 +273,9 @@ def main():
     data_seconds = time.time() - started
     x, n, c, weight = stack(training)
     mean, scale = x.mean(0), 1.0 / np.maximum(x.std(0), 1e-6)
+    if args.ablate:
+        ablate(torch, args, x, n, c, weight, mean, scale, validation)
+        return
     model = Mlp(torch, x.shape[1], args.hidden, n.shape[1], mean, scale)
     tx, tn, tc = torch.tensor(x), torch.tensor(n), torch.tensor(c)
     train(torch, model, model.parameters(), tx, tn, tc, torch.tensor(weight), args.epochs,
@@ -298,6 +310,35 @@ def main():
     write_report(rows, summary, data_seconds, train_seconds, logits)
 
 
+def relative_error(rows):
+    """Mean over the validation cases of (fused error + 0.5 deg) over (the case's best single
+    candidate's + 0.5 deg): 1 = as good as choosing the best candidate for the whole mesh by
+    looking at the clean one, below 1 = better (the loss's weighting, bench/train_fusion.py)."""
+    return np.mean([(fused + 0.5) / (min(each) + 0.5) for _, fused, each, _ in rows])
+
+
+def ablate(torch, args, x, n, c, weight, mean, scale, validation):
+    tensors = [torch.tensor(a) for a in (x, n, c, weight)]
+    lines = ["# What each candidate of the fusion buys", "",
+             "Each row: a model trained as bench/train_fusion.py trains the default's, with one "
+             "candidate left out. Validation (the six meshes never trained on): the fused "
+             "normals' error before the reconstruction, mean of the cases' (error + 0.5 deg) over "
+             "(their best single candidate's + 0.5 deg), and the mean error in degrees. Command: "
+             f"`bench/train_fusion.py --ablate --faces {args.faces} --epochs {args.epochs}`.", "",
+             "| left out | error / best candidate | mean deg |", "|---|---|---|"]
+    for dropped in [None] + list(range(len(CANDIDATES))):
+        model = Mlp(torch, x.shape[1], args.hidden, n.shape[1], mean, scale)
+        model.dropped = dropped
+        train(torch, model, model.parameters(), *tensors[:3], tensors[3], args.epochs,
+              args.batch, args.rate)
+        rows = per_case_errors(torch, model, validation)
+        name = "nothing" if dropped is None else CANDIDATES[dropped]
+        lines.append(f"| {name} | {relative_error(rows):.3f} | {np.mean([r[1] for r in rows]):.2f} |")
+        print(lines[-1], flush=True)
+    with open(os.path.join(ROOT, "bench/results/fusion_ablation.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def write_report(rows, summary, data_seconds, train_seconds, logits):
     lines = ["# The fusion model's training", "", summary, "",
              f"Data {data_seconds:.0f} s, training {train_seconds:.0f} s (2 cores). "
@@ -312,11 +353,13 @@ def write_report(rows, summary, data_seconds, train_seconds, logits):
     fused = np.mean([r[1] for r in rows])
     each = np.mean([r[2] for r in rows], axis=0)
     best = np.mean([min(r[2][1:]) for r in rows])
+    relative = relative_error(rows)
     wins = sum(r[1] <= min(r[2]) for r in rows)
     lines += ["", f"Mean: fused {fused:.3f}, " + ", ".join(
         f"{name} {e:.3f}" for name, e in zip(CANDIDATES, each)) +
         f"; best single denoiser per case {best:.3f}. The fused normals are at or below every "
-        f"candidate in {wins} of {len(rows)} cases.", "",
+        f"candidate in {wins} of {len(rows)} cases; (their error + 0.5 deg) over (the case's best "
+        f"candidate's + 0.5 deg) is {relative:.3f} on average.", "",
         "Freeform weights: " + ", ".join(f"{name} {w:.3f}" for name, w in zip(
             CANDIDATES, np.exp(logits.detach().numpy()) / np.exp(logits.detach().numpy()).sum()))]
     os.makedirs(os.path.dirname(REPORT), exist_ok=True)
