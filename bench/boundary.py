@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Open boundaries: the mean face-normal error of the faces touching a boundary against the
-interior's, with the default (boundary vertices slide along the surface) and with
-fix_boundary 1 (they stay), on meshes with holes. Noise sigma = --level x mean edge, seed 1.
+interior's, with the default (boundary vertices slide along the surface), with
+fix_boundary 1 (they stay) and with the filter alone (shape prismatic), on meshes with holes. Noise sigma = --level x mean edge, seed 1.
 
 usage: bench/boundary.py [--meshes DIR] [--only holes,elephant-with-holes] [--level 0.2]
 """
@@ -44,7 +44,8 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         for name in args.only.split(","):
             files = {k: os.path.join(work, k + ".off") for k in ("clean", "noisy", "out")}
-            for setting, extra in (("default", []), ("fix_boundary 1", ["--fix_boundary", "1"])):
+            for setting, extra in (("default", []), ("fix_boundary 1", ["--fix_boundary", "1"]),
+                                   ("filter alone (shape prismatic)", ["--shape", "prismatic"])):
                 subprocess.run([args.cli, os.path.join(args.meshes, name + ".off"), "--add-noise",
                                 args.level, "--seed", "1", "-q", "--clean-output", files["clean"],
                                 "--noisy-output", files["noisy"], "-o", files["out"]] + extra,
