@@ -15,6 +15,7 @@
 #include "methods/fusion.hpp"
 
 #include "core/parallel.hpp"
+#include "geometry/boundary_slide.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/noise_estimate.hpp"
@@ -355,6 +356,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     } else {
         blend_positions(mesh, candidates, weights, fixed, threads, out);
     }
+    const BoundarySlide boundary(mesh, fixed);
+    if (!boundary.empty()) boundary.apply(input, out);
     if (options.preserve_volume && is_closed(mesh))
         restore_volume(mesh, fixed, signed_volume(mesh, input, threads), threads, out);
     progress.report(1.0, "solve");

@@ -44,6 +44,7 @@
 #include "core/fast_exp.hpp"
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
+#include "geometry/boundary_slide.hpp"
 #include "geometry/face_gradients.hpp"
 #include "geometry/laplacian.hpp"
 #include "geometry/measures.hpp"
@@ -202,14 +203,14 @@ public:
     GradientNlm(const Mesh &mesh, const Points &input, const VertexMask &fixed,
                 const Options &options, Progress &progress)
         : mesh_(mesh), input_(input), s_(options), threads_(resolve_threads(options.threads)),
-          progress_(progress), fixed_(fixed),
+          progress_(progress), fixed_(fixed), boundary_(mesh, fixed),
           poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
                    {s_.solver, s_.solver_tolerance, threads_}),
           patches_(s_.patch_samples, s_.patch_sigma,
                    s_.patch_similarity ? mesh.triangle_count() : 0) {
         for (int i = 0; i < threads_; ++i)
             scratch_.emplace_back(mesh);
-        if (!s_.fix_boundary) find_boundary();
+        if (!s_.fix_boundary) rim_ = rim();
     }
 
     void run(Points &out) {
@@ -243,7 +244,7 @@ public:
                 round_noise_ = measure_noise(current);
             round_ = it;
             iterate(it, current, begin, span);
-            if (!boundary_.empty()) slide_boundary(current);
+            if (!boundary_.empty()) boundary_.apply(input_, current);
             if (volume != 0.0) restore_volume(mesh_, fixed_, volume, threads_, current);
             if (it == 0 && s_.record && s_.record->keep_first_round)
                 copy_rows(threads_, current, s_.record->first_round);
@@ -274,42 +275,12 @@ private:
     // A closed mesh has a volume worth keeping.
     bool preserves_volume() const { return s_.preserve_volume && is_closed(mesh_); }
 
-    // The free boundary vertices with their two neighbours along the boundary (a vertex where
-    // several boundary loops meet has more and is left as the solve puts it).
-    void find_boundary() {
-        const Adjacency &vf = mesh_.topology.vertex_faces, &nb = mesh_.topology.vertex_neighbours;
-        rim_ = fixed_;
-        for (int v = 0; v < mesh_.vertex_count(); ++v) {
-            if (fixed_[v] || !mesh_.topology.is(v, kVertexBoundary)) continue;
-            rim_[v] = 1;
-            int ends[2], found = 0;
-            for (int s = nb.begin(v); s < nb.end(v); ++s) {
-                const int u = nb.items[s];
-                int shared = 0;
-                for (int f = vf.begin(v); f < vf.end(v); ++f) {
-                    const Triangle &t = mesh_.triangles[vf.items[f]];
-                    shared += t[0] == u || t[1] == u || t[2] == u;
-                }
-                if (shared == 1 && found < 2)
-                    ends[found++] = u;
-                else if (shared == 1)
-                    found = 3;
-            }
-            if (found == 2) boundary_.push_back({v, ends[0], ends[1]});
-        }
-    }
-
-    // Boundary vertices move along the surface normal and the boundary curve, not across the
-    // curve: the reconstruction, free at the rim, would otherwise pull it inwards.
-    void slide_boundary(Points &current) const {
-        for (const BoundaryVertex &b : boundary_) {
-            const Vec3 tangent = point(current, b.next) - point(current, b.previous);
-            const Vec3 across = fan_area_vector(mesh_, current, b.vertex).cross(tangent);
-            if (!(across.squaredNorm() > 0.0)) continue;
-            const Vec3 unit = across.normalized();
-            const Vec3 move = point(current, b.vertex) - point(input_, b.vertex);
-            current.row(b.vertex) -= (move.dot(unit) * unit).transpose();
-        }
+    // fixed_ plus the free open-boundary vertices.
+    VertexMask rim() const {
+        VertexMask rim = fixed_;
+        for (int v = 0; v < mesh_.vertex_count(); ++v)
+            if (mesh_.topology.is(v, kVertexBoundary)) rim[v] = 1;
+        return rim;
     }
 
     void stage(double begin, double span, double from, double to) {
@@ -487,10 +458,7 @@ private:
     double range_ = 0.0;       // the normal_sigma of every round
     double round_noise_ = 0.0; // the noise measured on the mesh entering this round
     VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds
-    struct BoundaryVertex {
-        int vertex, previous, next;
-    };
-    std::vector<BoundaryVertex> boundary_;
+    BoundarySlide boundary_;   // the free open-boundary vertices
     PoissonReconstruction poisson_;
     std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;
