@@ -250,7 +250,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count())
     ap.add_argument("--cache", default=os.path.join(ROOT, ".cache/fusion"))
     ap.add_argument("--ablate", action="store_true",
-                    help="what each candidate buys: a model trained without each in turn "
+                    help="what each candidate buys: a model trained once without each "
                          "(bench/results/fusion_ablation.md); writes no model")
     ap.add_argument("--untrained", action="store_true",
                     help="write a model that always picks the adapted filter (bootstrapping)")

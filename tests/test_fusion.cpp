@@ -75,7 +75,7 @@ void test_features_invariant_and_weights_a_partition(void **) {
     print_message("largest feature difference after rotation and scaling: %.3g\n", worst);
     assert_true(worst < 2e-3);
     std::vector<double> weights;
-    mdn::fusion::fusion_weights(a, mdn::gradient_nlm::Shape::Auto, 2, weights);
+    mdn::fusion::fusion_weights(a, 2, weights);
     for (std::size_t t = 0; t < weights.size() / mdn::fusion::kCandidateCount; ++t) {
         double sum = 0.0;
         for (int k = 0; k < mdn::fusion::kCandidateCount; ++k) {

@@ -244,4 +244,10 @@ VertexMask fixed_vertices(const Topology &topology, bool fix_boundary) {
     return fixed;
 }
 
+VertexMask with_open_boundary(const Topology &topology, VertexMask mask) {
+    for (std::size_t v = 0; v < mask.size(); ++v)
+        if (topology.vertex_flags[v] & kVertexBoundary) mask[v] = 1;
+    return mask;
+}
+
 } // namespace mdn

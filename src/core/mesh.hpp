@@ -101,4 +101,8 @@ using VertexMask = std::vector<std::uint8_t>;
 // fix_boundary is set.
 VertexMask fixed_vertices(const Topology &topology, bool fix_boundary);
 
+// mask with every open-boundary vertex set too: what smoothing steps hold that would otherwise
+// shrink the boundary (the domain smoothing, the fusion's smoothing candidates).
+VertexMask with_open_boundary(const Topology &topology, VertexMask mask);
+
 } // namespace mdn

@@ -17,6 +17,30 @@ Vec3 fan_area_vector(const Mesh &mesh, const Points &positions, int v);
 // vertex, deterministic.
 void vertex_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out);
 
+// Per face t, the unit sum of face_vector(f) (a Vec3) over the faces f sharing a vertex with t,
+// or fallback(t) where that sum vanishes: with area-weighted normals, the frame a face's bending
+// is measured against. Summed per vertex first (a face sharing an edge with t counts twice, t
+// three times), so a hub of valence k costs O(k), not O(k^2). Parallel, deterministic.
+template <class FaceVector, class Fallback>
+void fan_normals(const Mesh &mesh, int threads, FaceVector &&face_vector, Fallback &&fallback,
+                 Vec3Array &out) {
+    const Adjacency &vf = mesh.topology.vertex_faces;
+    Vec3Array fans(static_cast<std::size_t>(mesh.vertex_count()));
+    parallel_for(threads, mesh.vertex_count(), [&](int v) {
+        Vec3 sum = Vec3::Zero();
+        for (int s = vf.begin(v); s < vf.end(v); ++s)
+            sum += face_vector(vf.items[s]);
+        fans[v] = sum;
+    });
+    out.resize(static_cast<std::size_t>(mesh.triangle_count()));
+    parallel_for(threads, mesh.triangle_count(), [&](int t) {
+        const Triangle &tri = mesh.triangles[t];
+        const Vec3 sum = fans[tri[0]] + fans[tri[1]] + fans[tri[2]];
+        const double norm = sum.norm();
+        out[t] = norm > 0.0 ? Vec3(sum / norm) : fallback(t);
+    });
+}
+
 // Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for
 // closed, consistently oriented meshes. Parallel over faces with threads, the same for any
 // thread count.

@@ -4,7 +4,7 @@
 //  - Poisson reconstruction with barycenter constraints (Wu et al. 2011, Eqs. 5-9) from the
 //    fused field, on the adapted filter's mesh with its barycenters as the targets, then, on a
 //    closed mesh, the input's volume restored (geometry/measures.hpp).
-// The solve turns a per-face choice of normals into one surface whose positions stay where the
+// The solve makes one surface of a per-face choice of normals, its positions staying where the
 // filter put them. The alternative, the blended candidates' mesh and barycenters, measured the
 // same on the six validation meshes of bench/fusion/training_meshes.txt (sigma 0.1, 0.2, 0.3,
 // isotropic and scanner noise, 36 cases: normal error ratio 1.000, P2S 0.984), but on a
@@ -44,24 +44,12 @@ Vec3 area_vector(const Points &p, const Triangle &t) {
     return (point(p, t[1]) - p0).cross(point(p, t[2]) - p0);
 }
 
-// Per face: the unit area-weighted normal of the faces sharing a vertex with it (each counted
-// once per shared vertex), the local reference the face's bending is measured against.
+// Per face: the unit area-weighted normal of the faces sharing a vertex with it, the local
+// reference the face's bending is measured against (zero where it vanishes).
 void frame_normals(const Mesh &mesh, const Points &p, int threads, Vec3Array &out) {
-    const Adjacency &vf = mesh.topology.vertex_faces;
-    Vec3Array fans(static_cast<std::size_t>(mesh.vertex_count()));
-    parallel_for(threads, mesh.vertex_count(), [&](int v) {
-        Vec3 sum = Vec3::Zero();
-        for (int s = vf.begin(v); s < vf.end(v); ++s)
-            sum += area_vector(p, mesh.triangles[vf.items[s]]);
-        fans[v] = sum;
-    });
-    out.resize(static_cast<std::size_t>(mesh.triangle_count()));
-    parallel_for(threads, mesh.triangle_count(), [&](int t) {
-        const Triangle &tri = mesh.triangles[t];
-        const Vec3 sum = fans[tri[0]] + fans[tri[1]] + fans[tri[2]];
-        const double norm = sum.norm();
-        out[t] = norm > 0.0 ? Vec3(sum / norm) : Vec3::Zero();
-    });
+    fan_normals(
+        mesh, threads, [&](int f) { return area_vector(p, mesh.triangles[f]); },
+        [](int) { return Vec3(Vec3::Zero()); }, out);
 }
 
 // One neighbourhood average of per-face rows of width columns (source and target distinct):
@@ -167,19 +155,17 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     out.positions[kFirstRound].swap(record.first_round);
     out.rounds = record.rounds;
     if (options.record) options.record->rounds = record.rounds;
-    const double mean_edge = mean_edge_length(mesh, input, threads);
+    out.mean_edge = mean_edge_length(mesh, input, threads);
     if (options.noise_level > 0.0) {
         out.noise = options.noise_level;
     } else {
         const double noise = record.input_noise > 0.0 ? record.input_noise
                                                       : estimate_noise_sigma(mesh, input, threads);
-        out.noise = mean_edge > 0.0 ? noise / mean_edge : 0.0;
+        out.noise = out.mean_edge > 0.0 ? noise / out.mean_edge : 0.0;
     }
 
     // The smoothers hold the open boundary, as their own defaults do (they would shrink it).
-    VertexMask held = fixed;
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        if (mesh.topology.is(v, kVertexBoundary)) held[v] = 1;
+    const VertexMask held = with_open_boundary(mesh.topology, fixed);
     taubin::Options taubin_options;
     taubin_options.threads = options.threads;
     progress.set_outer_range(0.8 * kCandidateShare, 0.9 * kCandidateShare);
@@ -213,8 +199,7 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
                    int threads, FaceFeatures &out) {
     const int m = mesh.triangle_count();
     const Points &input = candidates.positions[kInput];
-    const double mean_edge = mean_edge_length(mesh, input, threads);
-    const double inverse_edge = mean_edge > 0.0 ? 1.0 / mean_edge : 0.0;
+    const double inverse_edge = candidates.mean_edge > 0.0 ? 1.0 / candidates.mean_edge : 0.0;
     const Points &adapted = candidates.positions[kAdapted];
     const double mean_area =
         parallel_sum(
@@ -274,19 +259,18 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
     out.rounds = static_cast<float>(candidates.rounds);
 }
 
-void fusion_weights(const FaceFeatures &features, gradient_nlm::Shape shape, int threads,
-                    std::vector<double> &out) {
+void freeform_weights(int faces, std::vector<double> &out) {
+    double fixed[kCandidateCount];
+    fusion_model::softmax(fusion_model::kModel.freeform, kCandidateCount, fixed);
+    out.resize(static_cast<std::size_t>(faces) * kCandidateCount);
+    for (std::size_t at = 0; at < out.size(); at += kCandidateCount)
+        std::copy_n(fixed, kCandidateCount, &out[at]);
+}
+
+void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out) {
     const fusion_model::Model &model = fusion_model::kModel;
     const int m = features.face_count();
     out.resize(static_cast<std::size_t>(m) * kCandidateCount);
-    if (shape == gradient_nlm::Shape::Freeform) {
-        double fixed[kCandidateCount];
-        fusion_model::softmax(model.freeform, kCandidateCount, fixed);
-        for (int t = 0; t < m; ++t)
-            std::copy_n(fixed, kCandidateCount,
-                        &out[static_cast<std::size_t>(t) * kCandidateCount]);
-        return;
-    }
     // Blocks of kModelBlock faces, the same partition for any thread count.
     const int blocks = (m + kModelBlock - 1) / kModelBlock;
     parallel_for(threads, blocks, [&](int b) {
@@ -315,13 +299,12 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     CandidateNormals normals;
     candidate_normals(mesh, candidates, threads, normals);
     std::vector<double> weights;
-    {
+    if (options.shape == gradient_nlm::Shape::Auto) {
         FaceFeatures features;
-        if (options.shape == gradient_nlm::Shape::Auto)
-            face_features(mesh, candidates, normals, threads, features);
-        else
-            features.boundary.resize(static_cast<std::size_t>(m));
-        fusion_weights(features, options.shape, threads, weights);
+        face_features(mesh, candidates, normals, threads, features);
+        fusion_weights(features, threads, weights);
+    } else {
+        freeform_weights(m, weights);
     }
 
     // The fused field, per face.

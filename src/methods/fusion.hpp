@@ -29,8 +29,9 @@ enum Candidate : int {
 
 struct Candidates {
     std::array<Points, kCandidateCount> positions;
-    double noise = 0.0; // the input's measured noise, in mean edges
-    int rounds = 0;     // the rounds the adapted filter made
+    double mean_edge = 0.0; // the input's mean edge length
+    double noise = 0.0;     // the input's measured noise, in mean edges
+    int rounds = 0;         // the rounds the adapted filter made
 };
 
 // Runs every candidate on input (normalised coordinates; fixed as for any method, and the
@@ -71,9 +72,11 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
                    int threads, FaceFeatures &out);
 
 // Per face kCandidateCount weights summing to 1 (face t's at t * kCandidateCount): the model's
-// for shape auto, a fixed vector for freeform (features unused, only its face count).
-void fusion_weights(const FaceFeatures &features, gradient_nlm::Shape shape, int threads,
-                    std::vector<double> &out);
+// (shape auto).
+void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out);
+
+// The same layout with every face given shape freeform's fixed weights.
+void freeform_weights(int faces, std::vector<double> &out);
 
 // The gradient-nlm method with its shape: prismatic runs the filter alone
 // (gradient_nlm::run); auto and freeform fuse the candidates and reconstruct. Shapes and

@@ -77,24 +77,10 @@ struct Scratch {
 };
 
 // Area-weighted mean normal of the faces sharing a vertex with each face: the descriptor frame.
-// Summed per vertex first (a face sharing an edge with t counts twice, t three times), so a hub
-// of valence k costs O(k), not O(k^2).
 void frame_normals(const Mesh &mesh, const FaceGradients &g, int threads, Vec3Array &out) {
-    const Adjacency &vf = mesh.topology.vertex_faces;
-    Vec3Array fans(mesh.vertex_count());
-    parallel_for(threads, mesh.vertex_count(), [&](int v) {
-        Vec3 sum = Vec3::Zero();
-        for (int s = vf.begin(v); s < vf.end(v); ++s)
-            sum += g.areas[vf.items[s]] * g.normals[vf.items[s]];
-        fans[v] = sum;
-    });
-    out.resize(mesh.triangle_count());
-    parallel_for(threads, mesh.triangle_count(), [&](int t) {
-        const Triangle &tri = mesh.triangles[t];
-        const Vec3 sum = fans[tri[0]] + fans[tri[1]] + fans[tri[2]];
-        const double norm = sum.norm();
-        out[t] = norm > 0.0 ? Vec3(sum / norm) : g.normals[t];
-    });
+    fan_normals(
+        mesh, threads, [&](int f) { return Vec3(g.areas[f] * g.normals[f]); },
+        [&](int t) { return g.normals[t]; }, out);
 }
 
 // Faces folded over, of those with counted[t] set (nullptr: all): their normal points away
@@ -203,14 +189,14 @@ public:
     GradientNlm(const Mesh &mesh, const Points &input, const VertexMask &fixed,
                 const Options &options, Progress &progress)
         : mesh_(mesh), input_(input), s_(options), threads_(resolve_threads(options.threads)),
-          progress_(progress), fixed_(fixed), boundary_(mesh, fixed),
+          progress_(progress), fixed_(fixed), rim_(with_open_boundary(mesh.topology, fixed)),
+          boundary_(mesh, fixed),
           poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
                    {s_.solver, s_.solver_tolerance, threads_}),
           patches_(s_.patch_samples, s_.patch_sigma,
                    s_.patch_similarity ? mesh.triangle_count() : 0) {
         for (int i = 0; i < threads_; ++i)
             scratch_.emplace_back(mesh);
-        if (!s_.fix_boundary) rim_ = rim();
     }
 
     void run(Points &out) {
@@ -274,14 +260,6 @@ private:
 
     // A closed mesh has a volume worth keeping.
     bool preserves_volume() const { return s_.preserve_volume && is_closed(mesh_); }
-
-    // fixed_ plus the free open-boundary vertices.
-    VertexMask rim() const {
-        VertexMask rim = fixed_;
-        for (int v = 0; v < mesh_.vertex_count(); ++v)
-            if (mesh_.topology.is(v, kVertexBoundary)) rim[v] = 1;
-        return rim;
-    }
 
     void stage(double begin, double span, double from, double to) {
         progress_.enter(begin + span * from, begin + span * to);
@@ -370,8 +348,7 @@ private:
     }
 
     FaceGradients smoothed_copy(const Points &current) const {
-        return smoothed_domain(mesh_, current, rim_.empty() ? fixed_ : rim_, s_, threads_, nullptr,
-                               nullptr);
+        return smoothed_domain(mesh_, current, rim_, s_, threads_, nullptr, nullptr);
     }
 
     void describe(const FaceGradients &g, const Points &current, double mean_edge) {
@@ -477,9 +454,7 @@ private:
 std::vector<std::uint8_t> domain_fold_checks(const Mesh &mesh, const Points &input,
                                              const VertexMask &fixed, const Options &options,
                                              const std::vector<std::uint8_t> &counted) {
-    VertexMask held = fixed;
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        if (mesh.topology.is(v, kVertexBoundary)) held[v] = 1;
+    const VertexMask held = with_open_boundary(mesh.topology, fixed);
     std::vector<std::uint8_t> folded_before(static_cast<std::size_t>(options.domain_smoothing), 0);
     smoothed_domain(mesh, input, held, options, resolve_threads(options.threads), &counted,
                     &folded_before);
