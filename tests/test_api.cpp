@@ -506,6 +506,73 @@ void test_progress_callback_is_never_reentered(void **) {
     mdn_mesh_destroy(nesting.other);
 }
 
+// A progress callback that tries every call that would change the mesh being denoised (once,
+// at the first report past 10%): each must fail with "mesh is being denoised" and change
+// nothing, and the outer run must end exactly as a run without them.
+struct Intruder {
+    mdn_mesh *mesh = nullptr;
+    const MeshData *replacement = nullptr;
+    bool tried = false;
+    std::vector<mdn_status> statuses;
+    std::vector<std::string> messages;
+};
+
+int intrude(void *user, double fraction, const char *) {
+    Intruder &in = *static_cast<Intruder *>(user);
+    if (in.tried || fraction < 0.1) return 0;
+    in.tried = true;
+    const MeshData &r = *in.replacement;
+    const std::vector<double> weights(r.vertex_count(), 0.5);
+    const std::vector<float> single(r.xyz.begin(), r.xyz.end());
+    const mdn_status statuses[] = {
+        mdn_mesh_set_vertices(in.mesh, r.xyz.data(), r.vertex_count()),
+        mdn_mesh_set_vertices_strided(in.mesh, single.data(), MDN_FLOAT32, 0, r.vertex_count()),
+        mdn_mesh_set_vertex_weights(in.mesh, weights.data(), weights.size()),
+        mdn_mesh_set_vertex_weights(in.mesh, nullptr, 0),
+        mdn_denoise(in.mesh, nullptr, nullptr, nullptr),
+        mdn_denoise_tiled(in.mesh, nullptr, 100, nullptr, nullptr),
+    };
+    for (mdn_status status : statuses) {
+        in.statuses.push_back(status);
+        in.messages.emplace_back(mdn_last_error());
+    }
+    return 0;
+}
+
+void test_callback_cannot_change_the_mesh_it_denoises(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(4, 1.0), 0.2, 5);
+    const MeshData other = test::noisy(mdn::tools::icosphere(4, 1.0), 0.4, 6);
+    const std::vector<double> weights(m.vertex_count(), 1.0);
+    for (int tiled = 0; tiled < 2; ++tiled) {
+        mdn_mesh *plain = test::create(m);
+        assert_int_equal(tiled ? mdn_denoise_tiled(plain, nullptr, 1000, nullptr, nullptr)
+                               : mdn_denoise(plain, nullptr, nullptr, nullptr),
+                         MDN_OK);
+        const MeshData expected = test::fetch(plain, m);
+        mdn_mesh_destroy(plain);
+
+        Intruder in;
+        in.mesh = test::create(m);
+        in.replacement = &other;
+        assert_int_equal(tiled ? mdn_denoise_tiled(in.mesh, nullptr, 1000, intrude, &in)
+                               : mdn_denoise(in.mesh, nullptr, intrude, &in),
+                         MDN_OK);
+        assert_true(in.tried);
+        for (std::size_t k = 0; k < in.statuses.size(); ++k) {
+            assert_int_equal(in.statuses[k], MDN_ERROR_INVALID_ARGUMENT);
+            assert_true(test::contains(in.messages[k].c_str(), "mesh is being denoised"));
+        }
+        assert_true(test::bit_identical(test::fetch(in.mesh, m), expected));
+        // Idle again: the same calls now succeed.
+        assert_int_equal(mdn_mesh_set_vertex_weights(in.mesh, weights.data(), weights.size()),
+                         MDN_OK);
+        assert_int_equal(mdn_mesh_set_vertices(in.mesh, other.xyz.data(), other.vertex_count()),
+                         MDN_OK);
+        assert_int_equal(mdn_denoise(in.mesh, nullptr, nullptr, nullptr), MDN_OK);
+        mdn_mesh_destroy(in.mesh);
+    }
+}
+
 // mdn_mesh_set_vertices (c-api.md, "Additions: embedding"): new positions for the same
 // triangles; a denoise afterwards is bit-identical to one on a freshly created mesh, even when
 // the new positions change the internal locality order; failures leave the mesh unchanged.
@@ -659,6 +726,7 @@ int main() {
         cmocka_unit_test(test_every_method_denoises),
         cmocka_unit_test(test_progress_and_cancellation),
         cmocka_unit_test(test_progress_callback_is_never_reentered),
+        cmocka_unit_test(test_callback_cannot_change_the_mesh_it_denoises),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),
         cmocka_unit_test(test_vertex_weights),

@@ -185,10 +185,83 @@ void test_denoise_tiled_matches_the_c_api(void **) {
     assert_true(refused);
 }
 
+// 0 core vertices is an error, as in C (not a whole-mesh run); the mesh is unchanged.
+void test_denoise_tiled_rejects_zero(void **) {
+    const Shape s = torus(40, 20);
+    meshdenoise::Mesh mesh(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces());
+    meshdenoise::Params params(meshdenoise::Method::GradientNlm);
+    bool refused = false;
+    try {
+        mesh.denoise_tiled(params, 0);
+    } catch (const meshdenoise::Error &e) {
+        refused = e.status() == MDN_ERROR_INVALID_ARGUMENT;
+    }
+    assert_true(refused);
+    assert_memory_equal(mesh.vertices().data(), s.xyz.data(), s.xyz.size() * sizeof(double));
+}
+
+// A progress lambda that changes the mesh it is denoising gets an Error; the run goes on.
+void test_progress_cannot_change_its_mesh(void **) {
+    const Shape s = torus(40, 20);
+    meshdenoise::Mesh mesh(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces());
+    int refusals = 0;
+    mesh.denoise([&](double, const char *) {
+        try {
+            mesh.set_vertices(s.xyz.data(), s.vertices());
+        } catch (const meshdenoise::Error &e) {
+            refusals += e.status() == MDN_ERROR_INVALID_ARGUMENT &&
+                        std::strstr(e.what(), "mesh is being denoised") != nullptr;
+        }
+        return false;
+    });
+    assert_true(refusals > 0);
+    meshdenoise::Mesh fresh(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces());
+    fresh.denoise();
+    assert_memory_equal(mesh.vertices().data(), fresh.vertices().data(),
+                        s.xyz.size() * sizeof(double));
+}
+
+// Tiling: every tile run as a Mesh of its own and stitched equals Mesh::denoise_tiled().
+void test_tiling_by_hand(void **) {
+    const Shape s = torus(40, 20);
+    meshdenoise::Params params(meshdenoise::Method::GradientNlm);
+    params.set("iterations", 1);
+    meshdenoise::Mesh mesh(s.xyz.data(), s.vertices(), s.triangles.data(), s.faces());
+    const meshdenoise::Tiling tiling(mesh, params, 300);
+    assert_true(tiling.size() >= 3);
+    assert_true(tiling.halo_width() > 0.0);
+    std::vector<double> xyz = s.xyz;
+    for (std::size_t k = 0; k < tiling.size(); ++k) {
+        const meshdenoise::Tile tile = tiling.tile(k);
+        assert_true(tile.core_count > 0 && tile.core_count < tile.vertices.size());
+        std::vector<double> tile_xyz;
+        for (std::uint32_t v : tile.vertices)
+            tile_xyz.insert(tile_xyz.end(), &s.xyz[3 * v], &s.xyz[3 * v] + 3);
+        meshdenoise::Mesh piece(tile_xyz.data(), tile.vertices.size(), tile.triangles.data(),
+                                tile.triangles.size() / 3);
+        piece.set_vertex_weights(tile.weights.data(), tile.weights.size());
+        piece.denoise(tile.params);
+        tiling.stitch(k, piece.vertices().data(), tile.vertices.size(), xyz.data(),
+                      s.vertices());
+    }
+    mesh.denoise_tiled(params, 300);
+    assert_memory_equal(mesh.vertices().data(), xyz.data(), xyz.size() * sizeof(double));
+    bool refused = false;
+    try {
+        tiling.tile(tiling.size());
+    } catch (const meshdenoise::Error &e) {
+        refused = e.status() == MDN_ERROR_INVALID_ARGUMENT;
+    }
+    assert_true(refused);
+}
+
 int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_denoise_matches_the_c_api),
         cmocka_unit_test(test_denoise_tiled_matches_the_c_api),
+        cmocka_unit_test(test_denoise_tiled_rejects_zero),
+        cmocka_unit_test(test_progress_cannot_change_its_mesh),
+        cmocka_unit_test(test_tiling_by_hand),
         cmocka_unit_test(test_errors_carry_status_and_message),
         cmocka_unit_test(test_progress_lambda_cancels_and_rethrows),
         cmocka_unit_test(test_weights_and_new_vertices),

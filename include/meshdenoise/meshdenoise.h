@@ -289,7 +289,13 @@ MDN_API mdn_status mdn_params_apply_preset(mdn_params *params, const char *prese
 
 /** Progress callback: fraction in [0, 1] (non-decreasing over one call of mdn_denoise), stage a
  * short static string naming the current step ("smooth", "filter", "solve", ...). Return
- * non-zero to cancel. It is called on the thread that called mdn_denoise(). */
+ * non-zero to cancel. It is called on the thread that called mdn_denoise().
+ * What a callback may do: read the mesh being denoised (mdn_mesh_get_vertices(), its counts,
+ * mdn_mesh_estimate_noise(), mdn_tiling_create()) and use any other handle. Calls that would
+ * change that mesh (mdn_mesh_set_vertices(), mdn_mesh_set_vertices_strided(),
+ * mdn_mesh_set_vertex_weights(), mdn_denoise(), mdn_denoise_tiled()) fail with
+ * MDN_ERROR_INVALID_ARGUMENT ("mesh is being denoised") and change nothing; the run goes on.
+ * It must not destroy the mesh or the params of the run. */
 typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
 
 /** Denoises the mesh in place with the method and parameters of params (NULL params: the
@@ -299,8 +305,12 @@ typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
  * and bow-tie vertices. Results do not depend on the mesh's position or scale (methods run in
  * normalised coordinates) nor on the number of threads (bit-identical). A mesh whose used
  * vertices all coincide is returned unchanged. The progress callback may read the mesh
- * (mdn_mesh_get_vertices): it sees the vertices as they were before the call.
- * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or a method not available in this build;
+ * (mdn_mesh_get_vertices): it sees the vertices as they were before the call. A second
+ * mdn_denoise() of the same handle keeps the vertex order chosen at creation, so it equals a
+ * denoise of a handle freshly created from the first result up to rounding only (last bits);
+ * for the fresh handle's bits, pass the result through mdn_mesh_set_vertices() first.
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh, a method not available in this build or a
+ * mesh already being denoised (a call from a progress callback, see mdn_progress_fn);
  * MDN_ERROR_CANCELLED when progress returned non-zero; MDN_ERROR_NUMERICAL when the result would
  * not be finite; MDN_ERROR_OUT_OF_MEMORY. On any failure the vertices are exactly as before. */
 MDN_API mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn progress,
@@ -329,8 +339,9 @@ MDN_API mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma);
  * w times the displacement the method gives it, the same soft constraint for every method; 1 =
  * free (the default). All ones gives a result bit-identical to none. NULL clears them. They
  * stay with their vertices through mdn_mesh_set_vertices(). Errors:
- * MDN_ERROR_INVALID_ARGUMENT for a NULL mesh, vertex_count other than the mesh's, or a value
- * outside [0, 1] or NaN (naming the vertex); the mesh's weights are then unchanged. */
+ * MDN_ERROR_INVALID_ARGUMENT for a NULL mesh, vertex_count other than the mesh's, a value
+ * outside [0, 1] or NaN (naming the vertex), or a mesh being denoised (mdn_progress_fn); the
+ * mesh's weights are then unchanged. */
 MDN_API mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *weights,
                                                size_t vertex_count);
 
@@ -339,8 +350,8 @@ MDN_API mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *wei
  * (MDN_ERROR_INVALID_MESH for a NaN or infinite coordinate, naming it). A denoise afterwards is
  * bit-identical to one on a mesh freshly created from these positions and the original
  * triangles. Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL mesh or xyz, vertex_count other than
- * the mesh's, or a bad scalar type or stride; MDN_ERROR_OUT_OF_MEMORY. On failure the mesh is
- * unchanged. */
+ * the mesh's, a bad scalar type or stride, or a mesh being denoised (mdn_progress_fn);
+ * MDN_ERROR_OUT_OF_MEMORY. On failure the mesh is unchanged. */
 MDN_API mdn_status mdn_mesh_set_vertices(mdn_mesh *mesh, const double *xyz, size_t vertex_count);
 
 /** Like mdn_mesh_set_vertices() for float32 or float64 coordinates with a byte stride between

@@ -119,6 +119,9 @@ public:
         detail::check(mdn_params_create(detail::raw(method), &handle_));
     }
 
+    /// Takes ownership of a handle the C API created (e.g. by mdn_tiling_tile_params()).
+    explicit Params(mdn_params *adopted) noexcept { handle_ = adopted; }
+
     /// The method these parameters belong to.
     Method method() const { return static_cast<Method>(mdn_params_method(handle_)); }
 
@@ -178,6 +181,35 @@ public:
 /// cancels the run. An exception it throws cancels the run too and is rethrown, unchanged, once
 /// the library has returned.
 using Progress = std::function<bool(double fraction, const char *stage)>;
+
+namespace detail {
+// A Progress passed through a C call: the trampoline the library calls, and the exception the
+// Progress threw, rethrown by finish() after the call.
+class ProgressCall {
+public:
+    explicit ProgressCall(const Progress &progress) : progress_(&progress) {}
+    mdn_progress_fn function() const { return *progress_ ? &ProgressCall::trampoline : nullptr; }
+    void *user() { return this; }
+    void finish(mdn_status status) const {
+        if (error_) std::rethrow_exception(error_);
+        check(status);
+    }
+
+private:
+    static int trampoline(void *user, double fraction, const char *stage) noexcept {
+        ProgressCall *call = static_cast<ProgressCall *>(user);
+        if (call->error_) return 1;
+        try {
+            return (*call->progress_)(fraction, stage) ? 1 : 0;
+        } catch (...) {
+            call->error_ = std::current_exception(); // rethrown after the call: cancel now
+            return 1;
+        }
+    }
+    const Progress *progress_;
+    std::exception_ptr error_;
+};
+} // namespace detail
 
 /// A triangle mesh owned by the library (an mdn_mesh handle). Vertices are in the caller's
 /// order. A failed or cancelled denoise leaves the vertices as they were.
@@ -246,33 +278,74 @@ public:
     /// other, so the memory is one tile's (mdn_denoise_tiled(); gradient-nlm only).
     void denoise_tiled(const Params &params, std::size_t tile_vertices,
                        const Progress &progress = {}) {
-        run(params.handle(), progress, tile_vertices);
+        run(params.handle(), progress, &tile_vertices);
     }
 
 private:
-    struct Callback {
-        const Progress *progress;
-        std::exception_ptr error;
-    };
-    static int trampoline(void *user, double fraction, const char *stage) noexcept {
-        Callback *callback = static_cast<Callback *>(user);
-        if (callback->error) return 1;
-        try {
-            return (*callback->progress)(fraction, stage) ? 1 : 0;
-        } catch (...) {
-            callback->error = std::current_exception(); // rethrown after the call: cancel now
-            return 1;
-        }
+    // tile_vertices null: the whole mesh at once (mdn_denoise); else mdn_denoise_tiled, which
+    // rejects 0.
+    void run(const mdn_params *params, const Progress &progress,
+             const std::size_t *tile_vertices = nullptr) {
+        detail::ProgressCall call(progress);
+        call.finish(tile_vertices ? mdn_denoise_tiled(handle_, params, *tile_vertices,
+                                                      call.function(), call.user())
+                                  : mdn_denoise(handle_, params, call.function(), call.user()));
     }
-    // tile_vertices 0: the whole mesh at once (mdn_denoise).
-    void run(const mdn_params *params, const Progress &progress, std::size_t tile_vertices = 0) {
-        Callback callback{&progress, nullptr};
-        mdn_progress_fn function = progress ? &Mesh::trampoline : nullptr;
-        const mdn_status status =
-            tile_vertices ? mdn_denoise_tiled(handle_, params, tile_vertices, function, &callback)
-                          : mdn_denoise(handle_, params, function, &callback);
-        if (callback.error) std::rethrow_exception(callback.error);
-        detail::check(status);
+};
+
+/// One tile of a Tiling: what a worker needs to denoise it as a mesh of its own.
+struct Tile {
+    std::vector<std::uint32_t> vertices;  ///< indices into the whole mesh (caller's order), core first
+    std::size_t core_count = 0;           ///< the first core_count vertices are the tile's core
+    std::vector<std::uint32_t> triangles; ///< 3 indices into vertices per triangle
+    std::vector<double> weights;          ///< one per vertex, for Mesh::set_vertex_weights()
+    Params params{static_cast<mdn_params *>(nullptr)}; ///< the tile's run (mdn_tiling_tile_params())
+};
+
+/// A plan of overlapping tiles (an mdn_tiling handle): denoise each tile anywhere, as a Mesh of
+/// its vertices, triangles, weights and params, and stitch the cores back into the whole mesh's
+/// positions; all tiles stitched equal Mesh::denoise_tiled().
+class Tiling : public detail::Handle<mdn_tiling, mdn_tiling_destroy> {
+public:
+    /// Plans the tiles of mesh for params (mdn_tiling_create()); halo_width in mean edges, 0 =
+    /// derived from the parameters.
+    Tiling(const Mesh &mesh, const Params &params, std::size_t tile_vertices,
+           double halo_width = 0.0, const Progress &progress = {}) {
+        detail::ProgressCall call(progress);
+        call.finish(mdn_tiling_create(mesh.handle(), params.handle(), tile_vertices, halo_width,
+                                      call.function(), call.user(), &handle_));
+    }
+
+    /// The number of tiles.
+    std::size_t size() const { return mdn_tiling_count(handle_); }
+    /// The halo width used, in mean edges of the whole mesh (0 for a single tile).
+    double halo_width() const { return mdn_tiling_halo_width(handle_); }
+
+    /// Tile k (throws Error for k >= size()).
+    Tile tile(std::size_t k) const {
+        std::size_t vertex_count = 0, triangle_count = 0;
+        Tile tile;
+        detail::check(
+            mdn_tiling_tile_size(handle_, k, &vertex_count, &tile.core_count, &triangle_count));
+        tile.vertices.resize(vertex_count);
+        tile.triangles.resize(3 * triangle_count);
+        tile.weights.resize(vertex_count);
+        detail::check(mdn_tiling_tile_vertices(handle_, k, tile.vertices.data(), vertex_count));
+        detail::check(
+            mdn_tiling_tile_triangles(handle_, k, tile.triangles.data(), triangle_count));
+        detail::check(mdn_tiling_tile_weights(handle_, k, tile.weights.data(), vertex_count));
+        mdn_params *params = nullptr;
+        detail::check(mdn_tiling_tile_params(handle_, k, &params));
+        tile.params = Params(params);
+        return tile;
+    }
+
+    /// Writes tile k's denoised core (tile_xyz: 3 doubles per tile vertex, in the tile's order)
+    /// into xyz, the whole mesh's positions (3 doubles per vertex; mdn_tiling_stitch()).
+    void stitch(std::size_t k, const double *tile_xyz, std::size_t tile_vertex_count, double *xyz,
+                std::size_t vertex_count) const {
+        detail::check(
+            mdn_tiling_stitch(handle_, k, tile_xyz, tile_vertex_count, xyz, vertex_count));
     }
 };
 

@@ -98,6 +98,24 @@ std::vector<double> internal_weights(const mdn_mesh &mesh) {
     return weights;
 }
 
+// Marks the mesh busy for a call that writes it; fails if another such call is under way (from
+// the progress callback of a run on this mesh, or from another thread against the contract).
+class BusyScope {
+public:
+    explicit BusyScope(mdn_mesh &mesh) : busy_(mesh.busy) {
+        if (busy_.exchange(true, std::memory_order_acquire))
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        "mesh is being denoised: a progress callback may read the mesh but not "
+                        "change or denoise it");
+    }
+    ~BusyScope() { busy_.store(false, std::memory_order_release); }
+    BusyScope(const BusyScope &) = delete;
+    BusyScope &operator=(const BusyScope &) = delete;
+
+private:
+    std::atomic<bool> &busy_;
+};
+
 // A per-vertex argument must have one entry per vertex of the mesh.
 void require_vertex_count(const mdn_mesh &mesh, std::size_t count, const char *what) {
     const std::size_t expected = static_cast<std::size_t>(mesh.mesh.vertex_count());
@@ -128,6 +146,7 @@ mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_sc
                                          size_t stride_bytes, size_t vertex_count) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
+        const BusyScope writing(*mesh);
         require_vertex_count(*mesh, vertex_count, "vertices");
         // The caller's triangles, in the caller's order and numbering, as create received them.
         mdn::FillVector<std::uint32_t> triangles(3 * mesh->mesh.triangles.size());
@@ -139,14 +158,18 @@ mdn_status mdn_mesh_set_vertices_strided(mdn_mesh *mesh, const void *xyz, mdn_sc
         mdn_mesh rebuilt =
             prepared({xyz, from_caller(scalar, "scalar type"), stride_bytes, vertex_count},
                      {triangles.data(), MDN_UINT32, 0, mesh->mesh.triangles.size()});
-        rebuilt.weights.swap(mesh->weights); // per caller vertex: they stay with the vertices
-        std::swap(*mesh, rebuilt); // the only write: on any failure above the mesh is unchanged
+        // The only writes: on any failure above the mesh is unchanged. The weights are per
+        // caller vertex: they stay with the vertices.
+        mesh->mesh = std::move(rebuilt.mesh);
+        mesh->original_vertex.swap(rebuilt.original_vertex);
+        mesh->original_triangle.swap(rebuilt.original_triangle);
     });
 }
 
 mdn_status mdn_mesh_set_vertex_weights(mdn_mesh *mesh, const double *weights, size_t vertex_count) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
+        const BusyScope writing(*mesh);
         if (weights == nullptr) {
             mesh->weights.clear();
             return;
@@ -389,6 +412,7 @@ mdn_status mdn_denoise(mdn_mesh *mesh, const mdn_params *params, mdn_progress_fn
                        void *user) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
+        const BusyScope writing(*mesh);
         const mdn::ParamSet defaults(mdn::default_method());
         const mdn::ParamSet &set = params ? params->set : defaults;
         mdn::Progress tracker(progress, user);
@@ -555,6 +579,7 @@ mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t ti
                              mdn_progress_fn progress, void *user) {
     return guarded([&] {
         require_not_null(mesh, "mesh");
+        const BusyScope writing(*mesh);
         const mdn::ParamSet defaults(mdn::default_method());
         const mdn::ParamSet &set = params_or_default(params, defaults);
         const std::vector<double> weights = internal_weights(*mesh);

@@ -5,6 +5,7 @@
 #include "api/tiled.hpp"
 #include "core/mesh.hpp"
 
+#include <atomic>
 #include <vector>
 
 // The mesh in locality order (core/locality.hpp) and, per internal vertex and triangle, the
@@ -14,6 +15,10 @@ struct mdn_mesh {
     mdn::Mesh mesh;
     std::vector<int> original_vertex, original_triangle;
     std::vector<double> weights; // mdn_mesh_set_vertex_weights, in the caller's order; empty = none
+    // Set while a call writes the mesh (a denoise, new vertices or weights): another writing
+    // call meanwhile, from a progress callback or another thread, fails instead of replacing
+    // memory the run reads (BusyScope, api.cpp).
+    std::atomic<bool> busy{false};
 };
 
 struct mdn_params {
