@@ -434,6 +434,12 @@ void test_noise_estimate(void **) {
             print_message("level %.1f: estimate / truth %.3f (scale %g)\n", c.level,
                           sigma / (truth * scale), scale);
             assert_true(std::abs(sigma / (truth * scale) - 1.0) < 0.1);
+            // The unit of the length parameters, each edge once: the noise in mean edges.
+            double edge = -1.0;
+            assert_int_equal(mdn_mesh_mean_edge_length(mesh, &edge), MDN_OK);
+            const double expected_edge = mdn::tools::mean_edge_length(scaled);
+            assert_true(std::abs(edge / expected_edge - 1.0) < 1e-12);
+            assert_true(std::abs(sigma / edge / c.level - 1.0) < 0.15);
             mdn_mesh_destroy(mesh);
         }
     }
@@ -443,6 +449,8 @@ void test_noise_estimate(void **) {
     assert_true(sigma < 1e-12);
     assert_int_equal(mdn_mesh_estimate_noise(clean, nullptr), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_mesh_estimate_noise(nullptr, &sigma), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_mean_edge_length(clean, nullptr), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_mesh_mean_edge_length(nullptr, &sigma), MDN_ERROR_INVALID_ARGUMENT);
     mdn_mesh_destroy(clean);
 }
 

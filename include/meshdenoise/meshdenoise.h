@@ -452,6 +452,12 @@ MDN_API mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, cons
 MDN_API mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t tile_vertices,
                                      mdn_progress_fn progress, void *user);
 
+/** The mean length of the mesh's edges (each edge once), in the mesh's units: the unit every
+ * length parameter is given in ("mean edges"), so mdn_mesh_estimate_noise() divided by it is the
+ * noise in mean edges, as the methods see it. 0 for a mesh without triangles. Deterministic,
+ * independent of threads. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL arguments. */
+MDN_API mdn_status mdn_mesh_mean_edge_length(const mdn_mesh *mesh, double *length);
+
 #ifdef __cplusplus
 }
 #endif

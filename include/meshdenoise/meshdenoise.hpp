@@ -267,6 +267,14 @@ public:
         return sigma;
     }
 
+    /// The mean edge length, the unit of every length parameter (mdn_mesh_mean_edge_length()):
+    /// estimate_noise() / mean_edge_length() is the noise in mean edges.
+    double mean_edge_length() const {
+        double length = 0.0;
+        detail::check(mdn_mesh_mean_edge_length(handle_, &length));
+        return length;
+    }
+
     /// Denoises in place with the default method and its defaults (mdn_denoise() with NULL
     /// params); progress may be empty.
     void denoise(const Progress &progress = {}) { run(nullptr, progress); }

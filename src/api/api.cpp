@@ -6,6 +6,7 @@
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
 #include "core/parallel.hpp"
+#include "geometry/measures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -224,6 +225,15 @@ mdn_status mdn_mesh_estimate_noise(const mdn_mesh *mesh, double *sigma) {
         require_not_null(mesh, "mesh");
         require_not_null(sigma, "sigma");
         *sigma = mdn::measure_noise(mesh->mesh);
+    });
+}
+
+mdn_status mdn_mesh_mean_edge_length(const mdn_mesh *mesh, double *length) {
+    return mdn::guarded([&] {
+        require_not_null(mesh, "mesh");
+        require_not_null(length, "length");
+        *length = mdn::mean_edge_length(mesh->mesh, mesh->mesh.positions,
+                                        mdn::resolve_threads(0));
     });
 }
 

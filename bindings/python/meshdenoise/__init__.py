@@ -20,7 +20,7 @@ from ._core import (Mesh, ParameterInfo, Params, default_method, denoise, method
                     presets, version)
 from ._tiled import denoise_tiled
 from ._errors import (CancelledError, InternalError, InvalidArgumentError, InvalidMeshError,
-                      MeshDenoiseError, NumericalError, OutOfMemoryError)
+                      MeshDenoiseError, NumericalError, OutOfMemoryError, WorkerError)
 
 __version__ = "0.2.0"
 
@@ -28,7 +28,7 @@ __all__ = [
     "CancelledError", "DEFAULT_METHOD", "InternalError", "InvalidArgumentError",
     "InvalidMeshError", "Mesh", "MeshDenoiseError", "NumericalError", "OutOfMemoryError",
     "ParameterInfo", "Params", "default_method", "denoise", "denoise_tiled", "library_path", "methods", "parameters", "presets",
-    "version",
+    "version", "WorkerError",
 ]
 
 

@@ -107,6 +107,7 @@ PROTOTYPES = {
     "mdn_denoise": (c_status, [mesh_p, params_p, PROGRESS_FN, ctypes.c_void_p]),
     "mdn_default_method": (c_enum, []),
     "mdn_mesh_estimate_noise": (c_status, [mesh_p, _c_double_p]),
+    "mdn_mesh_mean_edge_length": (c_status, [mesh_p, _c_double_p]),
     "mdn_mesh_set_vertex_weights": (c_status, [mesh_p, _c_double_p, ctypes.c_size_t]),
     "mdn_mesh_set_vertices": (c_status, [mesh_p, _c_double_p, ctypes.c_size_t]),
     "mdn_mesh_set_vertices_strided": (c_status, [mesh_p, ctypes.c_void_p, c_enum, ctypes.c_size_t,

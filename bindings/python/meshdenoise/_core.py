@@ -252,6 +252,9 @@ class Params(_Owned):
             what = "parameter '%s' of method %s" % (cname.decode(), self._method)
             if kind == _capi.PARAM_CHOICE and isinstance(value, str):
                 _capi.check(lib.mdn_params_set_choice(handle, cname, _encode(value, "option")))
+            elif isinstance(value, bool):
+                raise TypeError("%s is a number; got %r (a bool is not taken as 0 or 1)"
+                                % (what, value))
             elif kind in (_capi.PARAM_INT, _capi.PARAM_CHOICE):
                 if not isinstance(value, numbers.Integral):
                     raise TypeError("%s is %s; got %r" % (
@@ -547,6 +550,14 @@ class Mesh(_Owned):
             _capi.check(_capi.lib().mdn_mesh_estimate_noise(self._live(), ctypes.byref(sigma)))
         return sigma.value
 
+    def mean_edge_length(self) -> float:
+        """The mean edge length (mdn_mesh_mean_edge_length), the unit of every length
+        parameter: estimate_noise() / mean_edge_length() is the noise in mean edges."""
+        length = ctypes.c_double()
+        with self._lock:
+            _capi.check(_capi.lib().mdn_mesh_mean_edge_length(self._live(), ctypes.byref(length)))
+        return length.value
+
     @property
     def triangle_count(self):
         """The number of triangles."""
@@ -673,14 +684,16 @@ class Mesh(_Owned):
 def _weights_array(weights):
     """Per-vertex weights as a packed array of doubles."""
     if _is_ndarray(weights):
-        flat = weights.reshape(-1)
-        if flat.dtype.kind not in "fiub":
+        if weights.ndim != 1:
+            raise ValueError("vertex weights must be one number per vertex, a 1-d array; got "
+                             "shape %s" % (weights.shape,))
+        if weights.dtype.kind not in "fiu":
             raise TypeError("vertex weights must be numbers; got dtype %s" % weights.dtype)
-        return array.array("d", flat.astype("<f8").tobytes())
+        return array.array("d", weights.astype("<f8").tobytes())
     values = array.array("d")
     try:
         for w in weights:
-            if isinstance(w, (str, bytes)) or not isinstance(w, numbers.Real):
+            if isinstance(w, (str, bytes, bool)) or not isinstance(w, numbers.Real):
                 raise TypeError
             values.append(float(w))
     except TypeError:

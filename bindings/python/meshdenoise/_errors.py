@@ -53,6 +53,12 @@ class InternalError(MeshDenoiseError, RuntimeError):
     """MDN_ERROR_INTERNAL: a bug in the library."""
 
 
+class WorkerError(InternalError):
+    """A tile's worker failed outside the library: killed, lost or cancelled by the cluster
+    (denoise_tiled reports it as "tile K: ..." with the cause chained). Status
+    MDN_ERROR_INTERNAL."""
+
+
 _BY_STATUS = {
     ERROR_INVALID_ARGUMENT: InvalidArgumentError,
     ERROR_INVALID_MESH: InvalidMeshError,

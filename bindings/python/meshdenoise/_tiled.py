@@ -9,6 +9,7 @@ worker needs nothing but this package and the library.
 import concurrent.futures
 import ctypes
 import multiprocessing
+import numbers
 import os
 import time
 
@@ -45,6 +46,20 @@ def _run_tile(task):
             "seconds": time.perf_counter() - start, "peak_rss": _peak_rss_bytes(),
             "pid": os.getpid(), "vertex_count": len(xyz),
             "iterations": task["params"].get("iterations")}
+
+
+def _tile_result(future, tile):
+    """The result of a tile's future. A tile's own failure raises its error ("tile K: ...");
+    anything else the pool raises (a killed or lost worker, a future the cluster cancelled,
+    a broken process pool) becomes a WorkerError saying which tile, the cause chained."""
+    try:
+        return future.result()
+    except _errors.MeshDenoiseError:
+        raise
+    except Exception as error:  # concurrent.futures.CancelledError is one, KeyboardInterrupt not
+        raise _errors.WorkerError("tile %d: its worker failed (%s: %s)"
+                                  % (tile, type(error).__name__, error),
+                                  _errors.ERROR_INTERNAL) from error
 
 
 def _param_values(handle):
@@ -180,7 +195,14 @@ class _DaskPool:
     def wait_one(self, pending):
         from distributed import wait
 
-        done = wait(list(pending), return_when="FIRST_COMPLETED").done
+        try:
+            done = wait(list(pending), return_when="FIRST_COMPLETED").done
+        except concurrent.futures.CancelledError:
+            # The cluster cancelled a tile (a killed or lost worker): hand that future over,
+            # its result() raises, reported as the tile's WorkerError.
+            done = [future for future in pending if future.cancelled()]
+            if not done:
+                raise
         return next(iter(done))
 
     def cancel(self, pending):
@@ -203,10 +225,16 @@ def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=2000
     then the fraction of tiles done (stage "tiles"); a true result cancels (CancelledError), so
     does Ctrl-C. halo_width: in mean edge lengths, 0 = derived from the parameters. stats: a
     list that receives one dict per tile (tile, seconds, peak_rss bytes of the worker process so
-    far, pid, vertex_count, iterations, halo_width). A failing tile fails the call with the tile's error ("tile K: ...")
-    and nothing is returned; the other tiles are cancelled. params: the method's parameters."""
+    far, pid, vertex_count, iterations, halo_width). A failing tile fails the call with the
+    tile's error ("tile K: ..."), a worker killed or lost with WorkerError ("tile K: its worker
+    failed ..."), and nothing is returned; the other tiles are cancelled. params: the method's parameters."""
     if _np is None:
         raise TypeError("denoise_tiled needs numpy")
+    if stats is not None and not callable(getattr(stats, "append", None)):
+        raise TypeError("stats must be a list (it receives one dict per tile); got %r" % (stats,))
+    for name, value in (("tile_vertices", tile_vertices), ("workers", workers)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)):
+            raise TypeError("%s must be an integer; got %r" % (name, value))
     source = _np.asarray(vertices)
     positions = _np.ascontiguousarray(source, dtype=_np.float64)
     faces = _np.asarray(triangles)
@@ -229,8 +257,8 @@ def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=2000
                     tile = tasks_left.pop()
                     pending[pool.submit(plan.task(tile, positions, method_name))] = tile
                 future = pool.wait_one(pending)
-                del pending[future]
-                result = future.result()  # a failed tile raises its error here
+                pending_tile = pending.pop(future)
+                result = _tile_result(future, pending_tile)
                 plan.stitch(result["tile"], result["vertices"], out)
                 if stats is not None:
                     stats.append(dict({k: v for k, v in result.items() if k != "vertices"},

@@ -335,6 +335,17 @@ class MethodTest(unittest.TestCase):
                 mesh.set_vertex_weights([1.0] * 3)
             with self.assertRaises(TypeError):
                 mesh.set_vertex_weights(["a"] * len(NOISY))
+            with self.assertRaises(TypeError):
+                mesh.set_vertex_weights([True] * len(NOISY))
+            if np is not None:  # one weight per vertex: a 2-d array of n elements is refused
+                with self.assertRaisesRegex(ValueError, "1-d array"):
+                    mesh.set_vertex_weights(np.ones((len(NOISY), 1)))
+                with self.assertRaises(TypeError):
+                    mesh.set_vertex_weights(np.ones(len(NOISY), dtype=bool))
+            with self.assertRaisesRegex(TypeError, "bool"):
+                meshdenoise.denoise(NOISY, SPHERE_TRIANGLES, "taubin", iterations=True)
+            with self.assertRaisesRegex(TypeError, "bool"):
+                meshdenoise.Params("taubin", lambda_=False)
             mesh.set_vertex_weights(weights)
             mesh.set_vertex_weights(None)
             mesh.denoise("taubin")
@@ -366,6 +377,13 @@ class NoiseEstimateTest(unittest.TestCase):
             self.assertAlmostEqual(mesh.estimate_noise() / 0.02, 1.0, delta=0.2)
         with meshdenoise.Mesh(SPHERE, SPHERE_TRIANGLES) as mesh:
             self.assertLess(mesh.estimate_noise(), 0.002)
+
+    def test_noise_in_mean_edges(self):
+        edges = {tuple(sorted((t[k], t[(k + 1) % 3]))) for t in SPHERE_TRIANGLES for k in range(3)}
+        lengths = [math.dist(SPHERE[a], SPHERE[b]) for a, b in edges]
+        with meshdenoise.Mesh(SPHERE, SPHERE_TRIANGLES) as mesh:
+            self.assertAlmostEqual(mesh.mean_edge_length() / (sum(lengths) / len(lengths)), 1.0,
+                                   delta=1e-12)
 
 
 class ErrorTest(unittest.TestCase):

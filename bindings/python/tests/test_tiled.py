@@ -10,6 +10,7 @@ import io
 import os
 import sys
 import tempfile
+import time
 import unittest
 from unittest import mock
 
@@ -77,8 +78,20 @@ class LocalTilesTest(unittest.TestCase):
             meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=1,
                                       iterations=1, progress=lambda f, s: s == "tiles")
 
+    def test_a_dying_worker_is_a_worker_error_naming_the_tile(self):
+        vertices, triangles = noisy_torus()
+        with mock.patch.object(meshdenoise._tiled._LocalPool, "submit",
+                               lambda pool, task: pool.pool.submit(os._exit, 1)):
+            with self.assertRaisesRegex(meshdenoise.WorkerError, r"^tile \d+: its worker failed"):
+                meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=1,
+                                          iterations=1)
+
     def test_bad_arguments(self):
         vertices, triangles = noisy_torus(40, 20)
+        with self.assertRaisesRegex(TypeError, "stats must be a list"):
+            meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=200, stats={})
+        with self.assertRaisesRegex(TypeError, "tile_vertices must be an integer"):
+            meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=True)
         with self.assertRaisesRegex(meshdenoise.InvalidArgumentError, "gradient-nlm"):
             meshdenoise.denoise_tiled(vertices, triangles, "taubin", tile_vertices=200)
         with self.assertRaisesRegex(meshdenoise.InvalidArgumentError, "halo_width"):
@@ -120,6 +133,22 @@ class DaskTilesTest(unittest.TestCase):
 
         with mock.patch.object(meshdenoise._tiled, "denoise", failing):
             with self.assertRaisesRegex(meshdenoise.NumericalError, r"^tile \d+: boom$"):
+                meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500,
+                                          client=self.client, iterations=1)
+
+    def test_a_tile_the_cluster_cancels_is_a_worker_error(self):
+        # What a killed worker surfaces as: the tile's future cancelled by the cluster.
+        vertices, triangles = noisy_torus()
+        client = self.client
+
+        def lost(pool, task):
+            future = client.submit(time.sleep, 30, pure=False)
+            client.cancel(future)
+            return future
+
+        with mock.patch.object(meshdenoise._tiled._DaskPool, "submit", lost):
+            with self.assertRaisesRegex(meshdenoise.WorkerError,
+                                        r"^tile \d+: its worker failed \(CancelledError"):
                 meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500,
                                           client=self.client, iterations=1)
 

@@ -222,6 +222,12 @@ extern "C" {
     /// or whose used vertices coincide. Deterministic, independent of position, scale and threads.
     /// Errors: `MDN_ERROR_INVALID_ARGUMENT` for null arguments; `MDN_ERROR_OUT_OF_MEMORY`.
     pub fn mdn_mesh_estimate_noise(mesh: *const mdn_mesh, sigma: *mut c_double) -> mdn_status;
+    /// The mean length of the mesh's edges (each edge once), in the mesh's units: the unit every
+    /// length parameter is given in ("mean edges"), so `mdn_mesh_estimate_noise()` divided by it
+    /// is the noise in mean edges, as the methods see it. 0 for a mesh without triangles.
+    /// Deterministic, independent of threads. Errors: `MDN_ERROR_INVALID_ARGUMENT` for null
+    /// arguments.
+    pub fn mdn_mesh_mean_edge_length(mesh: *const mdn_mesh, length: *mut c_double) -> mdn_status;
     /// Per-vertex weights in [0, 1], one per vertex in the caller's order (markers, fitted CAD
     /// regions, hole rims, a scanner's confidence): 0 = the vertex keeps its position bit-exactly
     /// and every method treats it as fixed (its neighbours adapt to it); w in (0, 1) = the vertex

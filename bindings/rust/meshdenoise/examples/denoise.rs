@@ -1,6 +1,6 @@
 //! Denoises an OFF mesh: `cargo run --example denoise -- in.off out.off [method]`.
 //! Faces with more than 3 corners are fanned into triangles; the default method is gradient-nlm.
-use meshdenoise::{Mesh, Method, Params, NO_PROGRESS};
+use meshdenoise::{Mesh, Method, Params};
 use std::process::ExitCode;
 
 type Triangles = Vec<[u32; 3]>;
@@ -75,7 +75,7 @@ fn run(input: &str, output: &str, method: Method) -> Result<(), String> {
     let (vertices, triangles) = read_off(input)?;
     let mut mesh = Mesh::new(&vertices, &triangles).map_err(|e| format!("{input}: {e}"))?;
     let params = Params::new(method).map_err(|e| e.to_string())?;
-    mesh.denoise(&params, NO_PROGRESS).map_err(|e| format!("{method}: {e}"))?;
+    mesh.denoise(&params, None).map_err(|e| format!("{method}: {e}"))?;
     write_off(output, &mesh.vertices(), &triangles)?;
     eprintln!(
         "denoised {} vertices, {} triangles with {method} into {output}",

@@ -15,7 +15,7 @@
 //! let mut params = Params::new(Method::Taubin)?;
 //! params.set_int("iterations", 20)?;
 //! params.set_choice("weights", "cotangent")?;
-//! mesh.denoise(&params, Some(|fraction: f64, stage: &str| {
+//! mesh.denoise(&params, Some(&mut |fraction: f64, stage: &str| {
 //!     eprintln!("{stage}: {:.0}%", 100.0 * fraction);
 //!     ControlFlow::Continue(())
 //! }))?;
@@ -324,6 +324,21 @@ impl Params {
         Ok(Params { raw, method })
     }
 
+    /// Takes ownership of a handle the library created (None for null or an unknown method).
+    fn adopt(raw: *mut sys::mdn_params) -> Option<Params> {
+        let raw = NonNull::new(raw)?;
+        // SAFETY: a live handle, now owned here.
+        let method = Method::from_raw(unsafe { sys::mdn_params_method(raw.as_ptr()) });
+        match method {
+            Some(method) => Some(Params { raw, method }),
+            None => {
+                // SAFETY: owned handle, released once.
+                unsafe { sys::mdn_params_destroy(raw.as_ptr()) };
+                None
+            }
+        }
+    }
+
     /// The raw handle, still owned by self.
     pub fn as_ptr(&self) -> *const sys::mdn_params {
         self.raw.as_ptr()
@@ -553,11 +568,9 @@ impl Index for u64 {
     const RAW: sys::mdn_index = sys::MDN_UINT64;
 }
 
-/// The type of a progress callback: `(fraction in [0, 1], stage) -> Break to cancel`.
-pub type Progress = fn(f64, &str) -> ControlFlow<()>;
-
-/// "No progress callback", for [`Mesh::denoise`]: `mesh.denoise(&params, NO_PROGRESS)`.
-pub const NO_PROGRESS: Option<Progress> = None;
+/// A progress callback, `(fraction in [0, 1], stage) -> Break to cancel`, passed as
+/// `Some(&mut |fraction, stage| ...)` or `None`: `mesh.denoise(&params, None)`.
+pub type Progress<'a> = &'a mut dyn FnMut(f64, &str) -> ControlFlow<()>;
 
 /// A triangle mesh owned by the library (`mdn_mesh`): positions plus fixed connectivity.
 pub struct Mesh {
@@ -567,18 +580,16 @@ pub struct Mesh {
 // SAFETY: the library allows moving a handle between threads; &Mesh is not shared (not Sync).
 unsafe impl Send for Mesh {}
 
-struct Callback<'a, F> {
-    function: &'a mut F,
+struct Callback<'a, 'f> {
+    function: &'a mut dyn FnMut(f64, &str) -> ControlFlow<()>,
     panic: Option<Box<dyn Any + Send + 'static>>,
+    _lifetime: std::marker::PhantomData<&'f ()>,
 }
 
 /// The C progress callback: calls the closure, never lets a panic unwind into C.
-unsafe extern "C" fn trampoline<F>(user: *mut c_void, fraction: f64, stage: *const c_char) -> c_int
-where
-    F: FnMut(f64, &str) -> ControlFlow<()>,
-{
-    // SAFETY: user is the &mut Callback<F> that Mesh::denoise passed, alive during the call.
-    let state = unsafe { &mut *(user as *mut Callback<'_, F>) };
+unsafe extern "C" fn trampoline(user: *mut c_void, fraction: f64, stage: *const c_char) -> c_int {
+    // SAFETY: user is the &mut Callback that with_progress passed, alive during the call.
+    let state = unsafe { &mut *(user as *mut Callback<'_, '_>) };
     if state.panic.is_some() {
         return 1;
     }
@@ -594,6 +605,25 @@ where
         Err(payload) => {
             state.panic = Some(payload);
             1
+        }
+    }
+}
+
+/// Runs call with the C callback and its user pointer for progress (none for `None`), then
+/// resumes a panic the callback caught.
+fn with_progress(
+    progress: Option<Progress<'_>>,
+    call: impl FnOnce(sys::mdn_progress_fn, *mut c_void) -> sys::mdn_status,
+) -> Result<(), Error> {
+    match progress {
+        None => check(call(None, ptr::null_mut())),
+        Some(function) => {
+            let mut state = Callback { function, panic: None, _lifetime: std::marker::PhantomData };
+            let status = call(Some(trampoline), &mut state as *mut Callback<'_, '_> as *mut c_void);
+            if let Some(payload) = state.panic.take() {
+                panic::resume_unwind(payload);
+            }
+            check(status)
         }
     }
 }
@@ -711,36 +741,42 @@ impl Mesh {
     /// Denoises in place with the method and values of params. `progress(fraction, stage)` runs
     /// on this thread; `ControlFlow::Break(())` cancels ([`Status::Cancelled`]); a panic in it
     /// cancels and is resumed after the C call. On any failure the vertices are unchanged.
-    pub fn denoise<F>(&mut self, params: &Params, progress: Option<F>) -> Result<(), Error>
-    where
-        F: FnMut(f64, &str) -> ControlFlow<()>,
-    {
-        match progress {
-            None => {
-                // SAFETY: live handles, no callback.
-                check(unsafe {
-                    sys::mdn_denoise(self.raw.as_ptr(), params.raw.as_ptr(), None, ptr::null_mut())
-                })
-            }
-            Some(mut function) => {
-                let mut state = Callback { function: &mut function, panic: None };
-                // SAFETY: live handles; state outlives the call and is only used by the
-                // trampoline on this thread.
-                let status = unsafe {
-                    sys::mdn_denoise(
-                        self.raw.as_ptr(),
-                        params.raw.as_ptr(),
-                        Some(trampoline::<F>),
-                        &mut state as *mut Callback<'_, F> as *mut c_void,
-                    )
-                };
-                let result = check(status);
-                if let Some(payload) = state.panic.take() {
-                    panic::resume_unwind(payload);
-                }
-                result
-            }
-        }
+    pub fn denoise(
+        &mut self,
+        params: &Params,
+        progress: Option<Progress<'_>>,
+    ) -> Result<(), Error> {
+        let (mesh, params) = (self.raw.as_ptr(), params.raw.as_ptr());
+        // SAFETY: live handles; the callback state outlives the call and is only used by the
+        // trampoline on this thread.
+        with_progress(progress, |function, user| unsafe {
+            sys::mdn_denoise(mesh, params, function, user)
+        })
+    }
+
+    /// Denoises in place as overlapping tiles of at most `tile_vertices` core vertices, one
+    /// after the other (`mdn_denoise_tiled`; gradient-nlm only), so the memory is one tile's.
+    /// Progress and errors as [`Mesh::denoise`]; 0 tile vertices is an error.
+    pub fn denoise_tiled(
+        &mut self,
+        params: &Params,
+        tile_vertices: usize,
+        progress: Option<Progress<'_>>,
+    ) -> Result<(), Error> {
+        let (mesh, params) = (self.raw.as_ptr(), params.raw.as_ptr());
+        // SAFETY: as in denoise.
+        with_progress(progress, |function, user| unsafe {
+            sys::mdn_denoise_tiled(mesh, params, tile_vertices, function, user)
+        })
+    }
+
+    /// The mean edge length (`mdn_mesh_mean_edge_length`), the unit of every length parameter:
+    /// `estimate_noise()? / mean_edge_length()?` is the noise in mean edges.
+    pub fn mean_edge_length(&self) -> Result<f64, Error> {
+        let mut length = 0.0;
+        // SAFETY: live handle, valid out pointer.
+        check(unsafe { sys::mdn_mesh_mean_edge_length(self.raw.as_ptr(), &mut length) })?;
+        Ok(length)
     }
 
     /// Denoises in place with the default method ([`Method::default()`]) and its defaults.
@@ -774,6 +810,149 @@ pub fn denoise(
 ) -> Result<Vec<[f64; 3]>, Error> {
     let params = Params::new(method)?;
     let mut mesh = Mesh::new(vertices, triangles)?;
-    mesh.denoise(&params, NO_PROGRESS)?;
+    mesh.denoise(&params, None)?;
     Ok(mesh.vertices())
+}
+
+/// One tile of a [`Tiling`]: what a worker needs to denoise it as a mesh of its own.
+#[derive(Debug)]
+pub struct Tile {
+    /// Indices into the whole mesh (the caller's order), core first.
+    pub vertices: Vec<u32>,
+    /// The first `core_count` vertices are the tile's core, the rest its halo.
+    pub core_count: usize,
+    /// Triangles as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+    /// One weight per vertex, for [`Mesh::set_vertex_weights`].
+    pub weights: Vec<f64>,
+    /// The tile's run (`mdn_tiling_tile_params`).
+    pub params: Params,
+}
+
+/// A plan of overlapping tiles (`mdn_tiling`): denoise each [`Tile`] anywhere as a [`Mesh`] of
+/// its own and [`Tiling::stitch`] its core back; all tiles stitched equal
+/// [`Mesh::denoise_tiled`].
+pub struct Tiling {
+    raw: NonNull<sys::mdn_tiling>,
+}
+
+// SAFETY: a plan is read-only after creation and may move between threads.
+unsafe impl Send for Tiling {}
+
+impl Tiling {
+    /// Plans the tiles of mesh for params (`mdn_tiling_create`): at most `tile_vertices` core
+    /// vertices per tile, `halo_width` in mean edges (0: derived from the parameters).
+    pub fn new(
+        mesh: &Mesh,
+        params: &Params,
+        tile_vertices: usize,
+        halo_width: f64,
+        progress: Option<Progress<'_>>,
+    ) -> Result<Tiling, Error> {
+        let mut raw = ptr::null_mut();
+        let (mesh, params) = (mesh.raw.as_ptr(), params.raw.as_ptr());
+        // SAFETY: live handles, valid out pointer; the callback as in Mesh::denoise.
+        with_progress(progress, |function, user| unsafe {
+            sys::mdn_tiling_create(
+                mesh,
+                params,
+                tile_vertices,
+                halo_width,
+                function,
+                user,
+                &mut raw,
+            )
+        })?;
+        let raw = NonNull::new(raw).expect("mdn_tiling_create succeeded with a NULL plan");
+        Ok(Tiling { raw })
+    }
+
+    /// The number of tiles.
+    pub fn len(&self) -> usize {
+        // SAFETY: live handle.
+        unsafe { sys::mdn_tiling_count(self.raw.as_ptr()) }
+    }
+
+    /// Whether the plan has no tiles (never, for a mesh with vertices).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The halo width used, in mean edges of the whole mesh (0 for a single tile).
+    pub fn halo_width(&self) -> f64 {
+        // SAFETY: live handle.
+        unsafe { sys::mdn_tiling_halo_width(self.raw.as_ptr()) }
+    }
+
+    /// Tile k ([`Status::InvalidArgument`] for k >= len()).
+    pub fn tile(&self, k: usize) -> Result<Tile, Error> {
+        let raw = self.raw.as_ptr();
+        let (mut vertex_count, mut core_count, mut triangle_count) = (0, 0, 0);
+        // SAFETY: live handle, valid out pointers; each buffer below holds what the sizes say.
+        check(unsafe {
+            sys::mdn_tiling_tile_size(
+                raw,
+                k,
+                &mut vertex_count,
+                &mut core_count,
+                &mut triangle_count,
+            )
+        })?;
+        let mut vertices = vec![0u32; vertex_count];
+        let mut triangles = vec![[0u32; 3]; triangle_count];
+        let mut weights = vec![0.0; vertex_count];
+        let mut params = ptr::null_mut();
+        // SAFETY: as above.
+        unsafe {
+            check(sys::mdn_tiling_tile_vertices(raw, k, vertices.as_mut_ptr(), vertex_count))?;
+            check(sys::mdn_tiling_tile_triangles(
+                raw,
+                k,
+                triangles.as_mut_ptr() as *mut u32,
+                triangle_count,
+            ))?;
+            check(sys::mdn_tiling_tile_weights(raw, k, weights.as_mut_ptr(), vertex_count))?;
+            check(sys::mdn_tiling_tile_params(raw, k, &mut params))?;
+        }
+        let params = Params::adopt(params).expect("mdn_tiling_tile_params gave no parameter set");
+        Ok(Tile { vertices, core_count, triangles, weights, params })
+    }
+
+    /// Writes tile k's denoised positions (`tile_xyz`, in the tile's vertex order) for its core
+    /// into `xyz`, the whole mesh's positions (`mdn_tiling_stitch`).
+    pub fn stitch(
+        &self,
+        k: usize,
+        tile_xyz: &[[f64; 3]],
+        xyz: &mut [[f64; 3]],
+    ) -> Result<(), Error> {
+        // SAFETY: live handle; both slices hold their length in packed triples, which the
+        // library checks against the tile's and the mesh's vertex counts.
+        check(unsafe {
+            sys::mdn_tiling_stitch(
+                self.raw.as_ptr(),
+                k,
+                tile_xyz.as_ptr() as *const f64,
+                tile_xyz.len(),
+                xyz.as_mut_ptr() as *mut f64,
+                xyz.len(),
+            )
+        })
+    }
+}
+
+impl fmt::Debug for Tiling {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Tiling")
+            .field("len", &self.len())
+            .field("halo_width", &self.halo_width())
+            .finish()
+    }
+}
+
+impl Drop for Tiling {
+    fn drop(&mut self) {
+        // SAFETY: owned handle, released once.
+        unsafe { sys::mdn_tiling_destroy(self.raw.as_ptr()) }
+    }
 }

@@ -1,4 +1,4 @@
-use meshdenoise::{denoise, Error, Mesh, Method, ParamType, Params, Status, Value, NO_PROGRESS};
+use meshdenoise::{denoise, Error, Mesh, Method, ParamType, Params, Status, Tiling, Value};
 use std::collections::HashMap;
 use std::ops::ControlFlow;
 use std::panic::{self, AssertUnwindSafe};
@@ -258,7 +258,7 @@ fn cancellation_leaves_the_vertices_unchanged() {
         let error = mesh
             .denoise(
                 &params,
-                Some(|fraction: f64, stage: &str| {
+                Some(&mut |fraction: f64, stage: &str| {
                     calls.push((fraction, stage.to_string()));
                     if calls.len() >= 2 {
                         ControlFlow::Break(())
@@ -272,7 +272,7 @@ fn cancellation_leaves_the_vertices_unchanged() {
         assert_eq!(calls.len(), 2);
         assert!(calls.iter().all(|(f, s)| (0.0..=1.0).contains(f) && !s.is_empty()));
         assert_eq!(bits(&mesh.vertices()), bits(&noisy), "{method}");
-        mesh.denoise(&params, NO_PROGRESS).unwrap(); // still usable
+        mesh.denoise(&params, None).unwrap(); // still usable
         assert_ne!(bits(&mesh.vertices()), bits(&noisy));
     }
 }
@@ -285,7 +285,7 @@ fn progress_runs_to_one() {
     let params = Params::new(Method::GradientNlm).unwrap();
     mesh.denoise(
         &params,
-        Some(|f: f64, _: &str| {
+        Some(&mut |f: f64, _: &str| {
             fractions.push(f);
             ControlFlow::Continue(())
         }),
@@ -304,7 +304,7 @@ fn a_panicking_callback_is_caught_and_resumed() {
     let caught = panic::catch_unwind(AssertUnwindSafe(|| {
         mesh.denoise(
             &params,
-            Some(|_: f64, _: &str| -> ControlFlow<()> {
+            Some(&mut |_: f64, _: &str| -> ControlFlow<()> {
                 calls += 1;
                 panic!("from the callback")
             }),
@@ -314,7 +314,7 @@ fn a_panicking_callback_is_caught_and_resumed() {
     assert_eq!(payload.downcast_ref::<&str>(), Some(&"from the callback"));
     assert_eq!(calls, 1, "the panic did not cancel the run");
     assert_eq!(bits(&mesh.vertices()), bits(&noisy));
-    mesh.denoise(&params, NO_PROGRESS).unwrap();
+    mesh.denoise(&params, None).unwrap();
 }
 
 #[test]
@@ -330,11 +330,11 @@ fn meshes_and_params_move_between_threads() {
     let taubin = Params::new(Method::Taubin).unwrap();
     let (a, b) = std::thread::scope(|scope| {
         let a = scope.spawn(move || {
-            mesh.denoise(&params, NO_PROGRESS).unwrap();
+            mesh.denoise(&params, None).unwrap();
             mesh
         });
         let b = scope.spawn(move || {
-            second.denoise(&taubin, NO_PROGRESS).unwrap();
+            second.denoise(&taubin, None).unwrap();
             second.vertices()
         });
         (a.join().unwrap(), b.join().unwrap())
@@ -390,4 +390,78 @@ fn vertex_weights_hold_and_free() {
     let error = held.set_vertex_weights(Some(&[0.5, 2.0])).unwrap_err();
     assert_eq!(error.status, Status::InvalidArgument);
     held.set_vertex_weights(None).unwrap();
+}
+
+#[test]
+fn a_callback_cannot_change_the_mesh_it_denoises() {
+    // Safe Rust cannot borrow the mesh inside its own denoise; through the raw handle the
+    // library refuses, and the run goes on.
+    let (noisy, triangles) = noisy_sphere();
+    let mut mesh = Mesh::new(&noisy, &triangles).unwrap();
+    let raw = mesh.as_ptr() as *mut meshdenoise::sys::mdn_mesh;
+    let params = Params::new(Method::GradientNlm).unwrap();
+    let mut refused = Vec::new();
+    mesh.denoise(
+        &params,
+        Some(&mut |_: f64, _: &str| {
+            // SAFETY: the handle is alive during the run; the library must refuse the write.
+            let status = unsafe {
+                meshdenoise::sys::mdn_mesh_set_vertices(
+                    raw,
+                    noisy.as_ptr() as *const f64,
+                    noisy.len(),
+                )
+            };
+            refused.push(status == meshdenoise::sys::MDN_ERROR_INVALID_ARGUMENT);
+            ControlFlow::Continue(())
+        }),
+    )
+    .unwrap();
+    assert!(!refused.is_empty() && refused.iter().all(|&r| r));
+    let expected = denoise(&noisy, &triangles, Method::GradientNlm).unwrap();
+    assert_eq!(bits(&mesh.vertices()), bits(&expected));
+}
+
+#[test]
+fn tiles_by_hand_equal_denoise_tiled() {
+    let (noisy, triangles) = noisy_sphere();
+    let mut params = Params::new(Method::GradientNlm).unwrap();
+    params.set_int("iterations", 1).unwrap();
+    let mut mesh = Mesh::new(&noisy, &triangles).unwrap();
+    let tiling = Tiling::new(&mesh, &params, noisy.len() / 3, 0.0, None).unwrap();
+    assert!(tiling.len() >= 3, "{tiling:?}");
+    assert!(tiling.halo_width() > 0.0);
+    let mut xyz = noisy.clone();
+    for k in 0..tiling.len() {
+        let tile = tiling.tile(k).unwrap();
+        assert!(tile.core_count > 0 && tile.core_count < tile.vertices.len());
+        let positions: Vec<[f64; 3]> = tile.vertices.iter().map(|&v| noisy[v as usize]).collect();
+        let mut piece = Mesh::new(&positions, &tile.triangles).unwrap();
+        piece.set_vertex_weights(Some(&tile.weights)).unwrap();
+        piece.denoise(&tile.params, None).unwrap();
+        tiling.stitch(k, &piece.vertices(), &mut xyz).unwrap();
+    }
+    assert_eq!(tiling.tile(tiling.len()).unwrap_err().status, Status::InvalidArgument);
+    mesh.denoise_tiled(&params, noisy.len() / 3, None).unwrap();
+    assert_eq!(bits(&mesh.vertices()), bits(&xyz));
+    let error = mesh.denoise_tiled(&params, 0, None).unwrap_err();
+    assert_eq!(error.status, Status::InvalidArgument);
+}
+
+#[test]
+fn noise_in_mean_edges() {
+    let (noisy, triangles) = noisy_sphere();
+    let mesh = Mesh::new(&noisy, &triangles).unwrap();
+    let edge = mesh.mean_edge_length().unwrap();
+    let mut sum = 0.0;
+    for t in &triangles {
+        for k in 0..3 {
+            let (a, b) = (noisy[t[k] as usize], noisy[t[(k + 1) % 3] as usize]);
+            sum += ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+        }
+    }
+    // A closed mesh: every edge is in two triangles.
+    let expected = sum / (3 * triangles.len()) as f64;
+    assert!((edge / expected - 1.0).abs() < 1e-12, "{edge} vs {expected}");
+    assert!(mesh.estimate_noise().unwrap() / edge > 0.0);
 }
