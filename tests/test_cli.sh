@@ -96,6 +96,9 @@ must_fail "subdivide out of memory is an error, not an abort" "out of memory" ba
 check "--version" bash -c "'$cli' --version | grep -qE '^meshdenoise [0-9]+\.[0-9]+\.[0-9]+$'"
 exit_code "exit 2 for a usage error" 2 "$cli" "$work/a.off" --method taubin --sigma 2
 exit_code "exit 2 for a bad parameter value" 2 "$cli" "$work/a.off" --method taubin --lambda 3
+exit_code "exit 2 for an empty --vertex-weights" 2 "$cli" "$work/a.off" --vertex-weights ''
+check "a parameter in either spelling: --stop-ratio is --stop_ratio" bash -c "'$cli' '$work/a.off' --stop-ratio 0.5 -o '$work/dash.off' -q && '$cli' '$work/a.off' --stop_ratio 0.5 -o '$work/under.off' -q && cmp '$work/dash.off' '$work/under.off' && ! cmp -s '$work/dash.off' '$work/a.off'"
+check "an option in either spelling: --noise_direction" "$cli" --generate sphere --add_noise 0.1 --noise_direction normal --method taubin -q -o "$work/spelt.off"
 exit_code "exit 3 for an unreadable input" 3 "$cli" "$work/missing.off" --method taubin
 exit_code "exit 3 for a bad index" 3 "$cli" "$work/index-too-large.off" --method taubin
 must_fail "unknown output format found before the work" "unknown mesh format '.xyz'" "$cli" --generate sphere --add-noise 0.2 -o "$work/out.xyz"

@@ -167,8 +167,8 @@ void print_help() {
     std::printf("\nexit codes:");
     print_wrapped(kExitCodes, 11, 0);
     std::printf("\n");
-    print_wrapped(std::string("methods and their parameters (--name value; bounds and defaults "
-                              "from the library; default: the library's, ") +
+    print_wrapped(std::string("methods and their parameters (--name value, '-' or '_' alike; "
+                              "bounds and defaults from the library; default: the library's, ") +
                       mdn_method_name(mdn_default_method()) + "):",
                   0, 0);
     for_each_method([](const MethodInfo &method) {
@@ -225,7 +225,7 @@ void print_man_page() {
         line += text.size() + (end ? 1 : 0);
     }
     std::printf(".SH DESCRIPTION\n%s\n.PP\nThe default method is \\fB%s\\fR. Every parameter "
-                "of a method is a flag \\fB\\-\\-name value\\fR; the table below is the "
+                "of a method is a flag \\fB\\-\\-name value\\fR (with '_' or '\\-' alike); the table below is the "
                 "library's own.\n.SH OPTIONS\n",
                 troff(kDescription).c_str(), mdn_method_name(mdn_default_method()));
     for (const OptionDoc &option : kOptions)
@@ -407,8 +407,11 @@ Request parse(int argc, char **argv) {
     Request r;
     r.method_name = mdn_method_name(mdn_default_method());
     for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        const std::string flag = arg.rfind("--", 0) == 0 ? arg.substr(2) : arg;
+        // Long options and parameters in either spelling: --stop-ratio is --stop_ratio,
+        // --vertex_weights is --vertex-weights (the options use '-', the parameters '_').
+        std::string arg = argv[i];
+        if (arg.rfind("--", 0) == 0) std::replace(arg.begin() + 2, arg.end(), '_', '-');
+        std::string flag = arg.rfind("--", 0) == 0 ? arg.substr(2) : arg;
         auto value = [&]() -> const char * {
             if (i + 1 >= argc) fail("option " + arg + " needs a value");
             return argv[++i];
@@ -459,12 +462,18 @@ Request parse(int argc, char **argv) {
             r.binary_output = true;
         else if (arg == "--ascii")
             r.binary_output = false;
-        else if (arg == "--vertex-weights")
+        else if (arg == "--vertex-weights") {
             r.vertex_weights = value();
+            if (r.vertex_weights.empty())
+                fail("--vertex-weights needs a source: a vertex property of the input PLY or a "
+                     "file of numbers, got ''");
+        }
         else if (arg == "--tsv")
             r.tsv = true;
-        else if (arg.rfind("--", 0) == 0)
+        else if (arg.rfind("--", 0) == 0) {
+            std::replace(flag.begin(), flag.end(), '-', '_');
             r.settings.emplace_back(flag, value());
+        }
         else if (r.input.empty())
             r.input = arg;
         else
