@@ -581,6 +581,35 @@ void test_callback_cannot_change_the_mesh_it_denoises(void **) {
     }
 }
 
+// A vertex no triangle uses, wherever it lies in the caller's array and however far away,
+// changes nothing in the others' results (the order and every bounding box ignore it), for
+// every method, and keeps its own position.
+void test_unused_vertices_change_nothing(void **) {
+    const MeshData m = test::noisy(mdn::tools::grid_patch(30, 1.0), 0.2, 8);
+    const std::size_t n = m.vertex_count();
+    for (std::size_t index = 0; index < mdn_method_count(); ++index) {
+        mdn_params *p = test::params(static_cast<mdn_method>(index));
+        const MeshData plain = test::denoise(m, p);
+        for (int at_front = 0; at_front < 2; ++at_front) {
+            MeshData extra = m;
+            const double far[3] = {1e3, -7e2, 5e2};
+            if (at_front) {
+                extra.xyz.insert(extra.xyz.begin(), far, far + 3);
+                for (std::uint32_t &v : extra.triangles)
+                    ++v;
+            } else {
+                extra.xyz.insert(extra.xyz.end(), far, far + 3);
+            }
+            const MeshData result = test::denoise(extra, p);
+            const std::size_t shift = at_front ? 3 : 0, lone = at_front ? 0 : 3 * n;
+            assert_memory_equal(result.xyz.data() + shift, plain.xyz.data(),
+                                3 * n * sizeof(double));
+            assert_memory_equal(result.xyz.data() + lone, far, sizeof far);
+        }
+        mdn_params_destroy(p);
+    }
+}
+
 // mdn_mesh_set_vertices (c-api.md, "Additions: embedding"): new positions for the same
 // triangles; a denoise afterwards is bit-identical to one on a freshly created mesh, even when
 // the new positions change the internal locality order; failures leave the mesh unchanged.
@@ -735,6 +764,7 @@ int main() {
         cmocka_unit_test(test_progress_and_cancellation),
         cmocka_unit_test(test_progress_callback_is_never_reentered),
         cmocka_unit_test(test_callback_cannot_change_the_mesh_it_denoises),
+        cmocka_unit_test(test_unused_vertices_change_nothing),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),
         cmocka_unit_test(test_vertex_weights),

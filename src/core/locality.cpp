@@ -20,11 +20,20 @@ std::uint64_t spread_bits(std::uint64_t x) {
     return x;
 }
 
+// The Z-order cell of a point in the bounding box of the used vertices (those of some
+// triangle): a vertex no triangle uses changes neither the box nor the others' codes.
 class MortonCode {
 public:
-    explicit MortonCode(const Points &p) {
-        lo_ = p.colwise().minCoeff().transpose();
-        const Vec3 extent = p.colwise().maxCoeff().transpose() - lo_;
+    MortonCode(const Points &p, const std::vector<char> &used) {
+        Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+        for (Eigen::Index v = 0; v < p.rows(); ++v)
+            if (used[static_cast<std::size_t>(v)]) {
+                lo = lo.cwiseMin(p.row(v).transpose());
+                hi = hi.cwiseMax(p.row(v).transpose());
+            }
+        if (!(lo.array() <= hi.array()).all()) lo = hi = Vec3::Zero(); // no used vertex
+        lo_ = lo;
+        const Vec3 extent = hi - lo_;
         const double largest = extent.maxCoeff();
         const double cells = (1 << 21) - 1;
         // A tiny (subnormal) extent would make the scale infinite, and inf or NaN is no
@@ -122,11 +131,19 @@ std::vector<int> sorted_by(const FillVector<std::uint64_t> &key, std::size_t n, 
 
 Locality reorder_for_locality(Mesh &mesh, int threads) {
     const int n = mesh.vertex_count(), m = mesh.triangle_count();
-    const MortonCode morton(mesh.positions);
+    std::vector<char> used(static_cast<std::size_t>(n), 0);
+    for (const Triangle &t : mesh.triangles)
+        for (int v : t)
+            used[static_cast<std::size_t>(v)] = 1;
+    const MortonCode morton(mesh.positions, used);
     const std::size_t most = static_cast<std::size_t>(std::max(n, m));
     FillVector<std::uint64_t> key(most);
     FillVector<Entry> entries(most);
-    parallel_for(threads, n, [&](int v) { key[v] = morton(point(mesh.positions, v)); });
+    // Unused vertices last, in their order: the used ones are numbered as without them.
+    parallel_for(threads, n, [&](int v) {
+        key[v] = used[static_cast<std::size_t>(v)] ? morton(point(mesh.positions, v))
+                                                   : ~std::uint64_t{0};
+    });
     std::vector<int> original = sorted_by(key, static_cast<std::size_t>(n), threads, entries);
     std::vector<int> renamed(n);
     Points positions(n, 3);

@@ -15,8 +15,10 @@ struct Locality {
 };
 
 // Reorders mesh.positions and mesh.triangles (remapping indices) along a Z-order (Morton)
-// curve of the positions; triangles by the curve position of their barycenter, on up to threads
-// threads (the order does not depend on their number). Must run before the topology is built.
+// curve of the positions in the bounding box of the used vertices; triangles by the curve
+// position of their barycenter, on up to threads threads (the order does not depend on their
+// number). Vertices no triangle uses come last, so the used ones are ordered and numbered as in
+// the mesh without them. Must run before the topology is built.
 Locality reorder_for_locality(Mesh &mesh, int threads);
 
 } // namespace mdn
