@@ -126,7 +126,24 @@ package meshdenoise-tools graphics "$(depends "$stage/meshdenoise-tools/usr/bin/
 [ "${1:-}" = "--install-test" ] || exit 0
 [ "$(id -u)" -eq 0 ] || { echo "build_deb: --install-test installs packages: run as root" >&2; exit 1; }
 packages=(libmeshdenoise0 libmeshdenoise-dev meshdenoise-tools)
-remove() { DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq "${packages[@]}" >/dev/null 2>&1 || true; }
+# The machine is left as found: packages of meshdenoise that are already installed (a user's
+# own) are not replaced, the test is skipped; afterwards exactly the packages this test brought
+# (its own and any dependency apt-get pulled in) are purged, nothing else.
+installed_packages() {
+  dpkg-query -W -f='${binary:Package} ${db:Status-Status}\n' 2>/dev/null | awk '$2 == "installed" {print $1}' | sort
+}
+present=$(dpkg-query -W -f='${binary:Package} ${Version} ${db:Status-Status}\n' "${packages[@]}" 2>/dev/null |
+          awk '$3 == "installed" {print $1, $2}' || true)
+if [ -n "$present" ]; then
+  echo "build_deb: --install-test skipped: meshdenoise packages are installed already ($(tr '\n' ' ' <<<"$present")); it would replace them"
+  exit 0
+fi
+before=$(installed_packages)
+remove() {
+  local brought
+  brought=$(comm -13 <(echo "$before") <(installed_packages))
+  [ -z "$brought" ] || DEBIAN_FRONTEND=noninteractive apt-get purge -y -qq $brought >/dev/null 2>&1 || true
+}
 trap remove EXIT
 DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
   "$dist/libmeshdenoise0_${version}_$arch.deb" "$dist/libmeshdenoise-dev_${version}_$arch.deb" \

@@ -10,8 +10,9 @@
 #  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
 #  6. shipping: the Windows cross build (mingw-w64) and its tests under wine
 #     (scripts/cross_windows.sh), the ABI against its baseline (scripts/check_abi.sh), the Debian
-#     packages built, installed with apt-get and consumed from /usr (scripts/build_deb.sh
-#     --install-test; root);
+#     packages built, installed with apt-get and consumed from /usr, the machine left as found
+#     (tests/packaging/test_install_leaves_machine.sh, scripts/build_deb.sh --install-test;
+#     root);
 # then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,7 +30,7 @@ if [ "$status" -eq 0 ]; then
   "$root/scripts/cross_windows.sh"
   "$root/scripts/check_abi.sh"
   if [ "$(id -u)" -eq 0 ]; then
-    "$root/scripts/build_deb.sh" --install-test
+    "$root/tests/packaging/test_install_leaves_machine.sh"
   else
     echo "note: not root: the Debian packages are built but not installed"
     "$root/scripts/build_deb.sh"
