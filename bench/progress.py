@@ -12,12 +12,19 @@ binding on one thread (the target is per core). Reports
 
 Targets: a callback at least every 0.25 s, cancel within 0.5 s.
 
+--eta MESH,... instead measures how honest the fraction is (issue: honest progress): each mesh
+(a CGAL data name, or NAME@K for it subdivided K times) with the paper's noise, the default
+method on the default threads; at every report between 10% and 95% of the run, the time to go
+estimated from the fraction, elapsed x (1 - f) / f, against the true one; the worst ratio
+(either way) and where. Target: within 2x.
+
 --runs picks the silence runs (default,direct; direct only up to 500k vertices), --cancel-solver
 the solver of the cancel runs (the default's when not given), --cancel-at their moments in seconds
 (default: 0.3 s and 30% and 70% of the last silence run).
 
 usage: bench/progress.py [--rounds 1,2,3] [--runs default,direct] [--cancel-solver direct]
                          [--cancel-at 0.3,1.6] [--out bench/results/progress]
+       bench/progress.py --eta armadillo@1,armadillo@2,fandisk [--library L] [--out FILE]
 """
 import argparse
 import os
@@ -103,6 +110,50 @@ def cancel_latency(vertices, triangles, at, **params):
     return returned - asked[0], returned - start, untouched
 
 
+def eta_honesty(vertices, triangles):
+    """Seconds of a default run, reports, and the worst ratio of the time to go estimated from
+    the fraction to the true one (either way) between 10% and 95% of the run, with where."""
+    mesh = meshdenoise.Mesh(vertices, triangles)
+    stamps = []
+    start = time.perf_counter()
+    mesh.denoise(progress=lambda f, s: stamps.append((time.perf_counter() - start, f, s)))
+    total = time.perf_counter() - start
+    mesh.close()
+    worst, where = 1.0, ""
+    for at, fraction, stage in stamps:
+        if 0.1 * total < at < 0.95 * total and fraction > 0.0:
+            estimate, truth = at * (1.0 - fraction) / fraction, total - at
+            ratio = max(estimate / truth, truth / estimate) if estimate > 0 else float("inf")
+            if ratio > worst:
+                worst, where = ratio, "%s at %.0f%% of the time, fraction %.2f" % (
+                    stage, 100 * at / total, fraction)
+    return total, len(stamps), worst, where
+
+
+def eta_table(names, out):
+    lines = ["# Progress honesty: the time to go estimated from the fraction", "",
+             "Command: `bench/progress.py %s` (library %s at commit %s, %d processors)" % (
+                 " ".join(sys.argv[1:]), meshdenoise.version(), subprocess.run(
+                     ["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
+                     text=True).stdout.strip(), os.cpu_count()),
+             "", "| mesh | vertices | run s | reports | worst ratio | where |", "|---|---|---|---|---|---|"]
+    print("\n".join(lines), flush=True)
+    with tempfile.TemporaryDirectory() as work:
+        for name in names:
+            base, _, rounds = name.partition("@")
+            path = os.path.join(ROOT, ".cache/data/meshes", base + ".off")
+            if not os.path.exists(path):
+                path = os.path.join(ROOT, ".cache/data/training", base + ".off")
+            vertices, triangles = noisy_mesh(path, int(rounds or 0), work)
+            total, reports, worst, where = eta_honesty(vertices, triangles)
+            lines.append("| %s | %d | %.2f | %d | %.2f | %s |" % (
+                name, len(vertices), total, reports, worst, where))
+            print(lines[-1], flush=True)
+    if out:
+        with open(out, "w") as f:
+            f.write("\n".join(lines) + "\n")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--mesh", default=os.path.join(ROOT, ".cache/data/meshes/armadillo.off"))
@@ -111,7 +162,11 @@ def main():
     parser.add_argument("--cancel-solver", default=None)
     parser.add_argument("--cancel-at", default=None)
     parser.add_argument("--out", default=None)
+    parser.add_argument("--eta", default=None)
     args = parser.parse_args()
+    if args.eta:
+        eta_table(args.eta.split(","), args.out)
+        return
     wanted = args.runs.split(",")
     cancel_params = {"solver": args.cancel_solver} if args.cancel_solver else {}
     lines = ["# Progress cadence and cancel latency (one thread)", "",

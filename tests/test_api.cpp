@@ -514,6 +514,50 @@ void test_progress_callback_is_never_reentered(void **) {
     mdn_mesh_destroy(nesting.other);
 }
 
+// The fraction moves in small steps from start to end (no long stretch at one value and then
+// a jump to 1: the stages' shares follow their time, bench/progress.py --eta), and the stages
+// say what runs: "factorise" only under the direct solver (conjugate gradients assemble).
+struct StageLog {
+    std::vector<double> fractions;
+    std::vector<std::string> stages;
+};
+
+int log_stage(void *user, double fraction, const char *stage) {
+    StageLog &log = *static_cast<StageLog *>(user);
+    log.fractions.push_back(fraction);
+    log.stages.emplace_back(stage);
+    return 0;
+}
+
+void test_progress_is_gradual_and_names_its_stages(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(5, 1.0), 0.3, 9);
+    for (const char *solver : {"cg", "direct"}) {
+        mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+        assert_int_equal(mdn_params_set_choice(p, "solver", solver), MDN_OK);
+        mdn_mesh *mesh = test::create(m);
+        StageLog log;
+        assert_int_equal(mdn_denoise(mesh, p, log_stage, &log), MDN_OK);
+        double jump = 0.0;
+        for (std::size_t i = 1; i < log.fractions.size(); ++i)
+            jump = std::max(jump, log.fractions[i] - log.fractions[i - 1]);
+        const auto has = [&](const char *stage) {
+            return std::find(log.stages.begin(), log.stages.end(), stage) != log.stages.end();
+        };
+        const std::size_t finish =
+            std::find(log.stages.begin(), log.stages.end(), "finish") - log.stages.begin();
+        print_message("%s: %zu reports, largest step %.3f, %.3f before finishing\n", solver,
+                      log.fractions.size(), jump, log.fractions[finish - 1]);
+        assert_true(jump <= 0.15);
+        assert_true(finish < log.stages.size() && log.fractions[finish - 1] >= 0.9);
+        for (const char *stage : {"measure noise", "smooth domain", "filter", "solve", "fuse"})
+            assert_true(has(stage));
+        assert_true(has("assemble"));
+        assert_true(has("factorise") == (std::strcmp(solver, "direct") == 0));
+        mdn_mesh_destroy(mesh);
+        mdn_params_destroy(p);
+    }
+}
+
 // A progress callback that tries every call that would change the mesh being denoised (once,
 // at the first report past 10%): each must fail with "mesh is being denoised" and change
 // nothing, and the outer run must end exactly as a run without them.
@@ -764,6 +808,7 @@ int main() {
         cmocka_unit_test(test_progress_and_cancellation),
         cmocka_unit_test(test_progress_callback_is_never_reentered),
         cmocka_unit_test(test_callback_cannot_change_the_mesh_it_denoises),
+        cmocka_unit_test(test_progress_is_gradual_and_names_its_stages),
         cmocka_unit_test(test_unused_vertices_change_nothing),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),

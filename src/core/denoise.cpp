@@ -8,6 +8,9 @@
 #include <string>
 
 namespace mdn {
+namespace {
+constexpr double kMethodShare = 0.97;
+} // namespace
 
 void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
              Progress &progress) {
@@ -26,7 +29,13 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     const Points normalized = frame->apply(mesh.positions);
     heartbeat(); // the serial preparation above takes 0.1-0.2 s at 1.66M vertices
     Points result;
+    // The method's share of the fraction; the rest is the copy back to the caller's frame
+    // (page faults of a fresh n x 3 array: about 3% of a default run at 1.66M vertices).
+    progress.set_method_range(0.0, kMethodShare);
     method.run(mesh, normalized, fixed, progress, result);
+    progress.set_method_range(0.0, 1.0);
+    progress.enter(kMethodShare, 1.0);
+    progress.report(0.0, "finish");
     for (std::size_t v = 0; v < weights.size(); ++v)
         if (weights[v] > 0.0 && weights[v] < 1.0) {
             const Eigen::Index row = static_cast<Eigen::Index>(v);

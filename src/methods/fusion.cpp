@@ -31,10 +31,15 @@
 namespace mdn::fusion {
 namespace {
 
-constexpr double kCandidateShare = 0.85; // of the progress: the candidates; the rest the fusion
+// Progress: what follows the filter's rounds, in units of one of its rounds (gradient_nlm's
+// following_cost): the two smoothers, the fused field (features and model), and the Poisson
+// solve with its assembly (measured at 104k-1.66M vertices, 2 cores; bench/progress.py).
+constexpr double kSmoothCost = 0.08, kFuseCost = 0.85, kSolveCost = 0.45;
+constexpr double kAssembledAt = 0.35; // of the solve's cost: the system's assembly
 constexpr int kFarFromBoundary = 10;     // rings: the boundary distance feature's cap
 constexpr int kWideSmoothing = 4;        // neighbourhood averages of the second context scale
 constexpr int kModelBlock = 128;         // faces a matrix product of the model takes
+constexpr int kModelChunk = 256;         // blocks of the model between two progress reports
 
 double angle(const Vec3 &a, const Vec3 &b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
 
@@ -150,8 +155,12 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     gradient_nlm::RunRecord record;
     record.keep_first_round = true;
     adapted.record = &record;
-    progress.set_outer_range(0.0, 0.8 * kCandidateShare);
+    adapted.following_cost = kSmoothCost + kFuseCost + kSolveCost;
     gradient_nlm::run(mesh, input, fixed, adapted, progress, out.positions[kAdapted]);
+    // What is left of the fraction, shared by the costs of what follows.
+    const double filtered = progress.fraction();
+    const double smoothed =
+        filtered + (1.0 - filtered) * kSmoothCost / adapted.following_cost;
     out.positions[kFirstRound].swap(record.first_round);
     out.rounds = record.rounds;
     if (options.record) options.record->rounds = record.rounds;
@@ -168,14 +177,14 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     const VertexMask held = with_open_boundary(mesh.topology, fixed);
     taubin::Options taubin_options;
     taubin_options.threads = options.threads;
-    progress.set_outer_range(0.8 * kCandidateShare, 0.9 * kCandidateShare);
+    progress.set_outer_range(filtered, 0.5 * (filtered + smoothed));
     taubin::run(mesh, input, held, taubin_options, progress, out.positions[kTaubin]);
     laplacian::Options laplacian_options;
     laplacian_options.threads = options.threads;
-    progress.set_outer_range(0.9 * kCandidateShare, kCandidateShare);
+    progress.set_outer_range(0.5 * (filtered + smoothed), smoothed);
     laplacian::run(mesh, input, held, laplacian_options, progress, out.positions[kLaplacian]);
     copy_rows(threads, input, out.positions[kInput]);
-    progress.set_outer_range(0.0, 1.0);
+    progress.set_outer_range(smoothed, 1.0); // the fusion's own stages
 }
 
 void candidate_normals(const Mesh &mesh, const Candidates &candidates, int threads,
@@ -196,7 +205,12 @@ void FaceFeatures::row(int t, float *out) const {
 }
 
 void face_features(const Mesh &mesh, const Candidates &candidates, const CandidateNormals &normals,
-                   int threads, FaceFeatures &out) {
+                   int threads, FaceFeatures &out, Progress *progress) {
+    // The local features take about a third of the time, each neighbourhood average a sixth.
+    constexpr double kLocalShare = 0.3;
+    const auto report = [&](double fraction) {
+        if (progress) progress->report(fraction, "fuse");
+    };
     const int m = mesh.triangle_count();
     const Points &input = candidates.positions[kInput];
     const double inverse_edge = candidates.mean_edge > 0.0 ? 1.0 / candidates.mean_edge : 0.0;
@@ -241,12 +255,18 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
         });
     }
 
+    report(kLocalShare);
+    const auto averaged = [&](int passes) {
+        report(kLocalShare + (1.0 - kLocalShare) * passes / (kWideSmoothing + 0.5));
+    };
     std::vector<float> scratch, next;
     average_over_neighbourhood(mesh, out.local, kLocalFeatures, threads, scratch, out.near);
+    averaged(1);
     out.wide = out.near;
     for (int pass = 1; pass < kWideSmoothing; ++pass) {
         average_over_neighbourhood(mesh, out.wide, kLocalFeatures, threads, scratch, next);
         out.wide.swap(next);
+        averaged(pass + 1);
     }
     const std::vector<int> rings = boundary_rings(mesh);
     out.boundary.resize(static_cast<std::size_t>(m));
@@ -267,20 +287,30 @@ void freeform_weights(int faces, std::vector<double> &out) {
         std::copy_n(fixed, kCandidateCount, &out[at]);
 }
 
-void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out) {
+void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out,
+                    Progress *progress) {
     const fusion_model::Model &model = fusion_model::kModel;
     const int m = features.face_count();
     out.resize(static_cast<std::size_t>(m) * kCandidateCount);
-    // Blocks of kModelBlock faces, the same partition for any thread count.
+    // Blocks of kModelBlock faces, the same partition for any thread count; progress between
+    // chunks of them.
     const int blocks = (m + kModelBlock - 1) / kModelBlock;
-    parallel_for(threads, blocks, [&](int b) {
-        const int first = b * kModelBlock, count = std::min(kModelBlock, m - first);
-        float rows[kModelBlock * kFeatureCount];
-        for (int i = 0; i < count; ++i)
-            features.row(first + i, rows + i * kFeatureCount);
-        fusion_model::evaluate(model, rows, count,
-                               &out[static_cast<std::size_t>(first) * kCandidateCount]);
-    });
+    for_chunks(
+        blocks, kModelChunk,
+        [&](int first_block, int last_block) {
+            parallel_for(threads, last_block - first_block, [&](int i) {
+                const int b = first_block + i;
+                const int first = b * kModelBlock, count = std::min(kModelBlock, m - first);
+                float rows[kModelBlock * kFeatureCount];
+                for (int r = 0; r < count; ++r)
+                    features.row(first + r, rows + r * kFeatureCount);
+                fusion_model::evaluate(model, rows, count,
+                                       &out[static_cast<std::size_t>(first) * kCandidateCount]);
+            });
+        },
+        [&](double done) {
+            if (progress) progress->report(done, "fuse");
+        });
 }
 
 void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
@@ -293,16 +323,22 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     const int m = mesh.triangle_count();
     Candidates candidates;
     make_candidates(mesh, input, fixed, options, progress, candidates);
-    progress.set_outer_range(kCandidateShare, 1.0);
-    progress.enter(0.0, 0.3);
+    // Of the fusion's own part: the fused field (the features about three quarters of it, the
+    // model most of the rest), then the solve.
+    const double fused = kFuseCost / (kFuseCost + kSolveCost);
+    const double normalled = 0.05 * fused, featured = 0.77 * fused, weighed = 0.98 * fused;
+    progress.enter(0.0, normalled);
     progress.report(0.0, "fuse");
     CandidateNormals normals;
     candidate_normals(mesh, candidates, threads, normals);
     std::vector<double> weights;
     if (options.shape == gradient_nlm::Shape::Auto) {
         FaceFeatures features;
-        face_features(mesh, candidates, normals, threads, features);
-        fusion_weights(features, threads, weights);
+        progress.enter(normalled, featured);
+        face_features(mesh, candidates, normals, threads, features, &progress);
+        progress.enter(featured, weighed);
+        fusion_weights(features, threads, weights, &progress);
+        progress.enter(weighed, fused);
     } else {
         freeform_weights(m, weights);
     }
@@ -319,24 +355,29 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
         field[t] = Mat3::Identity() - normal * normal.transpose();
     });
 
-    progress.enter(0.3, 1.0);
-    progress.report(0.0, "solve");
+    progress.enter(fused, 1.0);
     if (options.fusion_solve) {
         // The adapted filter's mesh is the domain, its barycenters the targets and its
         // positions the start: the fused normals decide the shape, the filter's positions
         // anchor it (the smoothers' positions drift along the surface and shrink it unevenly).
         const Points &adapted = candidates.positions[kAdapted];
+        progress.enter(fused, fused + (1.0 - fused) * kAssembledAt);
+        progress.report(0.0, "assemble");
         PoissonReconstruction poisson(mesh, fixed, input, options.barycenter_weight,
                                       options.formulation,
                                       {options.solver, options.solver_tolerance, threads});
+        if (poisson.factorises()) progress.report(0.0, "factorise");
         FaceGradients domain;
         compute_face_gradients(mesh, adapted, threads, domain);
         poisson.set_domain(domain);
         Points divergence_field;
         divergence(mesh, domain, field, threads, divergence_field);
+        progress.enter(fused + (1.0 - fused) * kAssembledAt, 1.0);
+        progress.report(0.0, "solve");
         poisson.solve(divergence_field, domain.barycenters, adapted, out,
                       [&](double fraction) { progress.report(fraction, "solve"); });
     } else {
+        progress.report(0.0, "blend");
         blend_positions(mesh, candidates, weights, fixed, threads, out);
     }
     const BoundarySlide boundary(mesh, fixed);

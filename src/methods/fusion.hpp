@@ -67,13 +67,15 @@ using CandidateNormals = std::array<Vec3Array, kCandidateCount>;
 void candidate_normals(const Mesh &mesh, const Candidates &candidates, int threads,
                        CandidateNormals &out);
 
-// Deterministic for any thread count. normals: candidate_normals of candidates.
+// Deterministic for any thread count. normals: candidate_normals of candidates. progress, when
+// given, hears the fraction done of its current range between the passes ("fuse").
 void face_features(const Mesh &mesh, const Candidates &candidates, const CandidateNormals &normals,
-                   int threads, FaceFeatures &out);
+                   int threads, FaceFeatures &out, Progress *progress = nullptr);
 
 // Per face kCandidateCount weights summing to 1 (face t's at t * kCandidateCount): the model's
-// (shape auto).
-void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out);
+// (shape auto). progress: as for face_features.
+void fusion_weights(const FaceFeatures &features, int threads, std::vector<double> &out,
+                    Progress *progress = nullptr);
 
 // The same layout with every face given shape freeform's fixed weights.
 void freeform_weights(int faces, std::vector<double> &out);

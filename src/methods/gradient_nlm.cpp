@@ -66,6 +66,20 @@ constexpr double kRangeReference = 0.2; // range_follows_noise: normal_sigma is 
 constexpr double kLeastRange = 0.1;
 constexpr double kNegligibleExponent = 36.0; // e^-36 = 2e-16
 
+// Progress in units of one round's time, so that the fraction tracks time (an estimate of the
+// time to go from it stays within 2x; bench/progress.py): the preparation and the input's
+// noise measurement before the first round, the first round's smoothed domain; within a
+// round, the system's assembly, the
+// descriptors and filter, and the solve end at these fractions of it (measured at 104k-1.66M
+// vertices, 2 cores). An adaptive run does not know its round count: before the first round
+// it expects kExpectedRounds (the median on the training meshes at noise 0.1-0.4), after it
+// the rounds until the measured noise's ratio per round, growing by the factor between the
+// last two ratios (first kRatioGrowth), reaches stop_ratio.
+constexpr double kPrepareCost = 0.35, kSmoothedDomainCost = 0.2;
+constexpr double kAssembledAt = 0.08, kFilteredAt = 0.75;
+constexpr int kExpectedRounds = 3;
+constexpr double kRatioGrowth = 2.2;
+
 // Per-thread scratch, created once per run.
 struct Scratch {
     explicit Scratch(const Mesh &mesh) : walker(mesh) {}
@@ -205,8 +219,15 @@ public:
         const bool adaptive = s_.iterations == 0;
         const int rounds = adaptive ? kMostAdaptiveRounds : s_.iterations;
         const double volume = preserves_volume() ? signed_volume(mesh_, input_, threads_) : 0.0;
+        // The first round smooths a copy for its operators' domain.
+        const double smoothing_cost = s_.domain_smoothing > 0 ? kSmoothedDomainCost : 0.0;
+        progress_.enter(0.0, kPrepareCost / (kPrepareCost + smoothing_cost +
+                                             expected_rounds(0, rounds, adaptive) +
+                                             s_.following_cost));
+        progress_.report(0.0, "measure noise");
         const double input_noise =
             adaptive || s_.range_follows_noise ? measure_noise(current) : 0.0;
+        progress_.report(1.0, "measure noise");
         // The range of every round (range_follows_noise: from the input's noise).
         range_ = s_.normal_sigma;
         if (s_.range_follows_noise)
@@ -214,22 +235,20 @@ public:
                                     (kRangeReference * mean_edge_length(mesh_, current, threads_)),
                                 kLeastRange, s_.normal_sigma);
         double noise = input_noise;
+        ratios_.clear();
         int it = 0;
         for (; it < rounds; ++it) {
-            // Adaptive: the count is not known in advance, so round k covers a quarter of what
-            // is left, [1 - q^k, 1 - q^(k+1)) with q = 3/4 (the last one the rest): the rate of
-            // the first rounds then predicts four, the typical count (bench/results/rounds.md),
-            // and a time-to-go estimate from the fraction errs long rather than short.
-            double begin = static_cast<double>(it) / rounds, span = 1.0 / rounds;
-            if (adaptive) {
-                begin = 1.0 - std::pow(0.75, it);
-                span = it + 1 < rounds ? 0.25 * std::pow(0.75, it) : 1.0 - begin;
-            }
+            // This round's share of what is left of the fraction: one round's cost of the
+            // rounds expected from here and what follows.
+            const double extra = it == 0 ? smoothing_cost : 0.0;
+            const double begin = progress_.fraction();
+            const double span = (1.0 - begin) * (1.0 + extra) /
+                                (extra + expected_rounds(it, rounds, adaptive) + s_.following_cost);
             round_noise_ = noise;
             if (s_.patch_similarity && s_.h_rule == HRule::Noise && !adaptive)
                 round_noise_ = measure_noise(current);
             round_ = it;
-            iterate(it, current, begin, span);
+            iterate(it, current, begin, span, extra);
             if (!boundary_.empty()) boundary_.apply(input_, current);
             if (volume != 0.0) restore_volume(mesh_, fixed_, volume, threads_, current);
             if (it == 0 && s_.record && s_.record->keep_first_round)
@@ -239,6 +258,7 @@ public:
             // what further rounds remove is shape (organic detail erodes round by round), not
             // noise (geometry/noise_estimate.hpp).
             const double left = measure_noise(current);
+            ratios_.push_back(noise > 0.0 ? left / noise : 1.0);
             if (!(left < s_.stop_ratio * noise)) {
                 ++it;
                 break;
@@ -256,6 +276,21 @@ private:
     double measure_noise(const Points &positions) {
         if (!noise_estimator_) noise_estimator_.emplace(mesh_, threads_);
         return noise_estimator_->estimate(positions);
+    }
+
+    // The rounds expected from round `it` on, this one included (all of them: `rounds`).
+    double expected_rounds(int it, int rounds, bool adaptive) const {
+        if (!adaptive) return rounds - it;
+        if (ratios_.empty()) return std::min(kExpectedRounds, rounds - it);
+        const std::size_t k = ratios_.size();
+        const double growth =
+            k >= 2 && ratios_[k - 2] > 0.0 ? std::clamp(ratios_[k - 1] / ratios_[k - 2], 1.2, 3.0)
+                                           : kRatioGrowth;
+        int count = 1;
+        for (double ratio = ratios_[k - 1] * growth; ratio < s_.stop_ratio && it + count < rounds;
+             ratio *= growth)
+            ++count;
+        return count;
     }
 
     // A closed mesh has a volume worth keeping.
@@ -281,7 +316,14 @@ private:
             [&](double done) { progress_.report(done, name); });
     }
 
-    void iterate(int it, Points &current, double begin, double span) {
+    // begin, span: the round's part of the fraction; smoothing_cost: the planned cost of a
+    // smoothed domain in it (rounds), which comes first.
+    void iterate(int it, Points &current, double begin, double span, double smoothing_cost) {
+        const double own = smoothing_cost / (1.0 + smoothing_cost);
+        const auto part = [&](double from, double to) {
+            stage(begin, span, own + (1.0 - own) * from, own + (1.0 - own) * to);
+        };
+        stage(begin, span, 0.0, own);
         const int m = mesh_.triangle_count();
         const double mean_edge = mean_edge_length(mesh_, current, threads_);
 
@@ -304,14 +346,16 @@ private:
 
         // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
         // mesh for all with reuse_domain, else this iteration's mesh.
-        if (smoothed_domain)
+        if (smoothed_domain) {
+            progress_.report(0.0, "smooth domain");
             kept_domain_ = smoothed_copy(current);
+        }
         else if (it == 0 && s_.reuse_domain)
             kept_domain_ = g;
         const FaceGradients &domain = kept_domain_ ? *kept_domain_ : g;
-        stage(begin, span, 0.0, 0.35);
+        part(0.0, kAssembledAt);
         if (it == 0 || !s_.reuse_domain) {
-            progress_.report(0.0, "factorise");
+            progress_.report(0.0, poisson_.factorises() ? "factorise" : "assemble");
             poisson_.set_domain(domain);
         }
 
@@ -319,12 +363,17 @@ private:
         // it is.
         filtered_.resize(gradient_.size());
         if (s_.search_radius > 0.0) {
-            if (s_.patch_similarity) describe(g, current, mean_edge);
-            stage(begin, span, 0.35, 0.8);
+            // The paper preset's patch descriptors take about a third of the filter's share.
+            const double described = kAssembledAt + (kFilteredAt - kAssembledAt) / 3.0;
+            if (s_.patch_similarity) {
+                part(kAssembledAt, described);
+                describe(g, current, mean_edge);
+            }
+            part(s_.patch_similarity ? described : kAssembledAt, kFilteredAt);
             filter(g, mean_edge);
         }
 
-        stage(begin, span, 0.8, 1.0);
+        part(kFilteredAt, 1.0);
         progress_.report(0.0, "solve");
         if (!(s_.search_radius > 0.0))
             parallel_for(threads_, m,
@@ -432,6 +481,7 @@ private:
     Progress &progress_;
     const VertexMask &fixed_;
     int round_ = 0;            // the round being made, from 0
+    std::vector<double> ratios_; // adaptive: the measured noise after each round over before
     double range_ = 0.0;       // the normal_sigma of every round
     double round_noise_ = 0.0; // the noise measured on the mesh entering this round
     VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds

@@ -94,6 +94,10 @@ struct Options {
     // first round's result, the input's noise) and for tiles (the rounds an adaptive run
     // chooses, api/tiled.cpp); nullptr = not recorded.
     RunRecord *record = nullptr;
+    // Not a parameter: the time of what the caller runs after this filter, in units of one
+    // round, so that the progress fraction tracks time over the whole call (the fusion's
+    // smoothers, fusion and solve).
+    double following_cost = 0.0;
 };
 
 // input: n x 3 positions (normalised, core/normalization.hpp); fixed: the vertices that stay;

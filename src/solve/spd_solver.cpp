@@ -22,12 +22,13 @@ SpdSolver::SpdSolver(const SolverSettings &settings)
     : requested_(settings.kind), kind_(settings.kind), tolerance_(settings.tolerance),
       threads_(settings.threads), auto_direct_limit_(settings.auto_direct_limit) {}
 
+bool SpdSolver::factorises(Eigen::Index rows) const {
+    if (requested_ != SolverKind::Auto) return requested_ == SolverKind::Direct;
+    return rows <= auto_direct_limit_ || (handed_over_ && rows <= kDirectLimit);
+}
+
 void SpdSolver::set_matrix(const SparseMatrix &M) {
-    kind_ = requested_;
-    if (requested_ == SolverKind::Auto)
-        kind_ = M.rows() <= auto_direct_limit_ || (handed_over_ && M.rows() <= kDirectLimit)
-                    ? SolverKind::Direct
-                    : SolverKind::ConjugateGradient;
+    kind_ = factorises(M.rows()) ? SolverKind::Direct : SolverKind::ConjugateGradient;
     matrix_ = &M;
     if (kind_ == SolverKind::Direct) {
         cholesky_.factorize(M);

@@ -50,6 +50,9 @@ public:
     // Sets the matrix (symmetric, both triangles stored) for the following solves; M must
     // outlive them (conjugate gradients read it, and Auto's hand-over factorises it then).
     void set_matrix(const SparseMatrix &M);
+    // Whether set_matrix() of a matrix of this many rows factorises it (else it prepares
+    // conjugate gradients): what a progress report calls the step.
+    bool factorises(Eigen::Index rows) const;
     // Solves M X = B. X holds the starting point of iterative strategies on entry (Direct
     // ignores it) and the solution on return; an abandoned solve leaves it undefined. report,
     // when given, hears the fraction done every few iterations of an iterative solve (progress
