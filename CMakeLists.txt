@@ -140,6 +140,10 @@ target_include_directories(mdn_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_link_libraries(mdn_internal INTERFACE Eigen3::Eigen)
 
 # ---- tools --------------------------------------------------------------------------------------
+# libmeshdenoise-io (the CLI's mesh files; POSIX file calls, so not in the Windows build).
+if(NOT WIN32)
+  add_subdirectory(src/io)
+endif()
 if(MDN_BUILD_TOOLS)
   add_subdirectory(src/tools)
 endif()
@@ -167,7 +171,8 @@ find_program(MDN_DOXYGEN doxygen)
 if(MDN_DOXYGEN)
   add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/docs/html/index.html
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/docs.sh ${CMAKE_CURRENT_BINARY_DIR}/docs
-    DEPENDS include/meshdenoise/meshdenoise.h include/meshdenoise/meshdenoise.hpp Doxyfile
+    DEPENDS include/meshdenoise/meshdenoise.h include/meshdenoise/meshdenoise.hpp
+            include/meshdenoise/meshdenoise_io.h Doxyfile
             scripts/docs.sh
     COMMENT "Writing the API reference (Doxygen) into docs/html" VERBATIM)
   add_custom_target(api_docs ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/docs/html/index.html)

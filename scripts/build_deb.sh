@@ -24,8 +24,8 @@ arch=$(dpkg --print-architecture) multiarch=$(dpkg-architecture -qDEB_HOST_MULTI
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
       -DCMAKE_INSTALL_LIBDIR="lib/$multiarch" -DMDN_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target meshdenoise meshdenoise_static meshdenoise_cli \
-      meshdenoise_man_page
+cmake --build "$build" -j"$(nproc)" --target meshdenoise meshdenoise_static meshdenoise_io \
+      meshdenoise_cli meshdenoise_man_page
 version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
 
 rm -rf "$stage" && mkdir -p "$stage" "$dist"

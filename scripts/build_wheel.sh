@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds the Python wheel dist/meshdenoise-VERSION-py3-none-PLATFORM.whl, offline, with the
-# shared library inside the package (meshdenoise/libmeshdenoise.so.0, which the binding's loader
-# tries right after MESHDENOISE_LIBRARY). That copy is the build tree's meshdenoise_bundled
-# target: the library linked with -static-libstdc++ -static-libgcc, so it needs glibc only.
+# shared libraries inside the package (meshdenoise/libmeshdenoise.so.0, which the binding's
+# loader tries right after MESHDENOISE_LIBRARY, and meshdenoise/libmeshdenoise-io.so.0 beside it
+# for meshdenoise.meshio). Those copies are the build tree's meshdenoise_bundled and
+# meshdenoise_io_bundled targets: linked with -static-libstdc++ -static-libgcc, so they need
+# glibc only.
 # PLATFORM is manylinux_2_Y_ARCH, Y the newest GLIBC_2.Y symbol version the library uses (checked
 # here, with the rule that it needs no library beyond glibc's), so pip installs it on any glibc
 # >= 2.Y. The package itself is pure Python (ctypes): one wheel serves every Python 3.
@@ -29,25 +31,28 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DMDN_BUILD_TOOLS=OFF \
         -DMDN_BUILD_TESTS=OFF >/dev/null
 fi
-cmake --build "$build" --target meshdenoise_bundled -j2 >/dev/null
-library=$build/bundled/libmeshdenoise.so.0
-[ -f "$library" ] || { echo "FAIL: $library was not built" >&2; exit 1; }
-
+cmake --build "$build" --target meshdenoise_bundled meshdenoise_io_bundled -j2 >/dev/null
+library=$build/bundled/libmeshdenoise.so.0 io_library=$build/bundled/libmeshdenoise-io.so.0
+glibc_minor=0
 # Self-contained: only glibc's libraries (the program interpreter among them), no C++ runtime.
-needed=$(readelf -d "$library" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p')
-for lib in $needed; do
-  case $lib in
-    libc.so.6 | libm.so.6 | libpthread.so.0 | libdl.so.2 | librt.so.1 | ld-linux*.so.*) ;;
-    *) echo "FAIL: $library needs $lib, which is not part of glibc" >&2; exit 1 ;;
-  esac
+for built in "$library" "$io_library"; do
+  [ -f "$built" ] || { echo "FAIL: $built was not built" >&2; exit 1; }
+  needed=$(readelf -d "$built" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p')
+  for lib in $needed; do
+    case $lib in
+      libc.so.6 | libm.so.6 | libpthread.so.0 | libdl.so.2 | librt.so.1 | ld-linux*.so.*) ;;
+      *) echo "FAIL: $built needs $lib, which is not part of glibc" >&2; exit 1 ;;
+    esac
+  done
+  symbols=$(objdump -T "$built")
+  if grep -Eq 'GLIBCXX_|CXXABI_|GCC_[0-9]' <<<"$symbols"; then
+    echo "FAIL: $built takes symbols from libstdc++ or libgcc_s:" >&2
+    grep -E 'GLIBCXX_|CXXABI_|GCC_[0-9]' <<<"$symbols" | head >&2
+    exit 1
+  fi
+  minor=$(grep -o 'GLIBC_2\.[0-9]*' <<<"$symbols" | cut -d. -f2 | sort -n | tail -n 1)
+  [ "$minor" -le "$glibc_minor" ] || glibc_minor=$minor
 done
-symbols=$(objdump -T "$library")
-if grep -Eq 'GLIBCXX_|CXXABI_|GCC_[0-9]' <<<"$symbols"; then
-  echo "FAIL: $library takes symbols from libstdc++ or libgcc_s:" >&2
-  grep -E 'GLIBCXX_|CXXABI_|GCC_[0-9]' <<<"$symbols" | head >&2
-  exit 1
-fi
-glibc_minor=$(grep -o 'GLIBC_2\.[0-9]*' <<<"$symbols" | cut -d. -f2 | sort -n | tail -n 1)
 platform=manylinux_2_${glibc_minor}_$(uname -m)
 
 stage=$(mktemp -d)
@@ -58,6 +63,7 @@ cp -r "$source/meshdenoise" "$source/pyproject.toml" "$source/README.md" "$stage
 cp "$root/LICENSE" "$root/THIRD-PARTY.md" "$stage/"
 find "$stage" -name __pycache__ -prune -exec rm -rf {} +
 cp -L "$library" "$stage/meshdenoise/libmeshdenoise.so.0"
+cp -L "$io_library" "$stage/meshdenoise/libmeshdenoise-io.so.0"
 # The platform tag of a wheel whose platform-specific part setuptools does not see (package data).
 printf '[bdist_wheel]\nplat_name = %s\n' "$platform" >"$stage/setup.cfg"
 

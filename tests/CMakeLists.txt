@@ -62,6 +62,16 @@ add_library(test_header_cxx17 OBJECT test_header_cxx17.cpp)
 target_compile_options(test_header_cxx17 PRIVATE -Wall -Wextra -pedantic -Werror)
 target_include_directories(test_header_cxx17 PRIVATE ${PROJECT_SOURCE_DIR}/include)
 
+# libmeshdenoise-io as a C11 program links it: the public header and the shared library only.
+if(TARGET meshdenoise_io)
+  add_executable(test_io test_io.c)
+  set_target_properties(test_io PROPERTIES C_STANDARD 11 C_EXTENSIONS OFF)
+  target_compile_options(test_io PRIVATE -Wall -Wextra -pedantic -Werror)
+  target_compile_definitions(test_io PRIVATE _POSIX_C_SOURCE=200809L)
+  target_link_libraries(test_io PRIVATE meshdenoise_io cmocka::cmocka m)
+  add_test(NAME test_io COMMAND test_io)
+endif()
+
 # The shared library exports only mdn_* and carries the SONAME (a DLL: links no MinGW runtime).
 add_test(NAME test_exports
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:meshdenoise>

@@ -241,8 +241,7 @@ void test_tiling_by_hand(void **) {
                                 tile.triangles.size() / 3);
         piece.set_vertex_weights(tile.weights.data(), tile.weights.size());
         piece.denoise(tile.params);
-        tiling.stitch(k, piece.vertices().data(), tile.vertices.size(), xyz.data(),
-                      s.vertices());
+        tiling.stitch(k, piece.vertices().data(), tile.vertices.size(), xyz.data(), s.vertices());
     }
     mesh.denoise_tiled(params, 300);
     assert_memory_equal(mesh.vertices().data(), xyz.data(), xyz.size() * sizeof(double));

@@ -287,9 +287,12 @@ MDN_API mdn_status mdn_params_apply_preset(mdn_params *params, const char *prese
 /* Denoising                                                                                    */
 /* ------------------------------------------------------------------------------------------ */
 
-/** Progress callback: fraction in [0, 1] (non-decreasing over one call of mdn_denoise), stage a
- * short static string naming the current step ("smooth", "filter", "solve", ...). Return
- * non-zero to cancel. It is called on the thread that called mdn_denoise().
+/** Progress callback: fraction in [0, 1] (non-decreasing over one call of mdn_denoise; the
+ * stages' shares follow their measured time, so elapsed x (1 - f) / f estimates the time to
+ * go), stage a short static string naming the step that runs ("measure noise", "smooth
+ * domain", "assemble", "factorise" (the direct solver only), "filter", "solve", "smooth",
+ * "fuse", "finish", ...). Return non-zero to cancel. It is called on the thread that called
+ * mdn_denoise().
  * What a callback may do: read the mesh being denoised (mdn_mesh_get_vertices(), its counts,
  * mdn_mesh_estimate_noise(), mdn_tiling_create()) and use any other handle. Calls that would
  * change that mesh (mdn_mesh_set_vertices(), mdn_mesh_set_vertices_strided(),

@@ -303,11 +303,13 @@ private:
 
 /// One tile of a Tiling: what a worker needs to denoise it as a mesh of its own.
 struct Tile {
-    std::vector<std::uint32_t> vertices;  ///< indices into the whole mesh (caller's order), core first
-    std::size_t core_count = 0;           ///< the first core_count vertices are the tile's core
+    std::vector<std::uint32_t>
+        vertices;               ///< indices into the whole mesh (caller's order), core first
+    std::size_t core_count = 0; ///< the first core_count vertices are the tile's core
     std::vector<std::uint32_t> triangles; ///< 3 indices into vertices per triangle
     std::vector<double> weights;          ///< one per vertex, for Mesh::set_vertex_weights()
-    Params params{static_cast<mdn_params *>(nullptr)}; ///< the tile's run (mdn_tiling_tile_params())
+    Params params{
+        static_cast<mdn_params *>(nullptr)}; ///< the tile's run (mdn_tiling_tile_params())
 };
 
 /// A plan of overlapping tiles (an mdn_tiling handle): denoise each tile anywhere, as a Mesh of
@@ -339,8 +341,7 @@ public:
         tile.triangles.resize(3 * triangle_count);
         tile.weights.resize(vertex_count);
         detail::check(mdn_tiling_tile_vertices(handle_, k, tile.vertices.data(), vertex_count));
-        detail::check(
-            mdn_tiling_tile_triangles(handle_, k, tile.triangles.data(), triangle_count));
+        detail::check(mdn_tiling_tile_triangles(handle_, k, tile.triangles.data(), triangle_count));
         detail::check(mdn_tiling_tile_weights(handle_, k, tile.weights.data(), vertex_count));
         mdn_params *params = nullptr;
         detail::check(mdn_tiling_tile_params(handle_, k, &params));

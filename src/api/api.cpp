@@ -232,8 +232,7 @@ mdn_status mdn_mesh_mean_edge_length(const mdn_mesh *mesh, double *length) {
     return mdn::guarded([&] {
         require_not_null(mesh, "mesh");
         require_not_null(length, "length");
-        *length = mdn::mean_edge_length(mesh->mesh, mesh->mesh.positions,
-                                        mdn::resolve_threads(0));
+        *length = mdn::mean_edge_length(mesh->mesh, mesh->mesh.positions, mdn::resolve_threads(0));
     });
 }
 

@@ -36,10 +36,10 @@ namespace {
 // solve with its assembly (measured at 104k-1.66M vertices, 2 cores; bench/progress.py).
 constexpr double kSmoothCost = 0.08, kFuseCost = 0.85, kSolveCost = 0.45;
 constexpr double kAssembledAt = 0.35; // of the solve's cost: the system's assembly
-constexpr int kFarFromBoundary = 10;     // rings: the boundary distance feature's cap
-constexpr int kWideSmoothing = 4;        // neighbourhood averages of the second context scale
-constexpr int kModelBlock = 128;         // faces a matrix product of the model takes
-constexpr int kModelChunk = 256;         // blocks of the model between two progress reports
+constexpr int kFarFromBoundary = 10;  // rings: the boundary distance feature's cap
+constexpr int kWideSmoothing = 4;     // neighbourhood averages of the second context scale
+constexpr int kModelBlock = 128;      // faces a matrix product of the model takes
+constexpr int kModelChunk = 256;      // blocks of the model between two progress reports
 
 double angle(const Vec3 &a, const Vec3 &b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
 
@@ -159,8 +159,7 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     gradient_nlm::run(mesh, input, fixed, adapted, progress, out.positions[kAdapted]);
     // What is left of the fraction, shared by the costs of what follows.
     const double filtered = progress.fraction();
-    const double smoothed =
-        filtered + (1.0 - filtered) * kSmoothCost / adapted.following_cost;
+    const double smoothed = filtered + (1.0 - filtered) * kSmoothCost / adapted.following_cost;
     out.positions[kFirstRound].swap(record.first_round);
     out.rounds = record.rounds;
     if (options.record) options.record->rounds = record.rounds;

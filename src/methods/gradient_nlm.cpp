@@ -221,9 +221,9 @@ public:
         const double volume = preserves_volume() ? signed_volume(mesh_, input_, threads_) : 0.0;
         // The first round smooths a copy for its operators' domain.
         const double smoothing_cost = s_.domain_smoothing > 0 ? kSmoothedDomainCost : 0.0;
-        progress_.enter(0.0, kPrepareCost / (kPrepareCost + smoothing_cost +
-                                             expected_rounds(0, rounds, adaptive) +
-                                             s_.following_cost));
+        progress_.enter(0.0,
+                        kPrepareCost / (kPrepareCost + smoothing_cost +
+                                        expected_rounds(0, rounds, adaptive) + s_.following_cost));
         progress_.report(0.0, "measure noise");
         const double input_noise =
             adaptive || s_.range_follows_noise ? measure_noise(current) : 0.0;
@@ -283,9 +283,9 @@ private:
         if (!adaptive) return rounds - it;
         if (ratios_.empty()) return std::min(kExpectedRounds, rounds - it);
         const std::size_t k = ratios_.size();
-        const double growth =
-            k >= 2 && ratios_[k - 2] > 0.0 ? std::clamp(ratios_[k - 1] / ratios_[k - 2], 1.2, 3.0)
-                                           : kRatioGrowth;
+        const double growth = k >= 2 && ratios_[k - 2] > 0.0
+                                  ? std::clamp(ratios_[k - 1] / ratios_[k - 2], 1.2, 3.0)
+                                  : kRatioGrowth;
         int count = 1;
         for (double ratio = ratios_[k - 1] * growth; ratio < s_.stop_ratio && it + count < rounds;
              ratio *= growth)
@@ -349,8 +349,7 @@ private:
         if (smoothed_domain) {
             progress_.report(0.0, "smooth domain");
             kept_domain_ = smoothed_copy(current);
-        }
-        else if (it == 0 && s_.reuse_domain)
+        } else if (it == 0 && s_.reuse_domain)
             kept_domain_ = g;
         const FaceGradients &domain = kept_domain_ ? *kept_domain_ : g;
         part(0.0, kAssembledAt);
@@ -480,12 +479,12 @@ private:
     const int threads_;
     Progress &progress_;
     const VertexMask &fixed_;
-    int round_ = 0;            // the round being made, from 0
+    int round_ = 0;              // the round being made, from 0
     std::vector<double> ratios_; // adaptive: the measured noise after each round over before
-    double range_ = 0.0;       // the normal_sigma of every round
-    double round_noise_ = 0.0; // the noise measured on the mesh entering this round
-    VertexMask rim_;           // fixed_ plus the open boundary, which the domain smoothing holds
-    BoundarySlide boundary_;   // the free open-boundary vertices
+    double range_ = 0.0;         // the normal_sigma of every round
+    double round_noise_ = 0.0;   // the noise measured on the mesh entering this round
+    VertexMask rim_;             // fixed_ plus the open boundary, which the domain smoothing holds
+    BoundarySlide boundary_;     // the free open-boundary vertices
     PoissonReconstruction poisson_;
     std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;

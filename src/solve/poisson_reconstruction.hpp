@@ -46,7 +46,9 @@ public:
     void set_domain(const FaceGradients &domain);
     // Whether set_domain() factorises (the direct solver) or only assembles (conjugate
     // gradients).
-    bool factorises() const { return solver_.factorises(static_cast<Eigen::Index>(free_vertex_.size())); }
+    bool factorises() const {
+        return solver_.factorises(static_cast<Eigen::Index>(free_vertex_.size()));
+    }
 
     // divergence: n x 3 (of the filtered field, on the domain); targets: a barycenter per face;
     // anchor: the positions the anchor term pulls towards (the mesh entering the iteration).

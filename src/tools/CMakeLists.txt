@@ -2,10 +2,11 @@ find_package(OpenMesh REQUIRED)
 
 # Mesh files, shapes, noise and metrics: shared by the CLI, the tests and the benchmarks. The
 # tools see the library as any caller does: the public header and the shared object only.
-add_library(mdn_tools STATIC mesh_data.cpp mesh_formats.cpp mesh_io.cpp)
-target_include_directories(mdn_tools PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# mdn_formats (src/io/CMakeLists.txt) is the part without OpenMesh, also linked into
+# libmeshdenoise-io.
+add_library(mdn_tools STATIC mesh_io.cpp)
 target_compile_options(mdn_tools PRIVATE ${MDN_WARNINGS})
-target_link_libraries(mdn_tools PUBLIC OpenMeshCore)
+target_link_libraries(mdn_tools PUBLIC mdn_formats OpenMeshCore)
 # GCC 12 reports a false maybe-uninitialized inside OpenMesh's property vectors (clang has no
 # such warning, nor the option).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

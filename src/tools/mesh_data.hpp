@@ -56,6 +56,10 @@ struct FileInfo {
     std::vector<std::string> texture_lines;
     std::vector<int> corner_texcoords;
     std::vector<std::pair<std::size_t, std::string>> other_lines;
+    // PLY: the comment and obj_info lines of the header, verbatim, and the type of x, y, z
+    // ("float" when the file had them in float: written back so; else "double").
+    std::vector<std::string> comments;
+    std::string coordinate_type = "double";
     // What was read but cannot be written back (face properties, face colours).
     std::vector<std::string> dropped;
 
@@ -68,6 +72,14 @@ MeshData read_mesh(const std::string &path, FileInfo *info = nullptr);
 // written back when the formats match and the vertex count is the same.
 void write_mesh(const std::string &path, const MeshData &data,
                 std::optional<bool> binary = std::nullopt, const FileInfo *attributes = nullptr);
+// The same for the formats of mesh_formats.cpp only (no OpenMesh: libmeshdenoise-io); another
+// extension throws.
+MeshData read_own_mesh(const std::string &path, FileInfo *info = nullptr);
+void write_own_mesh(const std::string &path, const MeshData &data,
+                    std::optional<bool> binary = std::nullopt,
+                    const FileInfo *attributes = nullptr);
+// Why a file could not be written into path's directory ("" when it can be tried).
+std::string cannot_write_directory(const std::string &path);
 // Why write_mesh(path) would fail before any data is there (an extension no writer knows, a
 // directory that does not exist or cannot be written); empty when it can be tried.
 std::string cannot_write_mesh(const std::string &path);

@@ -36,6 +36,7 @@ public:
         while (position_ < text_.size()) {
             const std::size_t end = std::min(text_.find('\n', position_), text_.size());
             std::string_view line = text_.substr(position_, end - position_);
+            line_ = line;
             position_ = end + 1;
             ++number_;
             tokens_.clear();
@@ -55,6 +56,10 @@ public:
         return false;
     }
     const std::vector<std::string_view> &tokens() const { return tokens_; }
+    // The current line as the file has it (without its end of line).
+    std::string_view line() const {
+        return !line_.empty() && line_.back() == '\r' ? line_.substr(0, line_.size() - 1) : line_;
+    }
     std::size_t remaining_bytes() const {
         return position_ < text_.size() ? text_.size() - position_ : 0;
     }
@@ -92,6 +97,7 @@ private:
     std::string_view text_;
     std::size_t position_ = 0, number_ = 0;
     std::vector<std::string_view> tokens_;
+    std::string_view line_;
 };
 
 // Tokens first..end of the current line as they stand in the file ("" when none).
@@ -380,8 +386,9 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                 p.type_name = std::string(t[1]);
             }
             elements.back().properties.push_back(p);
+        } else if (info && (t[0] == "comment" || t[0] == "obj_info")) {
+            info->comments.emplace_back(header.line()); // written back verbatim
         }
-        // comment, obj_info: nothing to read.
     }
     const bool ascii = format == "ascii";
     if (info) info->binary = !ascii;
@@ -419,6 +426,13 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
         if (vertices) {
             if (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0)
                 fail(path, "header", "element vertex has no x, y and z");
+            // Coordinates are written back in their type when x, y and z share a float type.
+            const std::string &x_type = e.properties[static_cast<std::size_t>(xyz[0])].type_name;
+            Scalar coordinate{};
+            if (info && scalar_of(x_type, coordinate) && coordinate == Scalar::Float32 &&
+                e.properties[static_cast<std::size_t>(xyz[1])].type_name == x_type &&
+                e.properties[static_cast<std::size_t>(xyz[2])].type_name == x_type)
+                info->coordinate_type = x_type;
             vertex_count = e.count;
             data.xyz.resize(3 * static_cast<std::size_t>(e.count));
             if (info) {
@@ -473,7 +487,11 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                 for (long long j = 0; j < items; ++j) {
                     double value = 0.0;
                     if (ascii) {
-                        value = p.value == Scalar::Float32 || p.value == Scalar::Float64
+                        // A float property's decimal denotes a float (what the writer's
+                        // shortest float digits read back to).
+                        value = p.value == Scalar::Float32 ? static_cast<double>(static_cast<float>(
+                                                                 lines.real(token, "value")))
+                                : p.value == Scalar::Float64
                                     ? lines.real(token, "value")
                                     : static_cast<double>(lines.integer(token, "value"));
                         ++token;
@@ -756,8 +774,9 @@ void append_ply_bytes(std::string &out, Scalar s, double x) {
     }
 }
 
-// PLY: x y z as doubles, then the file's other vertex properties in their own types (the
-// normal recomputed), faces as a uchar count and int indices.
+// PLY: the file's comments, x y z as doubles (as floats for a file that had them in float),
+// then the file's other vertex properties in their own types (the normal recomputed), faces
+// as a uchar count and int indices.
 std::string ply_file(const MeshData &data, bool binary, const FileInfo *a) {
     std::vector<const VertexProperty *> properties;
     std::vector<Scalar> types;
@@ -767,9 +786,15 @@ std::string ply_file(const MeshData &data, bool binary, const FileInfo *a) {
             types.emplace_back();
             scalar_of(p.type, types.back());
         }
-    std::string out = std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") +
-                      " 1.0\nelement vertex " + std::to_string(data.vertex_count()) +
-                      "\nproperty double x\nproperty double y\nproperty double z\n";
+    const bool single = a && a->coordinate_type != "double";
+    const std::string coordinate = single ? a->coordinate_type : "double";
+    std::string out =
+        std::string("ply\nformat ") + (binary ? "binary_little_endian" : "ascii") + " 1.0\n";
+    if (a)
+        for (const std::string &comment : a->comments)
+            out += comment + "\n";
+    out += "element vertex " + std::to_string(data.vertex_count()) + "\nproperty " + coordinate +
+           " x\nproperty " + coordinate + " y\nproperty " + coordinate + " z\n";
     for (const VertexProperty *p : properties)
         out += "property " + p->type + " " + p->name + "\n";
     out += "element face " + std::to_string(data.triangle_count()) +
@@ -781,10 +806,20 @@ std::string ply_file(const MeshData &data, bool binary, const FileInfo *a) {
     const std::vector<double> normals =
         a && a->vertex_normals ? vertex_normals(data) : std::vector<double>();
     for (std::size_t v = 0; v < data.vertex_count(); ++v) {
-        if (binary)
+        if (single) {
+            for (int c = 0; c < 3; ++c) {
+                if (binary) {
+                    append_ply_bytes(out, Scalar::Float32, data.xyz[3 * v + c]);
+                } else {
+                    if (c) out += ' ';
+                    append_ply_value(out, Scalar::Float32, data.xyz[3 * v + c]);
+                }
+            }
+        } else if (binary) {
             out.append(reinterpret_cast<const char *>(&data.xyz[3 * v]), 24);
-        else
+        } else {
             append_triple(out, &data.xyz[3 * v]);
+        }
         for (std::size_t k = 0; k < properties.size(); ++k) {
             const std::string &name = properties[k]->name;
             double x = properties[k]->values[v];
@@ -890,7 +925,7 @@ std::string attributes_left_out(const std::string &extension, const MeshData &da
     std::vector<std::string> lost = attributes.dropped;
     const bool any = !attributes.vertex_properties.empty() || !attributes.vertex_extras.empty() ||
                      attributes.vertex_normals || !attributes.texture_lines.empty() ||
-                     !attributes.other_lines.empty();
+                     !attributes.other_lines.empty() || !attributes.comments.empty();
     if (any && !fitting(&attributes, data, extension)) {
         const std::string why = attributes.format != extension
                                     ? "." + extension + " is not the input's format"
@@ -901,6 +936,7 @@ std::string attributes_left_out(const std::string &extension, const MeshData &da
         if (!attributes.vertex_extras.empty()) append_item(what, "vertex colours", ", ");
         if (!attributes.texture_lines.empty()) append_item(what, "texture coordinates", ", ");
         if (!attributes.other_lines.empty()) append_item(what, "groups and materials", ", ");
+        if (!attributes.comments.empty()) append_item(what, "comments", ", ");
         if (what.empty()) what = "normals";
         lost.push_back(what + " (" + why + ")");
     }

@@ -225,7 +225,8 @@ void print_man_page() {
         line += text.size() + (end ? 1 : 0);
     }
     std::printf(".SH DESCRIPTION\n%s\n.PP\nThe default method is \\fB%s\\fR. Every parameter "
-                "of a method is a flag \\fB\\-\\-name value\\fR (with '_' or '\\-' alike); the table below is the "
+                "of a method is a flag \\fB\\-\\-name value\\fR (with '_' or '\\-' alike); the "
+                "table below is the "
                 "library's own.\n.SH OPTIONS\n",
                 troff(kDescription).c_str(), mdn_method_name(mdn_default_method()));
     for (const OptionDoc &option : kOptions)
@@ -467,14 +468,12 @@ Request parse(int argc, char **argv) {
             if (r.vertex_weights.empty())
                 fail("--vertex-weights needs a source: a vertex property of the input PLY or a "
                      "file of numbers, got ''");
-        }
-        else if (arg == "--tsv")
+        } else if (arg == "--tsv")
             r.tsv = true;
         else if (arg.rfind("--", 0) == 0) {
             std::replace(flag.begin(), flag.end(), '-', '_');
             r.settings.emplace_back(flag, value());
-        }
-        else if (r.input.empty())
+        } else if (r.input.empty())
             r.input = arg;
         else
             fail("unexpected argument '" + arg + "' (see --help)");

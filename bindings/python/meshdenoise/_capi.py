@@ -30,16 +30,18 @@ EXPECTED_MAJOR = 0
 MINIMUM_MINOR = 1
 
 
-def library_names(platform):
-    """The library's file names on the platform named like sys.platform, preferred first."""
+def library_names(platform, stem="meshdenoise"):
+    """The library's file names on the platform named like sys.platform, preferred first (stem
+    "meshdenoise-io": libmeshdenoise-io, the mesh files of meshdenoise.meshio)."""
     if platform == "win32":
-        return ["meshdenoise.dll"]
+        return ["%s.dll" % stem]
     if platform == "darwin":  # the versioned install name first, as on ELF systems the SONAME
-        return ["libmeshdenoise.0.dylib", "libmeshdenoise.dylib"]
-    return ["libmeshdenoise.so.0"]
+        return ["lib%s.0.dylib" % stem, "lib%s.dylib" % stem]
+    return ["lib%s.so.0" % stem]
 
 
 LIBRARY_NAMES = library_names(sys.platform)
+IO_LIBRARY_NAMES = library_names(sys.platform, "meshdenoise-io")
 
 # mdn_scalar, mdn_index, mdn_param_type (frozen C enum values).
 FLOAT32 = 0
@@ -140,13 +142,13 @@ _lib_path = None
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 
 
-def _bundled_candidates():
+def _bundled_candidates(names):
     """A library copied into the package's directory (a wheel's)."""
-    paths = (os.path.join(_PACKAGE_DIR, name) for name in LIBRARY_NAMES)
+    paths = (os.path.join(_PACKAGE_DIR, name) for name in names)
     return [path for path in paths if os.path.isfile(path)]
 
 
-def _prefix_candidates():
+def _prefix_candidates(names):
     """Libraries of the prefix this package is installed in, if it is installed in one."""
     site = os.path.dirname(_PACKAGE_DIR)  # <prefix>/lib/python3.X/site-packages
     version = os.path.dirname(site)
@@ -160,21 +162,22 @@ def _prefix_candidates():
     found = []
     for directory in prefixes:
         for pattern in ("lib", "lib64", os.path.join("lib", "*-linux-gnu")):
-            for name in LIBRARY_NAMES:
+            for name in names:
                 found.extend(sorted(glob.glob(os.path.join(directory, pattern, name))))
     return found
 
 
-def _candidates():
+def _candidates(variable="MESHDENOISE_LIBRARY", names=None, stem="meshdenoise"):
     """(description, path-or-name) in lookup order."""
-    env = os.environ.get("MESHDENOISE_LIBRARY")
+    names = LIBRARY_NAMES if names is None else names
+    env = os.environ.get(variable)
     if env:
         # An explicit choice: no fallback, so a wrong path is an error and not a silent swap.
-        return [("MESHDENOISE_LIBRARY", env)]
-    result = [("bundled with the package", path) for path in _bundled_candidates()]
-    result += [("installation prefix", path) for path in _prefix_candidates()]
-    result += [("system loader", name) for name in LIBRARY_NAMES]
-    found = ctypes.util.find_library("meshdenoise")
+        return [(variable, env)]
+    result = [("bundled with the package", path) for path in _bundled_candidates(names)]
+    result += [("installation prefix", path) for path in _prefix_candidates(names)]
+    result += [("system loader", name) for name in names]
+    found = ctypes.util.find_library(stem)
     if found:
         result.append(("ctypes.util.find_library", found))
     return result
@@ -237,4 +240,83 @@ def check(status):
         message = last_error()
         if not message:
             message = lib().mdn_status_string(status).decode()
+        raise _errors.error_class(status)(message, status)
+
+
+# ---- libmeshdenoise-io (include/meshdenoise/meshdenoise_io.h): the CLI's mesh files --------
+
+io_file_p = ctypes.c_void_p  # mdn_io_file *
+_c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
+
+IO_PROTOTYPES = {
+    "mdn_io_last_error": (ctypes.c_char_p, []),
+    "mdn_io_read": (c_status, [ctypes.c_char_p, ctypes.POINTER(io_file_p)]),
+    "mdn_io_create": (c_status, [_c_double_p, ctypes.c_size_t, _c_uint32_p, ctypes.c_size_t,
+                                 ctypes.POINTER(io_file_p)]),
+    "mdn_io_destroy": (None, [io_file_p]),
+    "mdn_io_vertex_count": (ctypes.c_size_t, [io_file_p]),
+    "mdn_io_triangle_count": (ctypes.c_size_t, [io_file_p]),
+    "mdn_io_get_vertices": (c_status, [io_file_p, _c_double_p, ctypes.c_size_t]),
+    "mdn_io_get_triangles": (c_status, [io_file_p, _c_uint32_p, ctypes.c_size_t]),
+    "mdn_io_set_vertices": (c_status, [io_file_p, _c_double_p, ctypes.c_size_t]),
+    "mdn_io_format": (ctypes.c_char_p, [io_file_p]),
+    "mdn_io_is_binary": (ctypes.c_int, [io_file_p]),
+    "mdn_io_property_count": (ctypes.c_size_t, [io_file_p]),
+    "mdn_io_property_name": (ctypes.c_char_p, [io_file_p, ctypes.c_size_t]),
+    "mdn_io_property_type": (ctypes.c_char_p, [io_file_p, ctypes.c_size_t]),
+    "mdn_io_get_property": (c_status, [io_file_p, ctypes.c_size_t, _c_double_p, ctypes.c_size_t]),
+    "mdn_io_comment_count": (ctypes.c_size_t, [io_file_p]),
+    "mdn_io_comment": (ctypes.c_char_p, [io_file_p, ctypes.c_size_t]),
+    "mdn_io_left_out": (ctypes.c_char_p, [io_file_p, ctypes.c_char_p]),
+    "mdn_io_write": (c_status, [io_file_p, ctypes.c_char_p, c_enum]),
+}
+
+_io_lib = None
+
+
+def _io_candidates():
+    """libmeshdenoise-io: MESHDENOISE_IO_LIBRARY, else beside the libmeshdenoise loaded (a build
+    tree or a prefix has both), then as libmeshdenoise is looked up."""
+    if os.environ.get("MESHDENOISE_IO_LIBRARY"):
+        return _candidates("MESHDENOISE_IO_LIBRARY", IO_LIBRARY_NAMES, "meshdenoise-io")
+    beside = []
+    if os.path.sep in library_path():
+        directory = os.path.dirname(os.path.abspath(library_path()))
+        beside = [("beside libmeshdenoise", os.path.join(directory, name))
+                  for name in IO_LIBRARY_NAMES
+                  if os.path.isfile(os.path.join(directory, name))]
+    return beside + _candidates("MESHDENOISE_IO_LIBRARY", IO_LIBRARY_NAMES, "meshdenoise-io")
+
+
+def io_lib():
+    """The loaded libmeshdenoise-io (on first use)."""
+    global _io_lib
+    if _io_lib is None:
+        candidates = _io_candidates()  # loads libmeshdenoise first (under the same lock)
+        with _lock:
+            if _io_lib is None:
+                errors = []
+                for origin, path in candidates:
+                    try:
+                        candidate = ctypes.CDLL(path)
+                        for name, (restype, argtypes) in IO_PROTOTYPES.items():
+                            function = getattr(candidate, name)
+                            function.restype, function.argtypes = restype, argtypes
+                    except (OSError, AttributeError) as error:
+                        errors.append("%s (%s): %s" % (path, origin, error))
+                        continue
+                    _io_lib = candidate
+                    break
+                else:
+                    raise ImportError(
+                        "cannot load libmeshdenoise-io (mesh files); set MESHDENOISE_IO_LIBRARY "
+                        "to the full path of %s. Tried:\n  %s"
+                        % (IO_LIBRARY_NAMES[0], "\n  ".join(errors)))
+    return _io_lib
+
+
+def io_check(status):
+    """Raises the exception of a failed libmeshdenoise-io status with its message."""
+    if status != _errors.OK:
+        message = io_lib().mdn_io_last_error().decode("utf-8", "replace")
         raise _errors.error_class(status)(message, status)

@@ -1,15 +1,21 @@
 """Denoises a directory of scans on a dask.distributed cluster, one task per file.
 
     python3 -m meshdenoise.batch SCANS --out DENOISED [--scheduler tcp://host:8786]
-                                 [--workers 2] [--method gradient-nlm] [--param NAME=VALUE ...]
+                                 [--workers 2] [--method gradient-nlm] [--preset paper]
+                                 [--vertex-weights PROPERTY] [--binary | --ascii]
+                                 [--param NAME=VALUE ...] [--NAME VALUE ...]
 
-Every *.off and *.ply file of SCANS (not recursive) becomes one task that a worker runs on its
-own: it reads the file (meshdenoise.meshio, numpy only, so a worker needs neither the CLI nor
-the input's directory beyond a shared path), denoises it whole with meshdenoise.denoise and
-writes OUT/<name> in the input's format. Without --scheduler a LocalCluster of --workers
-processes on this machine runs the tasks. A failed file is reported with its message and the
-others finish; the summary table lists every file. Exit status 0 when every file was denoised,
-1 when any failed, 2 for a usage error.
+Every *.off, *.obj, *.ply and *.stl file of SCANS (not recursive) becomes one task that a
+worker runs on its own: it reads the file with the CLI's own reader (meshdenoise.meshio over
+libmeshdenoise-io, so a worker needs neither the CLI nor the input's directory beyond a shared
+path), denoises it whole with meshdenoise.denoise and writes OUT/<name> in the input's format
+and encoding, every vertex property, comment and coordinate type kept, as the CLI does. The
+options are the CLI's: --method, --preset, --vertex-weights (a vertex property of each input
+PLY, e.g. confidence: 0 holds a vertex, 1 frees it), and the method's parameters as
+--NAME VALUE (either spelling, --stop-ratio or --stop_ratio) or --param NAME=VALUE. Without
+--scheduler a LocalCluster of --workers processes on this machine runs the tasks. A failed
+file is reported with its message and the others finish; the summary table lists every file.
+Exit status 0 when every file was denoised, 1 when any failed, 2 for a usage error.
 """
 
 import argparse
@@ -21,17 +27,27 @@ from ._core import denoise
 from ._tiled import _peak_rss_bytes
 from . import meshio
 
-EXTENSIONS = tuple(meshio.READERS)
+EXTENSIONS = meshio.EXTENSIONS
 
 
-def denoise_file(source, target, method, params):
-    """One task: reads, denoises and writes one mesh; returns its figures."""
+def denoise_file(source, target, method, params, weights=None, preset=None, binary=None):
+    """One task: reads, denoises and writes one mesh with what its file held; returns its
+    figures (and, under "left_out", what the written file could not keep)."""
     start = time.perf_counter()
-    vertices, triangles = meshio.read_mesh(source)
-    denoised = denoise(vertices, triangles, method, **params)
-    meshio.write_mesh(target, denoised, triangles)
-    return {"vertices": len(vertices), "triangles": len(triangles),
-            "seconds": time.perf_counter() - start, "peak_rss": _peak_rss_bytes()}
+    with meshio.MeshFile.read(source) as mesh:
+        vertex_weights = None
+        if weights is not None:
+            if weights not in mesh.properties:
+                raise ValueError("%s has no vertex property %r for --vertex-weights (it has: %s)"
+                                 % (source, weights, ", ".join(mesh.properties) or "none"))
+            vertex_weights = mesh.properties[weights]
+        denoised = denoise(mesh.vertices, mesh.triangles, method, preset=preset,
+                           weights=vertex_weights, **params)
+        left_out = mesh.left_out(target)
+        mesh.write(target, denoised, binary=binary)
+        return {"vertices": len(mesh.vertices), "triangles": len(mesh.triangles),
+                "seconds": time.perf_counter() - start, "peak_rss": _peak_rss_bytes(),
+                "left_out": left_out}
 
 
 def _value(text):
@@ -55,15 +71,33 @@ def parse_params(pairs):
     return params
 
 
-def run(client, scans, out, method, params, stream=sys.stdout):
+def parse_flags(words):
+    """{name: value} from the CLI's --NAME VALUE pairs (the words parse_known_args left),
+    '-' and '_' alike in the name."""
+    params = {}
+    words = list(words)
+    while words:
+        flag = words.pop(0)
+        if not flag.startswith("--") or len(flag) < 3:
+            raise ValueError("unexpected argument %r" % flag)
+        if not words:
+            raise ValueError("option %s needs a value" % flag)
+        params[flag[2:].replace("-", "_")] = _value(words.pop(0))
+    return params
+
+
+def run(client, scans, out, method, params, stream=sys.stdout, weights=None, preset=None,
+        binary=None):
     """Submits every scan of the directory and waits for all; returns {file: figures or
-    exception}, in file name order, and prints the summary table."""
+    exception}, in file name order, and prints the summary table. weights: the vertex
+    property of each file to take as vertex weights; preset, binary: as denoise_file's."""
     from distributed import as_completed
 
     files = sorted(name for name in os.listdir(scans) if name.lower().endswith(EXTENSIONS))
     os.makedirs(out, exist_ok=True)
     futures = {client.submit(denoise_file, os.path.join(scans, name), os.path.join(out, name),
-                             method, params, pure=False, key="denoise-%s-%s" % (name, time.time())):
+                             method, params, weights, preset, binary, pure=False,
+                             key="denoise-%s-%s" % (name, time.time())):
                name for name in files}
     results = {}
     for future in as_completed(futures):
@@ -88,8 +122,10 @@ def print_summary(results, stream):
             stream.write("| %s | | | | failed: %s: %s |\n" % (name, type(result).__name__,
                                                               message))
         else:
-            stream.write("| %s | %d | %.2f | %.0f | ok |\n" % (
-                name, result["vertices"], result["seconds"], result["peak_rss"] / 2 ** 20))
+            note = " (left out: %s)" % result["left_out"] if result.get("left_out") else ""
+            stream.write("| %s | %d | %.2f | %.0f | ok%s |\n" % (
+                name, result["vertices"], result["seconds"], result["peak_rss"] / 2 ** 20,
+                note.replace("|", "/")))
     failed = sum(isinstance(r, BaseException) for r in results.values())
     stream.write("%d of %d files denoised, %d failed\n" % (len(results) - failed, len(results),
                                                            failed))
@@ -100,31 +136,45 @@ def main(argv=None):
     program name (default sys.argv[1:]); returns the exit status, 1 if any file failed."""
     parser = argparse.ArgumentParser(prog="python3 -m meshdenoise.batch",
                                      description=__doc__.split("\n\n")[0])
-    parser.add_argument("scans", help="directory of .off and .ply meshes")
+    parser.add_argument("scans", help="directory of .off, .obj, .ply and .stl meshes")
     parser.add_argument("--out", required=True, help="directory for the denoised meshes")
     parser.add_argument("--scheduler", help="address of a dask scheduler (tcp://host:8786); "
                                             "default: a LocalCluster on this machine")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="LocalCluster worker processes (without --scheduler)")
     parser.add_argument("--method", default=None, help="default: the library's")
+    parser.add_argument("--preset", default=None, help="start from a named preset (e.g. paper)")
+    parser.add_argument("--vertex-weights", "--vertex_weights", dest="weights", default=None,
+                        metavar="PROPERTY",
+                        help="a vertex property of each input PLY as weights in [0, 1]")
+    encoding = parser.add_mutually_exclusive_group()
+    encoding.add_argument("--binary", dest="binary", action="store_const", const=True,
+                          help="write PLY and STL binary (default: each input's encoding)")
+    encoding.add_argument("--ascii", dest="binary", action="store_const", const=False,
+                          help="write PLY and STL as text")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
-                        help="a method parameter, repeatable")
-    args = parser.parse_args(argv)
+                        help="a method parameter, repeatable; or --NAME VALUE as in the CLI")
+    args, rest = parser.parse_known_args(argv)
     try:
         params = parse_params(args.param)
+        params.update(parse_flags(rest))
     except ValueError as error:
         parser.error(str(error))
+    if args.weights == "":
+        parser.error("--vertex-weights needs a vertex property name, got ''")
     if not os.path.isdir(args.scans):
         parser.error("%s is not a directory" % args.scans)
     from distributed import Client, LocalCluster
 
     if args.scheduler:
         with Client(args.scheduler) as client:
-            results = run(client, args.scans, args.out, args.method, params)
+            results = run(client, args.scans, args.out, args.method, params,
+                          weights=args.weights, preset=args.preset, binary=args.binary)
     else:
         with LocalCluster(n_workers=args.workers, threads_per_worker=1) as cluster, \
                 Client(cluster) as client:
-            results = run(client, args.scans, args.out, args.method, params)
+            results = run(client, args.scans, args.out, args.method, params,
+                          weights=args.weights, preset=args.preset, binary=args.binary)
     return 1 if any(isinstance(r, BaseException) for r in results.values()) else 0
 
 

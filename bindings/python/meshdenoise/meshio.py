@@ -1,193 +1,157 @@
-"""Reading and writing triangle meshes as OFF and PLY (ascii, binary little and big endian),
-numpy only: what meshdenoise.batch needs on a worker without the CLI. Faces with more than
-three corners are fanned into triangles; vertex properties other than x, y, z are skipped.
+"""Mesh files through libmeshdenoise-io: the meshdenoise CLI's own readers and writers (OFF,
+OBJ, PLY ASCII and binary, STL), exact and lossless, so Python, meshdenoise-batch and the CLI
+read and write every file alike.
+
+``MeshFile.read(path)`` keeps what the file held besides the triangles: PLY vertex properties
+in their own types (``properties``: colours, ``confidence``, quality...), PLY comments, float
+coordinates as float, OFF/OBJ colours and texture coordinates, OBJ groups and materials.
+``MeshFile.write(path, vertices=...)`` writes them back around new positions when the format
+and the counts are the same (``left_out(path)`` says what another target would lose).
+Polygons are fanned into triangles. Needs numpy.
+
+The functions ``read_mesh``, ``write_mesh``, ``read_off``, ``read_ply``, ``write_off`` and
+``write_ply`` are the plain (vertices, triangles) forms.
 """
 
+import ctypes
 import os
 
 import numpy as np
 
-_PLY_TYPES = {
-    "char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
-    "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
-    "float": "f4", "float32": "f4", "double": "f8", "float64": "f8",
-}
+from . import _capi
+
+#: The extensions the library reads and writes.
+EXTENSIONS = (".off", ".obj", ".ply", ".stl")
+
+# mdn_io_encoding
+_DEFAULT, _TEXT, _BINARY = 0, 1, 2
 
 
-def _fan(polygons):
-    """Triangles of polygons (lists of corner indices), fanned from their first corner."""
-    triangles = []
-    for corners in polygons:
-        for k in range(1, len(corners) - 1):
-            triangles.append((corners[0], corners[k], corners[k + 1]))
-    return np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+def _path_bytes(path):
+    return os.fsencode(os.fspath(path))
 
 
-def _tokens(handle):
-    for line in handle:
-        line = line.split(b"#", 1)[0]
-        yield from line.split()
+class MeshFile:
+    """A mesh file's contents: ``vertices`` ((n, 3) float64), ``triangles`` ((m, 3) uint32),
+    ``properties`` ({name: (n,) float64} of the PLY vertex properties besides x, y, z, in file
+    order), ``property_types`` ({name: the PLY type, "uchar", "float", ...}), ``comments``
+    (the PLY header's comment lines), ``format`` ("off", "obj", "ply", "stl"; "" for a new
+    one) and ``binary``."""
 
+    def __init__(self, handle):
+        self._handle = handle
+        lib = _capi.io_lib()
+        n, m = lib.mdn_io_vertex_count(handle), lib.mdn_io_triangle_count(handle)
+        self.vertices = np.empty((n, 3), dtype=np.float64)
+        self.triangles = np.empty((m, 3), dtype=np.uint32)
+        _capi.io_check(lib.mdn_io_get_vertices(
+            handle, self.vertices.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), n))
+        _capi.io_check(lib.mdn_io_get_triangles(
+            handle, self.triangles.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)), m))
+        self.properties, self.property_types = {}, {}
+        for index in range(lib.mdn_io_property_count(handle)):
+            name = lib.mdn_io_property_name(handle, index).decode()
+            values = np.empty(n, dtype=np.float64)
+            _capi.io_check(lib.mdn_io_get_property(
+                handle, index, values.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), n))
+            self.properties[name] = values
+            self.property_types[name] = lib.mdn_io_property_type(handle, index).decode()
+        self.comments = [lib.mdn_io_comment(handle, k).decode("utf-8", "replace")
+                         for k in range(lib.mdn_io_comment_count(handle))]
+        self.format = lib.mdn_io_format(handle).decode()
+        self.binary = bool(lib.mdn_io_is_binary(handle))
 
-def read_off(path):
-    """(vertices (n, 3) float64, triangles (m, 3) int64) of an OFF file; polygons are fanned
-    into triangles. A malformed or truncated file raises ValueError naming it."""
-    try:
-        return _read_off(path)
-    except StopIteration:
-        raise ValueError("%s: the OFF file ends early" % path) from None
+    @classmethod
+    def read(cls, path):
+        """The contents of the file at path (format by extension). A file that cannot be read
+        raises InvalidArgumentError, a malformed one InvalidMeshError naming the line or
+        element."""
+        handle = _capi.io_file_p()
+        _capi.io_check(_capi.io_lib().mdn_io_read(_path_bytes(path), ctypes.byref(handle)))
+        return cls(handle)
 
+    @classmethod
+    def from_arrays(cls, vertices, triangles):
+        """New contents (nothing held besides the mesh) of (n, 3) vertices and (m, 3)
+        zero-based triangles."""
+        xyz = np.ascontiguousarray(vertices, dtype=np.float64).reshape(-1, 3)
+        faces = np.asarray(triangles).reshape(-1, 3)
+        if faces.size and (faces.min() < 0 or faces.max() >= len(xyz)):
+            raise ValueError("a triangle index is out of range for %d vertices" % len(xyz))
+        faces = np.ascontiguousarray(faces, dtype=np.uint32)
+        handle = _capi.io_file_p()
+        _capi.io_check(_capi.io_lib().mdn_io_create(
+            xyz.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), len(xyz),
+            faces.ctypes.data_as(ctypes.POINTER(ctypes.c_uint32)), len(faces),
+            ctypes.byref(handle)))
+        return cls(handle)
 
-def _read_off(path):
-    with open(path, "rb") as handle:
-        tokens = _tokens(handle)
-        header = next(tokens)
-        if not header.endswith(b"OFF"):
-            raise ValueError("%s: not an OFF file" % path)
-        nv, nf = int(next(tokens)), int(next(tokens))
-        next(tokens)  # edges
-        vertices = np.array([float(next(tokens)) for _ in range(3 * nv)]).reshape(nv, 3)
-        polygons = []
-        for _ in range(nf):
-            count = int(next(tokens))
-            polygons.append([int(next(tokens)) for _ in range(count)])
-    return vertices, _fan(polygons)
+    def left_out(self, path):
+        """In words, what write(path) would leave out of what the file held ("" nothing)."""
+        return _capi.io_lib().mdn_io_left_out(self._handle, _path_bytes(path)).decode()
 
+    def write(self, path, vertices=None, binary=None):
+        """Writes the contents to path (format by extension), with the positions vertices
+        (default: self.vertices) and what the file held when path has its format. binary:
+        None = the file's own encoding (else text PLY, binary STL), True or False to choose.
+        A failed write leaves an existing file at path as it was."""
+        lib = _capi.io_lib()
+        xyz = np.ascontiguousarray(self.vertices if vertices is None else vertices,
+                                   dtype=np.float64)
+        if xyz.shape != self.vertices.shape:
+            raise ValueError("vertices must have shape %s; got %s"
+                             % (self.vertices.shape, xyz.shape))
+        _capi.io_check(lib.mdn_io_set_vertices(
+            self._handle, xyz.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), len(xyz)))
+        encoding = _DEFAULT if binary is None else _BINARY if binary else _TEXT
+        _capi.io_check(lib.mdn_io_write(self._handle, _path_bytes(path), encoding))
 
-def _ply_header(handle, path):
-    if handle.readline().strip() != b"ply":
-        raise ValueError("%s: not a PLY file" % path)
-    encoding, elements = None, []
-    while True:
-        line = handle.readline()
-        if not line:
-            raise ValueError("%s: PLY header without end_header" % path)
-        words = line.decode("ascii", "replace").split()
-        if not words or words[0] in ("comment", "obj_info"):
-            continue
-        if words[0] == "end_header":
-            return encoding, elements
-        if words[0] == "format":
-            encoding = words[1]
-        elif words[0] == "element":
-            elements.append((words[1], int(words[2]), []))
-        elif words[0] == "property":
-            if words[1] == "list":
-                elements[-1][2].append((words[4], ("list", _PLY_TYPES[words[2]],
-                                                   _PLY_TYPES[words[3]])))
-            else:
-                elements[-1][2].append((words[2], _PLY_TYPES[words[1]]))
+    def close(self):
+        """Releases the library's copy (also done when the object is collected)."""
+        if self._handle:
+            _capi.io_lib().mdn_io_destroy(self._handle)
+            self._handle = None
 
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # pragma: no cover - interpreter shutdown
+            pass
 
-def _read_binary_element(handle, count, properties, order):
-    if all(not isinstance(kind, tuple) for _, kind in properties):
-        dtype = np.dtype([(name, order + kind) for name, kind in properties])
-        return np.frombuffer(handle.read(dtype.itemsize * count), dtype=dtype, count=count), None
-    # A list property (faces): a fast path for "one uchar/int count then indices" all of one
-    # length, else element by element.
-    if len(properties) == 1:
-        _, (_, count_type, item_type) = properties[0]
-        start = handle.tell()
-        first = np.frombuffer(handle.read(np.dtype(count_type).itemsize), order + count_type)[0]
-        handle.seek(start)
-        dtype = np.dtype([("n", order + count_type), ("i", order + item_type, (int(first),))])
-        data = handle.read(dtype.itemsize * count)
-        records = np.frombuffer(data, dtype=dtype, count=len(data) // dtype.itemsize)
-        if len(records) == count and np.all(records["n"] == first):
-            return None, [list(map(int, row)) for row in records["i"]] if first != 3 else records["i"]
-        handle.seek(start)
-    polygons = []
-    for _ in range(count):
-        polygon = None
-        for _, kind in properties:
-            if isinstance(kind, tuple):
-                size_type = np.dtype(order + kind[1])
-                n = int(np.frombuffer(handle.read(size_type.itemsize), size_type)[0])
-                item_type = np.dtype(order + kind[2])
-                polygon = np.frombuffer(handle.read(item_type.itemsize * n), item_type).tolist()
-            else:
-                handle.read(np.dtype(kind).itemsize)
-        polygons.append(polygon)
-    return None, polygons
+    def __enter__(self):
+        return self
 
-
-def read_ply(path):
-    """(vertices (n, 3) float64, triangles (m, 3) int64) of an ASCII or binary PLY file;
-    polygons are fanned into triangles. A malformed file raises ValueError naming it."""
-    with open(path, "rb") as handle:
-        encoding, elements = _ply_header(handle, path)
-        vertices, triangles = None, None
-        if encoding == "ascii":
-            tokens = _tokens(handle)
-            for name, count, properties in elements:
-                rows = []
-                for _ in range(count):
-                    row = {}
-                    for prop, kind in properties:
-                        if isinstance(kind, tuple):
-                            row[prop] = [int(next(tokens)) for _ in range(int(next(tokens)))]
-                        else:
-                            row[prop] = float(next(tokens))
-                    rows.append(row)
-                if name == "vertex":
-                    vertices = np.array([[r["x"], r["y"], r["z"]] for r in rows], dtype=float)
-                elif name == "face":
-                    key = next(p for p, k in properties if isinstance(k, tuple))
-                    triangles = _fan([r[key] for r in rows])
-        else:
-            order = "<" if encoding == "binary_little_endian" else ">"
-            for name, count, properties in elements:
-                records, polygons = _read_binary_element(handle, count, properties, order)
-                if name == "vertex":
-                    vertices = np.stack([records["x"], records["y"], records["z"]], axis=1)
-                    vertices = vertices.astype(np.float64)
-                elif name == "face":
-                    if isinstance(polygons, np.ndarray):
-                        triangles = polygons.astype(np.int64)
-                    else:
-                        triangles = _fan(polygons)
-        if vertices is None or triangles is None:
-            raise ValueError("%s: a PLY file needs vertex and face elements" % path)
-    return vertices, triangles
-
-
-def write_ply(path, vertices, triangles):
-    """Binary little-endian PLY, double coordinates, int indices."""
-    vertices = np.ascontiguousarray(vertices, dtype="<f8")
-    faces = np.empty(len(triangles), dtype=[("n", "u1"), ("i", "<i4", (3,))])
-    faces["n"], faces["i"] = 3, triangles
-    with open(path, "wb") as handle:
-        handle.write(("ply\nformat binary_little_endian 1.0\nelement vertex %d\n"
-                      "property double x\nproperty double y\nproperty double z\n"
-                      "element face %d\nproperty list uchar int vertex_indices\nend_header\n"
-                      % (len(vertices), len(faces))).encode())
-        handle.write(vertices.tobytes())
-        handle.write(faces.tobytes())
-
-
-def write_off(path, vertices, triangles):
-    """Writes an OFF file: every coordinate as the shortest exact decimal (%.17g)."""
-    with open(path, "w") as handle:
-        handle.write("OFF\n%d %d 0\n" % (len(vertices), len(triangles)))
-        np.savetxt(handle, np.asarray(vertices, dtype=float), fmt="%.17g")
-        np.savetxt(handle, np.column_stack([np.full(len(triangles), 3), triangles]), fmt="%d")
-
-
-READERS = {".off": read_off, ".ply": read_ply}
-WRITERS = {".off": write_off, ".ply": write_ply}
+    def __exit__(self, *exc):
+        self.close()
 
 
 def read_mesh(path):
-    """(vertices (n, 3) float64, triangles (m, 3) int64) of an OFF or PLY file."""
-    extension = os.path.splitext(path)[1].lower()
-    if extension not in READERS:
-        raise ValueError("%s: unsupported format (OFF and PLY are read)" % path)
-    return READERS[extension](path)
+    """(vertices (n, 3) float64, triangles (m, 3) int64) of a mesh file."""
+    with MeshFile.read(path) as mesh:
+        return mesh.vertices, mesh.triangles.astype(np.int64)
 
 
-def write_mesh(path, vertices, triangles):
-    """Writes an OFF or PLY file, chosen by the extension (write_off, write_ply)."""
-    extension = os.path.splitext(path)[1].lower()
-    if extension not in WRITERS:
-        raise ValueError("%s: unsupported format (OFF and PLY are written)" % path)
-    WRITERS[extension](path, vertices, triangles)
+def write_mesh(path, vertices, triangles, binary=None):
+    """Writes a mesh file of that format (by extension): text PLY and binary STL by default."""
+    with MeshFile.from_arrays(vertices, triangles) as mesh:
+        mesh.write(path, binary=binary)
+
+
+def read_off(path):
+    """read_mesh for an OFF file."""
+    return read_mesh(path)
+
+
+def read_ply(path):
+    """read_mesh for a PLY file."""
+    return read_mesh(path)
+
+
+def write_off(path, vertices, triangles):
+    """Writes an OFF file (every coordinate as the shortest exact decimal)."""
+    write_mesh(path, vertices, triangles)
+
+
+def write_ply(path, vertices, triangles):
+    """Writes a binary little-endian PLY file (double coordinates, int indices)."""
+    write_mesh(path, vertices, triangles, binary=True)

@@ -18,7 +18,7 @@ echo "built $wheel"
 # the bundled library) in its .dist-info, beside the library itself.
 if command -v unzip >/dev/null; then listing=$(unzip -l "$wheel"); else listing=$(python3 -m zipfile -l "$wheel"); fi
 for member in 'meshdenoise-[0-9.]*\.dist-info/LICENSE' 'meshdenoise-[0-9.]*\.dist-info/THIRD-PARTY\.md' \
-              'meshdenoise/libmeshdenoise\.so\.0'; do
+              'meshdenoise/libmeshdenoise\.so\.0' 'meshdenoise/libmeshdenoise-io\.so\.0'; do
   grep -Eq "(^|[[:space:]])$member([[:space:]]|$)" <<<"$listing" ||
     { echo "$listing" >&2; echo "FAIL: the wheel has no $member" >&2; exit 1; }
 done
@@ -38,7 +38,10 @@ v = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0], [-1.0, -1.0, -1.0]]
 t = [[0, 1, 2], [0, 3, 1], [1, 3, 2], [0, 2, 3]]
 out = meshdenoise.denoise(v, t, "taubin")
 assert len(out) == 4 and out != v
-print("wheel package", meshdenoise.__file__, "loaded", meshdenoise.library_path())
+from meshdenoise import _capi
+io = os.path.join(os.path.dirname(meshdenoise.__file__), "libmeshdenoise-io.so.0")
+assert _capi.io_lib()._name == io, (_capi.io_lib()._name, io)
+print("wheel package", meshdenoise.__file__, "loaded", meshdenoise.library_path(), "and", io)
 '
 
 checked=0 index=0

@@ -195,6 +195,81 @@ class MeshIoTest(unittest.TestCase):
             self.assertEqual(quad.tolist(), [[0, 1, 2], [0, 2, 3]])
             self.assertEqual(quad_vertices.shape, (4, 3))
 
+    def test_mesh_files_keep_properties_comments_and_types(self):
+        # The CLI's reader (libmeshdenoise-io): a scan's confidence and colours, its comments
+        # and float coordinates come back around new positions.
+        from meshdenoise import meshio
+        vertices, triangles = noisy_torus(12, 8)
+        n = len(vertices)
+        with tempfile.TemporaryDirectory() as directory:
+            scan = os.path.join(directory, "scan.ply")
+            with open(scan, "w") as f:
+                f.write("ply\nformat ascii 1.0\ncomment scanner X, view 3\nelement vertex %d\n"
+                        "property float x\nproperty float y\nproperty float z\n"
+                        "property uchar red\nproperty float confidence\nelement face %d\n"
+                        "property list uchar int vertex_indices\nend_header\n" % (n, len(triangles)))
+                for i, v in enumerate(vertices.astype(np.float32)):
+                    f.write("%r %r %r %d %r\n" % (float(v[0]), float(v[1]), float(v[2]), i % 256,
+                                                  (i % 5) / 4))
+                for t in triangles:
+                    f.write("3 %d %d %d\n" % tuple(t))
+            with meshio.MeshFile.read(scan) as mesh:
+                self.assertEqual(list(mesh.properties), ["red", "confidence"])
+                self.assertEqual(mesh.property_types, {"red": "uchar", "confidence": "float"})
+                self.assertEqual(mesh.comments, ["comment scanner X, view 3"])
+                self.assertTrue(np.array_equal(mesh.vertices, vertices.astype(np.float32)))
+                self.assertEqual(mesh.left_out(os.path.join(directory, "x.off")),
+                                 "red, confidence, comments (.off is not the input's format)")
+                moved = mesh.vertices + 0.5
+                mesh.write(os.path.join(directory, "out.ply"), moved, binary=True)
+            with meshio.MeshFile.read(os.path.join(directory, "out.ply")) as back:
+                self.assertTrue(back.binary)
+                self.assertEqual(back.comments, ["comment scanner X, view 3"])
+                self.assertEqual(back.property_types["confidence"], "float")
+                self.assertTrue(np.array_equal(back.properties["red"], np.arange(n) % 256))
+                self.assertTrue(np.array_equal(back.vertices, moved.astype(np.float32)))
+            with self.assertRaisesRegex(meshdenoise.InvalidMeshError, "line"):
+                bad = os.path.join(directory, "bad.off")
+                with open(bad, "w") as f:
+                    f.write("OFF\n3 1 0\n0 0 0\n1 0 x\n0 1 0\n3 0 1 2\n")
+                meshio.read_mesh(bad)
+            with self.assertRaises(meshdenoise.InvalidArgumentError):
+                meshio.read_mesh(os.path.join(directory, "missing.ply"))
+
+
+@needs_dask
+class BatchOptionsTest(unittest.TestCase):
+    def test_batch_takes_the_cli_options_and_keeps_properties(self):
+        from meshdenoise import batch, meshio
+        vertices, triangles = noisy_torus(40, 20)
+        n = len(vertices)
+        with tempfile.TemporaryDirectory() as scans, tempfile.TemporaryDirectory() as out:
+            with meshio.MeshFile.from_arrays(vertices, triangles) as mesh:
+                mesh.write(os.path.join(scans, "plain.ply"))
+            path = os.path.join(scans, "scan.ply")
+            with open(path, "w") as f:
+                f.write("ply\nformat ascii 1.0\ncomment kept\nelement vertex %d\n"
+                        "property double x\nproperty double y\nproperty double z\n"
+                        "property float confidence\nelement face %d\n"
+                        "property list uchar int vertex_indices\nend_header\n" % (n, len(triangles)))
+                for i, v in enumerate(vertices):
+                    f.write("%r %r %r %s\n" % (v[0], v[1], v[2], "0" if i % 3 == 0 else "1"))
+                for t in triangles:
+                    f.write("3 %d %d %d\n" % tuple(t))
+            status = batch.main([scans, "--out", out, "--workers", "1", "--method", "taubin",
+                                 "--iterations", "3", "--vertex-weights", "confidence"])
+            self.assertEqual(status, 1)  # plain.ply has no confidence: it fails, scan.ply not
+            with meshio.MeshFile.read(os.path.join(out, "scan.ply")) as result:
+                self.assertEqual(result.comments, ["comment kept"])
+                held = result.properties["confidence"] == 0
+                self.assertTrue(np.array_equal(result.vertices[held], vertices[held]))
+                expected = meshdenoise.denoise(vertices, triangles, "taubin", iterations=3,
+                                               weights=result.properties["confidence"])
+                self.assertTrue(np.array_equal(result.vertices, expected))
+            self.assertFalse(os.path.exists(os.path.join(out, "plain.ply")))
+            with self.assertRaises(SystemExit):
+                batch.main([scans, "--out", out, "--vertex-weights", ""])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,206 @@
+/* libmeshdenoise-io (include/meshdenoise/meshdenoise_io.h) as a C11 program sees it: only the
+ * public header and the shared library. A PLY with comments, float coordinates and vertex
+ * properties of several types goes through read, new positions and write, and comes back with
+ * all of it; the plain formats round-trip exactly; bad files, paths and arguments give their
+ * status and a message, and leave the target file as it was. */
+#include <meshdenoise/meshdenoise_io.h>
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+/* clang-format off: cmocka.h needs the headers above first */
+#include <cmocka.h>
+/* clang-format on */
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static char work[256];
+
+static const char *in_work(const char *name) {
+    static char path[512];
+    snprintf(path, sizeof path, "%s/%s", work, name);
+    return path;
+}
+
+static void write_text(const char *name, const char *text) {
+    FILE *f = fopen(in_work(name), "wb");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static char *read_text(const char *path) {
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    const long size = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = calloc((size_t)size + 1, 1);
+    assert_int_equal(fread(text, 1, (size_t)size, f), (size_t)size);
+    fclose(f);
+    return text;
+}
+
+static const char kTetrahedron[] =
+    "ply\nformat ascii 1.0\ncomment scanned by a test\nobj_info units mm\n"
+    "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+    "property uchar red\nproperty float confidence\nproperty ushort quality\n"
+    "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+    "0 0 0 255 0.25 7\n1 0 0 1 0.5 65535\n0 1 0 2 0.75 0\n0 0 1 3 1 12\n"
+    "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+static int setup(void **state) {
+    (void)state;
+    snprintf(work, sizeof work, "/tmp/mdn-test-io-XXXXXX");
+    return mkdtemp(work) ? 0 : -1;
+}
+
+static int teardown(void **state) {
+    (void)state;
+    char command[600];
+    snprintf(command, sizeof command, "rm -rf '%s'", work);
+    return system(command) == 0 ? 0 : -1;
+}
+
+static void test_ply_keeps_properties_comments_and_types(void **state) {
+    (void)state;
+    write_text("tetra.ply", kTetrahedron);
+    mdn_io_file *file = NULL;
+    assert_int_equal(mdn_io_read(in_work("tetra.ply"), &file), MDN_OK);
+    assert_int_equal(mdn_io_vertex_count(file), 4);
+    assert_int_equal(mdn_io_triangle_count(file), 4);
+    assert_string_equal(mdn_io_format(file), "ply");
+    assert_int_equal(mdn_io_is_binary(file), 0);
+    assert_int_equal(mdn_io_property_count(file), 3);
+    assert_string_equal(mdn_io_property_name(file, 1), "confidence");
+    assert_string_equal(mdn_io_property_type(file, 2), "ushort");
+    assert_null(mdn_io_property_name(file, 3));
+    double quality[4];
+    assert_int_equal(mdn_io_get_property(file, 2, quality, 4), MDN_OK);
+    assert_true(quality[1] == 65535.0 && quality[3] == 12.0);
+    assert_int_equal(mdn_io_comment_count(file), 2);
+    assert_string_equal(mdn_io_comment(file, 0), "comment scanned by a test");
+    assert_string_equal(mdn_io_comment(file, 1), "obj_info units mm");
+    uint32_t triangles[12];
+    assert_int_equal(mdn_io_get_triangles(file, triangles, 4), MDN_OK);
+    assert_int_equal(triangles[1], 2);
+
+    /* New positions (as a denoise gives them), written back in both encodings. */
+    double xyz[12];
+    assert_int_equal(mdn_io_get_vertices(file, xyz, 4), MDN_OK);
+    xyz[0] = 0.125;     /* exact in float */
+    xyz[4] = 1.0 / 3.0; /* not: the file keeps float */
+    assert_int_equal(mdn_io_set_vertices(file, xyz, 4), MDN_OK);
+    assert_string_equal(mdn_io_left_out(file, in_work("same.ply")), "");
+    for (int binary = 0; binary < 2; ++binary) {
+        const char *name = binary ? "binary.ply" : "text.ply";
+        assert_int_equal(mdn_io_write(file, in_work(name),
+                                      binary ? MDN_IO_ENCODING_BINARY : MDN_IO_ENCODING_TEXT),
+                         MDN_OK);
+        char *text = read_text(in_work(name));
+        assert_non_null(strstr(text, "comment scanned by a test\nobj_info units mm\n"));
+        assert_non_null(strstr(text, "property float x\nproperty float y\nproperty float z\n"
+                                     "property uchar red\nproperty float confidence\n"
+                                     "property ushort quality\n"));
+        free(text);
+        mdn_io_file *again = NULL;
+        assert_int_equal(mdn_io_read(in_work(name), &again), MDN_OK);
+        assert_int_equal(mdn_io_is_binary(again), binary);
+        double back[12], values[4];
+        assert_int_equal(mdn_io_get_vertices(again, back, 4), MDN_OK);
+        assert_true(back[0] == 0.125);
+        assert_true(back[4] == (double)(float)(1.0 / 3.0));
+        assert_int_equal(mdn_io_get_property(again, 1, values, 4), MDN_OK);
+        assert_true(values[0] == 0.25 && values[3] == 1.0);
+        assert_int_equal(mdn_io_get_property(again, 2, values, 4), MDN_OK);
+        assert_true(values[1] == 65535.0);
+        assert_int_equal(mdn_io_comment_count(again), 2);
+        mdn_io_destroy(again);
+    }
+    /* Another format cannot hold them: said in words. */
+    const char *lost = mdn_io_left_out(file, in_work("other.off"));
+    assert_non_null(strstr(lost, "confidence"));
+    assert_non_null(strstr(lost, "comments"));
+    mdn_io_destroy(file);
+}
+
+static void test_created_meshes_round_trip_exactly(void **state) {
+    (void)state;
+    const double xyz[12] = {0.1, 0.2, 0.3, 1.0 / 3.0, 0, 0, 0, 1e-300, 0, 0, 0, -7.25};
+    const uint32_t triangles[12] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    const char *names[] = {"a.off", "a.obj", "a.ply", "a.stl"};
+    for (int k = 0; k < 4; ++k) {
+        mdn_io_file *file = NULL;
+        assert_int_equal(mdn_io_create(xyz, 4, triangles, 4, &file), MDN_OK);
+        assert_string_equal(mdn_io_format(file), "");
+        assert_int_equal(mdn_io_write(file, in_work(names[k]), MDN_IO_ENCODING_DEFAULT), MDN_OK);
+        mdn_io_destroy(file);
+        assert_int_equal(mdn_io_read(in_work(names[k]), &file), MDN_OK);
+        assert_string_equal(mdn_io_format(file), names[k] + 2);
+        assert_int_equal(mdn_io_triangle_count(file), 4);
+        double back[12];
+        assert_int_equal(mdn_io_get_vertices(file, back, mdn_io_vertex_count(file)), MDN_OK);
+        if (k < 3) /* STL stores float and merges vertices by position */
+            assert_memory_equal(back, xyz, sizeof xyz);
+        mdn_io_destroy(file);
+    }
+}
+
+static void test_bad_files_and_arguments(void **state) {
+    (void)state;
+    mdn_io_file *file = (mdn_io_file *)&file; /* must be reset to NULL */
+    assert_int_equal(mdn_io_read(in_work("missing.off"), &file), MDN_ERROR_INVALID_ARGUMENT);
+    assert_null(file);
+    assert_non_null(strstr(mdn_io_last_error(), "missing.off"));
+    write_text("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n");
+    assert_int_equal(mdn_io_read(in_work("bad.off"), &file), MDN_ERROR_INVALID_MESH);
+    assert_non_null(strstr(mdn_io_last_error(), "line 4"));
+    write_text("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n");
+    assert_int_equal(mdn_io_read(in_work("index.off"), &file), MDN_ERROR_INVALID_MESH);
+    write_text("mesh.xyz", "1 2 3\n");
+    assert_int_equal(mdn_io_read(in_work("mesh.xyz"), &file), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_read(NULL, &file), MDN_ERROR_INVALID_ARGUMENT);
+
+    const double xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const uint32_t triangle[3] = {0, 1, 3};
+    assert_int_equal(mdn_io_create(xyz, 3, triangle, 1, &file), MDN_ERROR_INVALID_MESH);
+    const uint32_t good[3] = {0, 1, 2};
+    assert_int_equal(mdn_io_create(xyz, 3, good, 1, &file), MDN_OK);
+    double small[3];
+    assert_int_equal(mdn_io_get_vertices(file, small, 1), MDN_ERROR_INVALID_ARGUMENT);
+    const double nan_xyz[9] = {0, 0, 0, NAN, 0, 0, 0, 1, 0};
+    assert_int_equal(mdn_io_set_vertices(file, nan_xyz, 3), MDN_ERROR_INVALID_MESH);
+    assert_int_equal(mdn_io_set_vertices(file, xyz, 2), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_write(file, in_work("a.off"), MDN_IO_ENCODING_BINARY),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_write(file, in_work("a.off"), (mdn_io_encoding)7),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_write(file, in_work("no/such/dir/a.off"), MDN_IO_ENCODING_DEFAULT),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(mdn_io_last_error(), "directory"));
+    /* A failed write leaves the existing target as it was. */
+    write_text("kept.xyz", "kept");
+    assert_int_equal(mdn_io_write(file, in_work("kept.xyz"), MDN_IO_ENCODING_DEFAULT),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    char *kept = read_text(in_work("kept.xyz"));
+    assert_string_equal(kept, "kept");
+    free(kept);
+    mdn_io_destroy(file);
+    mdn_io_destroy(NULL);
+    assert_int_equal(mdn_io_vertex_count(NULL), 0);
+    assert_null(mdn_io_format(NULL));
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ply_keeps_properties_comments_and_types),
+        cmocka_unit_test(test_created_meshes_round_trip_exactly),
+        cmocka_unit_test(test_bad_files_and_arguments),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
