@@ -199,6 +199,11 @@ configure_file(pkgconfig/meshdenoise-uninstalled.pc.in
                ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-uninstalled.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT development)
+if(TARGET meshdenoise_io)
+  configure_file(pkgconfig/meshdenoise-io.pc.in ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-io.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise-io.pc
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT development)
+endif()
 
 # ---- fuzzing (scripts/fuzz.sh configures clang and the sanitizer flags) ------------------------
 if(MDN_BUILD_FUZZER)

@@ -111,11 +111,13 @@ the methods it is compared with (bilateral, vertex NLM, Taubin, Laplacian)."
 # The shared library package runs ldconfig and tells dependents' dpkg-shlibdeps its name.
 mkdir -p "$stage/libmeshdenoise0/DEBIAN"
 echo "activate-noawait ldconfig" >"$stage/libmeshdenoise0/DEBIAN/triggers"
-echo "libmeshdenoise 0 libmeshdenoise0 (>= $version)" >"$stage/libmeshdenoise0/DEBIAN/shlibs"
+printf 'libmeshdenoise 0 libmeshdenoise0 (>= %s)\nlibmeshdenoise-io 0 libmeshdenoise0 (>= %s)\n' \
+  "$version" "$version" >"$stage/libmeshdenoise0/DEBIAN/shlibs"
 package libmeshdenoise0 libs \
-  "$(depends "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version")" \
-  "mesh denoising library (gradient-field NLM): shared library" \
-  "$about This package holds the shared library (C ABI, SONAME libmeshdenoise.so.0)."
+  "$(depends "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version" \
+             "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise-io.so.$version")" \
+  "mesh denoising library (gradient-field NLM): shared libraries" \
+  "$about This package holds the shared library (C ABI, SONAME libmeshdenoise.so.0) and libmeshdenoise-io, its mesh files (SONAME libmeshdenoise-io.so.0)."
 package libmeshdenoise-dev libdevel "libmeshdenoise0 (= $version)" \
   "mesh denoising library (gradient-field NLM): development files" \
   "$about This package holds the C and C++ headers, the static archive, pkg-config and CMake files."

@@ -47,7 +47,4 @@ install(TARGETS meshdenoise_io EXPORT meshdenoiseTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime
                 NAMELINK_COMPONENT development
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
-configure_file(${PROJECT_SOURCE_DIR}/pkgconfig/meshdenoise-io.pc.in
-               ${PROJECT_BINARY_DIR}/meshdenoise-io.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/meshdenoise-io.pc
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT development)
+# Its pkg-config file is written with libmeshdenoise's (CMakeLists.txt).

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs, against an installed copy of the library: (a) a C program with pkg-config,
-# (b) a C++17 program on the C++ header, (c) a CMake project with find_package(meshdenoise 0.1),
+# (b) a C++17 program on the C++ header, (c) a C program on libmeshdenoise-io (pkg-config
+# meshdenoise-io), (d) a CMake project with find_package(meshdenoise 0.1),
 # shared and static; checks that the package version file refuses what the compatibility policy
 # says it must (README, "Compatibility"), and that the CLI, its man page and the documents are
 # installed.
@@ -72,6 +73,32 @@ CPP
 c++ -std=c++17 -Wall -Wextra -pedantic -Werror "$work/cpp.cpp" -o "$work/cpp" \
    $(pkg-config --cflags --libs meshdenoise) "${rpath[@]}"
 "$work/cpp"
+
+# libmeshdenoise-io from the installed copy: a C consumer through pkg-config meshdenoise-io
+# writes and reads back a PLY with a comment.
+cat >"$work/io.c" <<'C'
+#include <meshdenoise/meshdenoise_io.h>
+#include <stdio.h>
+int main(int argc, char **argv) {
+    const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const uint32_t triangles[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    mdn_io_file *file = NULL;
+    if (argc < 2 || mdn_io_create(xyz, 4, triangles, 4, &file) != MDN_OK ||
+        mdn_io_write(file, argv[1], MDN_IO_ENCODING_BINARY) != MDN_OK)
+        return 1;
+    mdn_io_destroy(file);
+    if (mdn_io_read(argv[1], &file) != MDN_OK || mdn_io_triangle_count(file) != 4) return 1;
+    printf("io consumer ok: %zu vertices from %s (%s)\n", mdn_io_vertex_count(file), argv[1],
+           mdn_io_is_binary(file) ? "binary" : "text");
+    mdn_io_destroy(file);
+    return 0;
+}
+C
+test -f "$libdir/libmeshdenoise-io.so.$version" || fail "no libmeshdenoise-io.so.$version in $libdir"
+# shellcheck disable=SC2046
+cc -std=c11 -Wall -Wextra -pedantic -Werror "$work/io.c" -o "$work/io" \
+   $(pkg-config --cflags --libs meshdenoise-io) "${rpath[@]}"
+"$work/io" "$work/io.ply"
 
 cmake -S "$here/cmake_consumer" -B "$work/cmake" "${cmake_hints[@]}" \
       -DCMAKE_BUILD_RPATH="$libdir" >/dev/null
