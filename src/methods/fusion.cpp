@@ -33,8 +33,19 @@ namespace {
 
 // Progress: what follows the filter's rounds, in units of one of its rounds (gradient_nlm's
 // following_cost): the two smoothers, the fused field (features and model), and the Poisson
-// solve with its assembly (measured at 104k-1.66M vertices, 2 cores; bench/progress.py).
-constexpr double kSmoothCost = 0.08, kFuseCost = 0.85, kSolveCost = 0.45;
+// solve with its assembly. Relative to a round the fusion grows with the mesh (its
+// neighbourhood passes leave the cache), and the solve beyond 416k faces (more iterations);
+// measured on meshes of 5k-3.3M faces, 2 cores (bench/progress.py --eta).
+struct TailCosts {
+    double smooth, fuse, solve;
+    double total() const { return smooth + fuse + solve; }
+};
+
+TailCosts tail_costs(int faces) {
+    const double scale = std::log2(std::max(faces, 20000) / 20000.0); // 0 at 20k faces
+    return {0.08, 0.35 + 0.08 * scale, 0.3 + 0.18 * std::max(0.0, scale - 5.4)};
+}
+
 constexpr double kAssembledAt = 0.35; // of the solve's cost: the system's assembly
 constexpr int kFarFromBoundary = 10;  // rings: the boundary distance feature's cap
 constexpr int kWideSmoothing = 4;     // neighbourhood averages of the second context scale
@@ -155,11 +166,12 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     gradient_nlm::RunRecord record;
     record.keep_first_round = true;
     adapted.record = &record;
-    adapted.following_cost = kSmoothCost + kFuseCost + kSolveCost;
+    const TailCosts costs = tail_costs(mesh.triangle_count());
+    adapted.following_cost = costs.total();
     gradient_nlm::run(mesh, input, fixed, adapted, progress, out.positions[kAdapted]);
     // What is left of the fraction, shared by the costs of what follows.
     const double filtered = progress.fraction();
-    const double smoothed = filtered + (1.0 - filtered) * kSmoothCost / adapted.following_cost;
+    const double smoothed = filtered + (1.0 - filtered) * costs.smooth / costs.total();
     out.positions[kFirstRound].swap(record.first_round);
     out.rounds = record.rounds;
     if (options.record) options.record->rounds = record.rounds;
@@ -324,7 +336,8 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     make_candidates(mesh, input, fixed, options, progress, candidates);
     // Of the fusion's own part: the fused field (the features about three quarters of it, the
     // model most of the rest), then the solve.
-    const double fused = kFuseCost / (kFuseCost + kSolveCost);
+    const TailCosts costs = tail_costs(m);
+    const double fused = costs.fuse / (costs.fuse + costs.solve);
     const double normalled = 0.05 * fused, featured = 0.77 * fused, weighed = 0.98 * fused;
     progress.enter(0.0, normalled);
     progress.report(0.0, "fuse");
