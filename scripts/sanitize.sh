@@ -17,7 +17,7 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=R
       -DMDN_WARNINGS_AS_ERRORS=ON \
       -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_SHARED_LINKER_FLAGS="$link" >/dev/null
-tests=(test_api test_header_c11 test_components test_smoothing test_gradient_nlm test_comparison_methods test_robustness test_failure_atomicity test_tiles)
+tests=(test_api test_io test_header_c11 test_components test_smoothing test_gradient_nlm test_comparison_methods test_robustness test_failure_atomicity test_tiles)
 cmake --build "$root/build-asan" -j"$(nproc)" --target "${tests[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
