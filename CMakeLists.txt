@@ -212,7 +212,8 @@ if(MDN_BUILD_FUZZER)
   target_link_options(fuzz_denoise PRIVATE -fsanitize=fuzzer,address,undefined)
   # One reader target per file format: the parsers alone (no OpenMesh, no library).
   foreach(format off obj ply stl)
-    add_executable(fuzz_read_${format} tests/fuzz/fuzz_read.cpp src/tools/mesh_formats.cpp)
+    add_executable(fuzz_read_${format} tests/fuzz/fuzz_read.cpp src/tools/mesh_formats.cpp
+                                       src/tools/mesh_data.cpp)
     target_include_directories(fuzz_read_${format} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
     target_compile_definitions(fuzz_read_${format} PRIVATE MDN_FUZZ_FORMAT="${format}")
     target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -625,6 +625,67 @@ void test_callback_cannot_change_the_mesh_it_denoises(void **) {
     }
 }
 
+// max_deviation (c-api.md, "Additions: controls"): for every method, whole and tiled, with and
+// without weights, no vertex ends farther than the limit from its input, computed in double;
+// vertices within it are untouched; 0 is bit-identical to no limit; bad values are refused.
+double farthest(const MeshData &a, const MeshData &b) {
+    double most = 0.0;
+    for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+        const Eigen::Vector3d d(a.xyz[3 * v] - b.xyz[3 * v], a.xyz[3 * v + 1] - b.xyz[3 * v + 1],
+                                a.xyz[3 * v + 2] - b.xyz[3 * v + 2]);
+        most = std::max(most, d.norm());
+    }
+    return most;
+}
+
+void test_max_deviation_holds_exactly(void **) {
+    const MeshData m = test::noisy(mdn::tools::icosphere(4, 3.7), 0.3, 12);
+    const double sigma = 0.3 * mdn::tools::mean_edge_length(mdn::tools::icosphere(4, 3.7));
+    std::vector<double> weights(m.vertex_count());
+    for (std::size_t v = 0; v < weights.size(); ++v)
+        weights[v] = static_cast<double>(v % 4) / 3.0;
+    for (std::size_t index = 0; index < mdn_method_count(); ++index) {
+        mdn_params *p = test::params(static_cast<mdn_method>(index));
+        const MeshData free = test::denoise(m, p);
+        const double moved = farthest(free, m);
+        assert_int_equal(mdn_params_set_double(p, "max_deviation", 0.0), MDN_OK);
+        assert_true(test::bit_identical(test::denoise(m, p), free));
+        for (double limit : {0.25 * sigma, 0.5 * sigma, sigma}) {
+            assert_int_equal(mdn_params_set_double(p, "max_deviation", limit), MDN_OK);
+            const MeshData limited = test::denoise(m, p);
+            print_message("%s: farthest %.4g, limit %.4g -> %.4g\n",
+                          mdn_method_name(static_cast<mdn_method>(index)), moved, limit,
+                          farthest(limited, m));
+            assert_true(farthest(limited, m) <= limit);
+            for (std::size_t v = 0; v < m.vertex_count(); ++v) { // within the limit: untouched
+                const Eigen::Vector3d d(free.xyz[3 * v] - m.xyz[3 * v],
+                                        free.xyz[3 * v + 1] - m.xyz[3 * v + 1],
+                                        free.xyz[3 * v + 2] - m.xyz[3 * v + 2]);
+                if (d.norm() <= limit)
+                    for (int k = 0; k < 3; ++k)
+                        assert_true(limited.xyz[3 * v + k] == free.xyz[3 * v + k]);
+            }
+            mdn_mesh *mesh = test::create(m);
+            assert_int_equal(mdn_mesh_set_vertex_weights(mesh, weights.data(), weights.size()),
+                             MDN_OK);
+            assert_int_equal(mdn_denoise(mesh, p, nullptr, nullptr), MDN_OK);
+            assert_true(farthest(test::fetch(mesh, m), m) <= limit);
+            mdn_mesh_destroy(mesh);
+        }
+        for (double bad : {-1.0, std::nan(""), HUGE_VAL})
+            assert_int_equal(mdn_params_set_double(p, "max_deviation", bad),
+                             MDN_ERROR_INVALID_ARGUMENT);
+        mdn_params_destroy(p);
+    }
+    mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_double(p, "max_deviation", 0.5 * sigma), MDN_OK);
+    mdn_mesh *mesh = test::create(m);
+    assert_int_equal(mdn_denoise_tiled(mesh, p, 800, nullptr, nullptr), MDN_OK);
+    assert_true(farthest(test::fetch(mesh, m), m) <= 0.5 * sigma);
+    mdn_mesh_destroy(mesh);
+    mdn_params_destroy(p);
+}
+
 // A vertex no triangle uses, wherever it lies in the caller's array and however far away,
 // changes nothing in the others' results (the order and every bounding box ignore it), for
 // every method, and keeps its own position.
@@ -810,6 +871,7 @@ int main() {
         cmocka_unit_test(test_callback_cannot_change_the_mesh_it_denoises),
         cmocka_unit_test(test_progress_is_gradual_and_names_its_stages),
         cmocka_unit_test(test_unused_vertices_change_nothing),
+        cmocka_unit_test(test_max_deviation_holds_exactly),
         cmocka_unit_test(test_noise_estimate),
         cmocka_unit_test(test_set_vertices),
         cmocka_unit_test(test_vertex_weights),

@@ -129,6 +129,22 @@ printf 'ply\nformat ascii 1.0\ncomment scan\nelement vertex 4\nproperty float x\
 check "PLY properties come back in their types" bash -c "'$cli' '$work/attr.ply' --method laplacian --iterations 1 -o '$work/attr2.ply' -q && grep -q 'property uchar red' '$work/attr2.ply' && grep -q 'property float quality' '$work/attr2.ply' && sed -n '/end_header/,\$p' '$work/attr2.ply' | sed -n 2,5p | awk '{print \$7, \$8, \$9, \$10}' | cmp - <(printf '255 0 7 0.25\n1 2 3 0.5\n4 5 6 1.5\n200 100 50 3\n')"
 check "PLY normals recomputed as unit vectors" bash -c "sed -n '/end_header/,\$p' '$work/attr2.ply' | sed -n 2,5p | awk '{ l = \$4*\$4 + \$5*\$5 + \$6*\$6; if (l < 0.999 || l > 1.001) exit 1 }'"
 check "PLY comments and float coordinates come back" bash -c "grep -q '^comment scan\$' '$work/attr2.ply' && grep -q '^property float x\$' '$work/attr2.ply' && ! grep -q 'property double' '$work/attr2.ply'"
+# The deviation map: parsed by the project's reader, every colour the scale's colour of its
+# value (range from the file's comment), the summary's percentiles in --tsv too.
+cat >"$work/check_map.awk" <<'AWK'
+/^comment deviation colours:/ { range = substr($5, 2); sub(/,$/, "", range); range += 0 }
+/^end_header/ { body = 1; next }
+body && NF == 7 {
+  t = range > 0 ? $4 / range : 0; if (t > 1) t = 1; if (t < -1) t = -1
+  if (t >= 0) { r = 255; g = b = int(255 * (1 - t) + 0.5) } else { r = g = int(255 * (1 + t) + 0.5); b = 255 }
+  if ($5 != r || $6 != g || $7 != b) { print "vertex " n ": " $0 " wants " r " " g " " b; bad++ }
+  if ($4 > 0) positive++; if ($4 < 0) negative++; n++
+}
+END { if (!range || bad || !positive || !negative) { print "range " range ", " bad " bad of " n; exit 1 } }
+AWK
+check "the deviation map's colours match its values" bash -c "'$cli' --generate sphere --add-noise 0.3 --method taubin -q --ascii -o '$work/dev.ply' --deviation-map '$work/map.ply' && '$cli' '$work/map.ply' --method taubin --iterations 1 -q -o '$work/map2.ply' && awk -f '$work/check_map.awk' '$work/map.ply' && grep -q 'property float deviation' '$work/map2.ply'"
+check "the deviation percentiles in --tsv" bash -c "'$cli' --generate sphere --add-noise 0.3 --method taubin --tsv | grep -q 'deviation_p99=[0-9.e-]*	deviation_p99_edges=[0-9.]*	deviation_max='"
+exit_code "a deviation map must be PLY (exit 2)" 2 "$cli" --generate sphere --deviation-map "$work/map.off"
 check "PLY properties through binary" bash -c "'$cli' '$work/attr.ply' --method laplacian --iterations 1 --binary -o '$work/attr.bin.ply' -q && grep -aq 'property uchar red' '$work/attr.bin.ply' && '$cli' '$work/attr.bin.ply' --vertex-weights '$work/zeros4.txt' --ascii -o '$work/attr3.ply' -q && sed -n '/end_header/,\$p' '$work/attr3.ply' | sed -n 2,5p | awk '{print \$7, \$8, \$9, \$10}' | cmp - <(printf '255 0 7 0.25\n1 2 3 0.5\n4 5 6 1.5\n200 100 50 3\n')"
 check "a note names what another format cannot hold" bash -c "'$cli' '$work/attr.ply' --method laplacian --iterations 1 -o '$work/attr.off' 2>&1 >/dev/null | grep -q 'not written: nx, ny, nz, red, green, blue, quality, comments (.off is not the input'"
 printf 'mtllib scan.mtl\no part\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 0 0 1 0.5 0.5 0.5\nvt 0 0\nvt 1 0\nvt 0 1\nvn 9 9 9\nusemtl skin\nf 1/1 3/3 2/2\nf 1/1 2/2 4/3\nusemtl bone\ng back\nf 1/1/1 4/2/1 3/3/1\nf 2/1 3/2 4/3\n' >"$work/attr.obj"

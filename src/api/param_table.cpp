@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 namespace mdn {
@@ -61,6 +62,10 @@ public:
     // The parameters every method has.
     Rows &common(const char *fix_boundary_doc = kFixBoundaryDoc) {
         flag("fix_boundary", &O::fix_boundary, fix_boundary_doc);
+        real("max_deviation", &O::max_deviation, 0, std::numeric_limits<double>::max(),
+             "the farthest any vertex may end from its input position, in model units (not mean "
+             "edges); exact: the result is projected onto that ball after the run, tiles and "
+             "weights included; 0 = no limit");
         return integer("threads", &O::threads, 0, 1024,
                        "maximum number of threads inside a call, never more than the processors "
                        "this process may run on; 0 = one per processor");
@@ -91,7 +96,7 @@ MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &
         id, name, std::move(rows.rows), std::move(presets), O{}, [name, run](const std::any &any) {
             const O options = std::any_cast<const O &>(any);
             return MethodCall{
-                name, options.fix_boundary, options.threads,
+                name, options.fix_boundary, options.threads, options.max_deviation,
                 [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
                                Progress &progress,
                                Points &out) { run(mesh, input, fixed, options, progress, out); }};

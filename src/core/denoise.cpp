@@ -5,11 +5,29 @@
 #include "core/parallel.hpp"
 #include "geometry/noise_estimate.hpp"
 
+#include <cmath>
 #include <string>
 
 namespace mdn {
 namespace {
 constexpr double kMethodShare = 0.97;
+
+// Moves every vertex of out farther than limit from its input position back along its
+// displacement, exactly: until |out - input|, computed in double, is at most limit.
+void limit_deviation(const Points &input, double limit, int threads, Points &out) {
+    parallel_for(threads, static_cast<int>(out.rows()), [&](int v) {
+        const Vec3 from = point(input, v), moved = point(out, v) - from;
+        const double distance = moved.norm();
+        if (!(distance > limit)) return;
+        double scale = limit / distance;
+        Vec3 at = from + scale * moved;
+        while ((at - from).norm() > limit && scale > 0.0) {
+            scale = std::nextafter(scale, 0.0);
+            at = from + scale * moved;
+        }
+        out.row(v) = at.transpose();
+    });
+}
 } // namespace
 
 void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
@@ -43,6 +61,9 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
                 normalized.row(row) + weights[v] * (result.row(row) - normalized.row(row));
         }
     Points denoised = frame->undo(result, normalized, mesh.positions, fixed);
+    if (method.max_deviation > 0.0)
+        limit_deviation(mesh.positions, method.max_deviation, resolve_threads(method.threads),
+                        denoised);
     if (!denoised.allFinite())
         throw Error(MDN_ERROR_NUMERICAL,
                     std::string("method ") + method.name + " produced non-finite coordinates");

@@ -20,6 +20,9 @@ struct MethodCall {
     const char *name;  // for messages
     bool fix_boundary; // open-boundary vertices stay
     int threads;       // the method's "threads" parameter (0 = one per processor)
+    // The method's "max_deviation": no vertex ends farther than this from its input position
+    // (model units; 0 = no limit).
+    double max_deviation;
     MethodRun run;
 };
 
@@ -27,8 +30,10 @@ struct MethodCall {
 // (core/parallel.hpp). weights: empty, or one per vertex in [0, 1] (mdn_mesh_set_vertex_weights):
 // a vertex of weight 0 is held fixed inside the method (its neighbours adapt to it) and keeps
 // its coordinates bit for bit; one of weight w in (0, 1) moves w times the method's
-// displacement; weight 1 is free, so all ones is bit-identical to none. All or nothing: on any
-// error (cancellation included) the positions are unchanged.
+// displacement; weight 1 is free, so all ones is bit-identical to none. Then, with a
+// max_deviation, every vertex farther than it from its input position is moved back along its
+// displacement until the distance computed in double is at most the limit. All or nothing: on
+// any error (cancellation included) the positions are unchanged.
 void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
              Progress &progress);
 

@@ -8,12 +8,13 @@ namespace mdn::bilateral {
 
 // Lengths are in mean edge lengths of the input.
 struct Options {
-    int iterations = 3;       // filtering steps
-    double sigma_c = 1.0;     // closeness (spatial) standard deviation, mean edge lengths
-    double sigma_s = 0.2;     // similarity (normal offset) standard deviation, mean edge lengths
-    double support = 2.0;     // neighbours within support x sigma_c (Fleishman et al.: 2)
-    bool fix_boundary = true; // open-boundary vertices stay (core/denoise.hpp)
-    int threads = 0;          // most threads inside the call; 0 = what the runtime offers
+    int iterations = 3;         // filtering steps
+    double sigma_c = 1.0;       // closeness (spatial) standard deviation, mean edge lengths
+    double sigma_s = 0.2;       // similarity (normal offset) standard deviation, mean edge lengths
+    double support = 2.0;       // neighbours within support x sigma_c (Fleishman et al.: 2)
+    bool fix_boundary = true;   // open-boundary vertices stay (core/denoise.hpp)
+    int threads = 0;            // most threads inside the call; 0 = what the runtime offers
+    double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
 };
 
 // Shapes and conventions as gradient_nlm::run.

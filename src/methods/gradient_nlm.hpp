@@ -78,7 +78,8 @@ struct Options {
     // Open-boundary vertices stay (core/denoise.hpp); false: they slide along the surface
     // normal and the boundary curve, never across it.
     bool fix_boundary = false;
-    int threads = 0; // most threads inside the call; 0 = what the runtime offers
+    int threads = 0;            // most threads inside the call; 0 = what the runtime offers
+    double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
     // What the default fuses (methods/fusion.hpp): auto = the learned per-face fusion of several
     // candidates, freeform and prismatic = fixed settings for a user who knows the surface
     // (prismatic: this filter alone, the rounds as set above).

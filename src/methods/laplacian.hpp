@@ -12,8 +12,9 @@ struct Options {
     int iterations = 5;  // smoothing steps
     double lambda = 0.5; // step size, a fraction of the umbrella vector (1 = to the neighbour mean)
     EdgeWeights weights = EdgeWeights::Uniform;
-    bool fix_boundary = true; // open-boundary vertices stay (core/denoise.hpp)
-    int threads = 0;          // most threads inside the call; 0 = what the runtime offers
+    bool fix_boundary = true;   // open-boundary vertices stay (core/denoise.hpp)
+    int threads = 0;            // most threads inside the call; 0 = what the runtime offers
+    double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
 };
 
 // Shapes and conventions as gradient_nlm::run.

@@ -14,8 +14,9 @@ struct Options {
     double lambda = 0.5; // shrinking step (positive), a fraction of the umbrella vector
     double mu = -0.53;   // inflating step (negative); |mu| slightly above lambda keeps the volume
     EdgeWeights weights = EdgeWeights::Uniform;
-    bool fix_boundary = true; // open-boundary vertices stay (core/denoise.hpp)
-    int threads = 0;          // most threads inside the call; 0 = what the runtime offers
+    bool fix_boundary = true;   // open-boundary vertices stay (core/denoise.hpp)
+    int threads = 0;            // most threads inside the call; 0 = what the runtime offers
+    double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
 };
 
 // Shapes and conventions as gradient_nlm::run.

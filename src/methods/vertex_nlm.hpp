@@ -18,6 +18,7 @@ struct Options {
     double spread_floor = 0.02; // least edge-length spread, mean edge lengths (keeps h > 0)
     bool fix_boundary = true;   // open-boundary vertices stay (core/denoise.hpp)
     int threads = 0;            // most threads inside the call; 0 = what the runtime offers
+    double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
 };
 
 // Shapes and conventions as gradient_nlm::run.

@@ -212,6 +212,47 @@ double mean_edge_length(const MeshData &data) {
     return edges.empty() ? 0.0 : sum / static_cast<double>(edges.size());
 }
 
+std::vector<double> vertex_normals(const MeshData &data) {
+    std::vector<double> normals(data.xyz.size(), 0.0);
+    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
+        const double *p[3];
+        for (int k = 0; k < 3; ++k)
+            p[k] = &data.xyz[3 * data.triangles[3 * t + k]];
+        const double n[3] = {
+            (p[1][1] - p[0][1]) * (p[2][2] - p[0][2]) - (p[1][2] - p[0][2]) * (p[2][1] - p[0][1]),
+            (p[1][2] - p[0][2]) * (p[2][0] - p[0][0]) - (p[1][0] - p[0][0]) * (p[2][2] - p[0][2]),
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0])};
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 3; ++c)
+                normals[3 * data.triangles[3 * t + k] + c] += n[c];
+    }
+    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
+        double *n = &normals[3 * v];
+        const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3; ++c)
+            n[c] = length > 0 ? n[c] / length : 0.0;
+    }
+    return normals;
+}
+
+std::vector<double> signed_deviation(const MeshData &input, const MeshData &result) {
+    if (input.xyz.size() != result.xyz.size())
+        throw std::runtime_error("the deviation needs the same vertices before and after");
+    const std::vector<double> normals = vertex_normals(input);
+    std::vector<double> out(input.vertex_count());
+    for (std::size_t v = 0; v < out.size(); ++v)
+        for (int c = 0; c < 3; ++c)
+            out[v] += (result.xyz[3 * v + c] - input.xyz[3 * v + c]) * normals[3 * v + c];
+    return out;
+}
+
+std::array<std::uint8_t, 3> deviation_colour(double deviation, double range) {
+    const double t = range > 0 ? std::clamp(deviation / range, -1.0, 1.0) : 0.0;
+    const auto level = [](double x) { return static_cast<std::uint8_t>(std::lround(255.0 * x)); };
+    if (t >= 0) return {255, level(1.0 - t), level(1.0 - t)};
+    return {level(1.0 + t), level(1.0 + t), 255};
+}
+
 double bounding_box_diagonal(const MeshData &data) {
     const std::vector<bool> used = used_vertices(data);
     Point lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};

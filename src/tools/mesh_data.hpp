@@ -3,6 +3,7 @@
 // library: it uses no internal header, so the tools exercise the library as callers do.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -23,6 +24,15 @@ struct MeshData {
 std::vector<bool> used_vertices(const MeshData &data);
 // Mean length of the edges, each undirected edge once; 0 without edges.
 double mean_edge_length(const MeshData &data);
+// The area-weighted unit normal of every vertex, 3 per vertex (zero where no face has area).
+std::vector<double> vertex_normals(const MeshData &data);
+// Per vertex, its signed displacement from input to result along input's vertex normal (the
+// deviation map's value: positive outwards); the two share their vertices and triangles.
+std::vector<double> signed_deviation(const MeshData &input, const MeshData &result);
+// The deviation map's colour of a signed deviation on the symmetric diverging scale of half
+// range `range`: white at 0, to pure red (255, 0, 0) at +range and pure blue (0, 0, 255) at
+// -range, linearly (values beyond the range clamp).
+std::array<std::uint8_t, 3> deviation_colour(double deviation, double range);
 // Diagonal of the bounding box of the used vertices.
 double bounding_box_diagonal(const MeshData &data);
 // Signed enclosed volume, sum of p0 . (p1 x p2) / 6 (closed, consistently oriented meshes).

@@ -628,23 +628,6 @@ std::array<double, 3> face_normal(const MeshData &data, std::size_t t) {
     return unit(area_vector(data, t));
 }
 
-// The area-weighted unit normal of every vertex, 3 per vertex (zero where no face has area).
-std::vector<double> vertex_normals(const MeshData &data) {
-    std::vector<double> normals(data.xyz.size(), 0.0);
-    for (std::size_t t = 0; t < data.triangle_count(); ++t) {
-        const std::array<double, 3> n = area_vector(data, t);
-        for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < 3; ++c)
-                normals[3 * data.triangles[3 * t + k] + c] += n[c];
-    }
-    for (std::size_t v = 0; v < data.vertex_count(); ++v) {
-        const std::array<double, 3> n =
-            unit({normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]});
-        std::copy(n.begin(), n.end(), &normals[3 * v]);
-    }
-    return normals;
-}
-
 // list + separator + item, or item alone for an empty list.
 void append_item(std::string &list, const std::string &item, const char *separator) {
     if (!list.empty()) list += separator;

@@ -6,6 +6,7 @@
 #include <meshdenoise/meshdenoise.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -108,6 +109,10 @@ const OptionDoc kOptions[] = {
                          "(latitude-longitude: thin triangles at the poles)"},
     {"-q, --quiet", "no progress bar"},
     {"--tsv", "print the summary as one line of tab-separated key=value"},
+    {"--deviation-map MAP.ply", "also write the result with a per-vertex 'deviation' property "
+                                "(signed distance moved along the input's vertex normal, float) "
+                                "and vertex colours on a symmetric diverging scale (blue inwards, "
+                                "white 0, red outwards; the range is printed and in a comment)"},
     {"--binary, --ascii", "the outputs' encoding for PLY and STL (default: the input's, else "
                           "binary STL and text PLY); OFF and OBJ are text"},
     {"--vertex-weights SRC", "per-vertex weights in [0, 1] (0 holds a vertex, 1 frees it): a "
@@ -394,6 +399,7 @@ MeshData generate(const std::string &shape) {
 struct Request {
     std::string input, output, noisy_output, clean_output, method_name, preset, shape;
     std::string vertex_weights;        // a PLY vertex property of the input, or a text file
+    std::string deviation_map;         // --deviation-map: a PLY path
     std::optional<bool> binary_output; // --binary / --ascii; none = like the input
     double noise_level = 0.0;
     mdn::tools::NoiseDirection noise_direction = mdn::tools::NoiseDirection::Isotropic;
@@ -468,9 +474,14 @@ Request parse(int argc, char **argv) {
             if (r.vertex_weights.empty())
                 fail("--vertex-weights needs a source: a vertex property of the input PLY or a "
                      "file of numbers, got ''");
-        } else if (arg == "--tsv")
+        } else if (arg == "--tsv") {
             r.tsv = true;
-        else if (arg.rfind("--", 0) == 0) {
+        } else if (arg == "--deviation-map") {
+            r.deviation_map = value();
+            if (mdn::tools::lower_extension(r.deviation_map) != "ply")
+                fail("--deviation-map writes a PLY file (vertex properties and colours), got '" +
+                     r.deviation_map + "'");
+        } else if (arg.rfind("--", 0) == 0) {
             std::replace(flag.begin(), flag.end(), '-', '_');
             r.settings.emplace_back(flag, value());
         } else if (r.input.empty())
@@ -491,7 +502,8 @@ struct Outcome {
     std::vector<double> weights; // --vertex-weights, one per vertex
     double seconds = 0.0;
     double read_seconds = 0.0, write_seconds = 0.0; // the input file, the -o output
-    double noise_sigma = 0.0; // the library's estimate on the input (mdn_mesh_estimate_noise)
+    double noise_sigma = 0.0;      // the library's estimate on the input (mdn_mesh_estimate_noise)
+    std::vector<double> deviation; // per vertex, signed along the input's normal (mesh_data.hpp)
     ProgressState progress;
 };
 
@@ -523,6 +535,63 @@ std::vector<double> vertex_weights(const Request &r, const Outcome &o) {
     return weights;
 }
 
+// The largest |deviation|: the colour scale's half range.
+double deviation_range(const std::vector<double> &deviation) {
+    double range = 0.0;
+    for (double d : deviation)
+        range = std::max(range, std::abs(d));
+    return range;
+}
+
+// --deviation-map: the result as PLY with what a PLY input held (its own colours and any
+// deviation replaced), a float 'deviation' and the scale's colours, the scale in a comment.
+void write_deviation_map(const Request &r, const Outcome &o, std::optional<bool> binary) {
+    mdn::tools::FileInfo map;
+    if (o.file.format == "ply") map = o.file;
+    map.format = "ply";
+    std::vector<mdn::tools::VertexProperty> kept;
+    for (mdn::tools::VertexProperty &p : map.vertex_properties)
+        if (p.name != "red" && p.name != "green" && p.name != "blue" && p.name != "deviation")
+            kept.push_back(std::move(p));
+    map.vertex_properties = std::move(kept);
+    const double range = deviation_range(o.deviation);
+    const std::size_t n = o.result.vertex_count();
+    map.vertex_properties.push_back({"deviation", "float", o.deviation});
+    for (const char *channel : {"red", "green", "blue"})
+        map.vertex_properties.push_back({channel, "uchar", std::vector<double>(n)});
+    const std::size_t first = map.vertex_properties.size() - 3;
+    for (std::size_t v = 0; v < n; ++v) {
+        const std::array<std::uint8_t, 3> colour =
+            mdn::tools::deviation_colour(o.deviation[v], range);
+        for (std::size_t c = 0; c < 3; ++c)
+            map.vertex_properties[first + c].values[v] = colour[c];
+    }
+    char comment[160];
+    std::snprintf(comment, sizeof comment,
+                  "comment deviation colours: blue -%.9g, white 0, red +%.9g (model units)", range,
+                  range);
+    map.comments.emplace_back(comment);
+    try {
+        mdn::tools::write_mesh(r.deviation_map, o.result, binary, &map);
+    } catch (const std::exception &e) {
+        fail(e.what(), kOutput);
+    }
+}
+
+// p50, p95, p99 and max of |deviation|.
+std::array<double, 4> deviation_percentiles(const std::vector<double> &deviation) {
+    std::vector<double> sizes(deviation.size());
+    for (std::size_t v = 0; v < sizes.size(); ++v)
+        sizes[v] = std::abs(deviation[v]);
+    std::sort(sizes.begin(), sizes.end());
+    const auto at = [&](double q) {
+        return sizes.empty()
+                   ? 0.0
+                   : sizes[std::min(sizes.size() - 1, static_cast<std::size_t>(q * sizes.size()))];
+    };
+    return {at(0.5), at(0.95), at(0.99), sizes.empty() ? 0.0 : sizes.back()};
+}
+
 Outcome run(const Request &r) {
     mdn_method method;
     check(mdn_method_from_name(r.method_name.c_str(), &method), kUsage);
@@ -531,7 +600,7 @@ Outcome run(const Request &r) {
     if (!r.preset.empty()) check(mdn_params_apply_preset(params.params, r.preset.c_str()), kUsage);
     // Every output is checked before any work: a typo in an extension or directory must not
     // cost a whole denoise.
-    for (const std::string *path : {&r.output, &r.clean_output, &r.noisy_output})
+    for (const std::string *path : {&r.output, &r.clean_output, &r.noisy_output, &r.deviation_map})
         if (!path->empty()) {
             std::string problem = mdn::tools::cannot_write_mesh(*path);
             if (problem.empty() && r.binary_output == true &&
@@ -602,6 +671,8 @@ Outcome run(const Request &r) {
     write(r.output, o.result);
     o.write_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - writing).count();
+    o.deviation = mdn::tools::signed_deviation(o.noisy, o.result);
+    if (!r.deviation_map.empty()) write_deviation_map(r, o, binary);
     return o;
 }
 
@@ -615,6 +686,12 @@ void print_tsv(const Request &r, const Outcome &o) {
     for (const auto &[stage, stage_seconds] : o.progress.stage_seconds)
         std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
     std::printf("\tread_seconds=%.4f\twrite_seconds=%.4f", o.read_seconds, o.write_seconds);
+    const std::array<double, 4> deviation = deviation_percentiles(o.deviation);
+    const double edge = mdn::tools::mean_edge_length(o.noisy);
+    const char *names[] = {"p50", "p95", "p99", "max"};
+    for (std::size_t k = 0; k < 4; ++k)
+        std::printf("\tdeviation_%s=%.6g\tdeviation_%s_edges=%.4f", names[k], deviation[k],
+                    names[k], edge > 0 ? deviation[k] / edge : 0.0);
     std::printf("\tnoise_sigma=%.6g\tnoise_sigma_edges=%.4f", o.noise_sigma,
                 o.noise_sigma / mdn::tools::mean_edge_length(o.noisy));
     if (r.noise_level > 0) {
@@ -654,6 +731,19 @@ void print_summary(const Request &r, const Outcome &o) {
     std::printf(
         "method noise      %.6g  (mean |v_input - v_denoised|; %.3e of the bbox diagonal)\n",
         vs_input.mean_vertex_distance, vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
+    const std::array<double, 4> deviation = deviation_percentiles(o.deviation);
+    const double edge = mdn::tools::mean_edge_length(o.noisy);
+    std::printf("deviation         p50 %.4g, p95 %.4g, p99 %.4g, max %.4g  (|moved along the "
+                "input's normal|)\n",
+                deviation[0], deviation[1], deviation[2], deviation[3]);
+    if (edge > 0)
+        std::printf("                  p50 %.3f, p95 %.3f, p99 %.3f, max %.3f mean edges\n",
+                    deviation[0] / edge, deviation[1] / edge, deviation[2] / edge,
+                    deviation[3] / edge);
+    if (!r.deviation_map.empty())
+        std::printf("deviation map     %s  (blue -%.4g, white 0, red +%.4g)\n",
+                    r.deviation_map.c_str(), deviation_range(o.deviation),
+                    deviation_range(o.deviation));
     if (r.noise_level > 0) {
         const mdn::tools::Comparison n = mdn::tools::compare(o.clean, o.noisy);
         const mdn::tools::Comparison d = mdn::tools::compare(o.clean, o.result);

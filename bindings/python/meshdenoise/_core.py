@@ -732,3 +732,54 @@ def denoise(vertices: Any, triangles: Any, method: Union[str, "Params", None] = 
     finally:
         if owned:
             settings.close()
+
+
+def deviation(vertices_in: Any, vertices_out: Any, triangles: Any) -> Any:
+    """Per vertex, the signed distance it moved from vertices_in to vertices_out along the
+    input's area-weighted vertex normal (positive outwards on an outward-oriented mesh): the
+    values of the CLI's --deviation-map, e.g. deviation(V, denoise(V, F), F). Both vertex
+    arrays have one row per vertex; triangles index them. A numpy array in gives a float64
+    numpy array out, else a list. Mismatched sizes or an index out of range raise
+    InvalidArgumentError."""
+    if _np is not None and any(_is_ndarray(a) for a in (vertices_in, vertices_out, triangles)):
+        v = _np.asarray(vertices_in, dtype=_np.float64).reshape(-1, 3)
+        w = _np.asarray(vertices_out, dtype=_np.float64).reshape(-1, 3)
+        t = _np.asarray(triangles, dtype=_np.int64).reshape(-1, 3)
+        _check_deviation_sizes(len(v), len(w), t.min(initial=0), t.max(initial=-1))
+        a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+        area = _np.cross(b - a, c - a)
+        normals = _np.zeros_like(v)
+        for k in range(3):
+            _np.add.at(normals, t[:, k], area)
+        length = _np.linalg.norm(normals, axis=1)
+        normals /= _np.where(length > 0, length, 1.0)[:, None]
+        return ((w - v) * normals).sum(axis=1)
+    v = [tuple(float(x) for x in row) for row in vertices_in]
+    w = [tuple(float(x) for x in row) for row in vertices_out]
+    t = [tuple(int(i) for i in row) for row in triangles]
+    flat = [i for row in t for i in row]
+    _check_deviation_sizes(len(v), len(w), min(flat, default=0), max(flat, default=-1))
+    normals = [[0.0, 0.0, 0.0] for _ in v]
+    for i, j, k in t:
+        e = [v[j][c] - v[i][c] for c in range(3)]
+        f = [v[k][c] - v[i][c] for c in range(3)]
+        n = (e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0])
+        for corner in (i, j, k):
+            for c in range(3):
+                normals[corner][c] += n[c]
+    out = []
+    for p, q, n in zip(v, w, normals):
+        length = math.sqrt(sum(x * x for x in n))
+        out.append(sum((q[c] - p[c]) * n[c] for c in range(3)) / length if length > 0 else 0.0)
+    return out
+
+
+def _check_deviation_sizes(n_in, n_out, lowest, highest):
+    if n_in != n_out:
+        raise _errors.InvalidArgumentError(
+            "deviation: %d vertices before and %d after" % (n_in, n_out),
+            _errors.ERROR_INVALID_ARGUMENT)
+    if lowest < 0 or highest >= n_in:
+        raise _errors.InvalidArgumentError(
+            "deviation: a triangle index is out of range for %d vertices" % n_in,
+            _errors.ERROR_INVALID_ARGUMENT)

@@ -386,6 +386,28 @@ class NoiseEstimateTest(unittest.TestCase):
                                    delta=1e-12)
 
 
+class DeviationTest(unittest.TestCase):
+    def test_a_sphere_moved_outwards(self):
+        # Every vertex moved 0.01 along its own direction (the sphere's normal): deviation 0.01
+        # up to the vertex normal's tilt; inwards is negative; lists and numpy agree.
+        out = [[x * 1.01 for x in v] for v in SPHERE]
+        values = meshdenoise.deviation(SPHERE, out, SPHERE_TRIANGLES)
+        self.assertEqual(len(values), len(SPHERE))
+        self.assertTrue(all(abs(d - 0.01) < 1e-4 for d in values), (min(values), max(values)))
+        inwards = meshdenoise.deviation(SPHERE, [[x * 0.99 for x in v] for v in SPHERE],
+                                        SPHERE_TRIANGLES)
+        self.assertTrue(all(abs(d + 0.01) < 1e-4 for d in inwards))
+        if np is not None:
+            array = meshdenoise.deviation(np.array(SPHERE), np.array(out),
+                                          np.array(SPHERE_TRIANGLES))
+            self.assertEqual(array.dtype, np.float64)
+            self.assertTrue(np.allclose(array, values, rtol=0, atol=1e-15))
+        with self.assertRaises(meshdenoise.InvalidArgumentError):
+            meshdenoise.deviation(SPHERE, out[:-1], SPHERE_TRIANGLES)
+        with self.assertRaises(meshdenoise.InvalidArgumentError):
+            meshdenoise.deviation(SPHERE, out, [[0, 1, len(SPHERE)]])
+
+
 class ErrorTest(unittest.TestCase):
     def test_nan_vertex(self):
         vertices = [list(v) for v in TETRA]

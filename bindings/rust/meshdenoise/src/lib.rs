@@ -814,6 +814,56 @@ pub fn denoise(
     Ok(mesh.vertices())
 }
 
+/// Per vertex, the signed distance it moved from `input` to `output` along the input's
+/// area-weighted vertex normal (positive outwards on an outward-oriented mesh): the values of
+/// the CLI's `--deviation-map`. [`Status::InvalidArgument`] for different vertex counts or a
+/// triangle index out of range.
+pub fn deviation(
+    input: &[[f64; 3]],
+    output: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+) -> Result<Vec<f64>, Error> {
+    let invalid = |message: String| Error { status: Status::InvalidArgument, message };
+    if input.len() != output.len() {
+        return Err(invalid(format!(
+            "deviation: {} vertices before and {} after",
+            input.len(),
+            output.len()
+        )));
+    }
+    let mut normals = vec![[0.0f64; 3]; input.len()];
+    for t in triangles {
+        if t.iter().any(|&i| i as usize >= input.len()) {
+            return Err(invalid(format!(
+                "deviation: triangle {t:?} has an index out of range for {} vertices",
+                input.len()
+            )));
+        }
+        let [a, b, c] = t.map(|i| input[i as usize]);
+        let (e, f) =
+            ([b[0] - a[0], b[1] - a[1], b[2] - a[2]], [c[0] - a[0], c[1] - a[1], c[2] - a[2]]);
+        let n = [e[1] * f[2] - e[2] * f[1], e[2] * f[0] - e[0] * f[2], e[0] * f[1] - e[1] * f[0]];
+        for &corner in t {
+            for k in 0..3 {
+                normals[corner as usize][k] += n[k];
+            }
+        }
+    }
+    Ok(input
+        .iter()
+        .zip(output)
+        .zip(&normals)
+        .map(|((p, q), n)| {
+            let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if length > 0.0 {
+                ((q[0] - p[0]) * n[0] + (q[1] - p[1]) * n[1] + (q[2] - p[2]) * n[2]) / length
+            } else {
+                0.0
+            }
+        })
+        .collect())
+}
+
 /// One tile of a [`Tiling`]: what a worker needs to denoise it as a mesh of its own.
 #[derive(Debug)]
 pub struct Tile {

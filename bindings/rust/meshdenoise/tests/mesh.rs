@@ -1,4 +1,6 @@
-use meshdenoise::{denoise, Error, Mesh, Method, ParamType, Params, Status, Tiling, Value};
+use meshdenoise::{
+    denoise, deviation, Error, Mesh, Method, ParamType, Params, Status, Tiling, Value,
+};
 use std::collections::HashMap;
 use std::ops::ControlFlow;
 use std::panic::{self, AssertUnwindSafe};
@@ -464,4 +466,24 @@ fn noise_in_mean_edges() {
     let expected = sum / (3 * triangles.len()) as f64;
     assert!((edge / expected - 1.0).abs() < 1e-12, "{edge} vs {expected}");
     assert!(mesh.estimate_noise().unwrap() / edge > 0.0);
+}
+
+#[test]
+fn deviation_of_a_sphere_moved_outwards() {
+    let (sphere, triangles) = icosphere(3);
+    let out: Vec<[f64; 3]> = sphere.iter().map(|v| v.map(|x| x * 1.01)).collect();
+    let values = deviation(&sphere, &out, &triangles).unwrap();
+    assert_eq!(values.len(), sphere.len());
+    assert!(values.iter().all(|d| (d - 0.01).abs() < 1e-4), "{values:?}");
+    let inwards: Vec<[f64; 3]> = sphere.iter().map(|v| v.map(|x| x * 0.99)).collect();
+    assert!(deviation(&sphere, &inwards, &triangles)
+        .unwrap()
+        .iter()
+        .all(|d| (d + 0.01).abs() < 1e-4));
+    assert_eq!(
+        deviation(&sphere, &out[1..], &triangles).unwrap_err().status,
+        Status::InvalidArgument
+    );
+    let bad = [[0, 1, sphere.len() as u32]];
+    assert_eq!(deviation(&sphere, &out, &bad).unwrap_err().status, Status::InvalidArgument);
 }
