@@ -7,6 +7,10 @@ an orthographic camera; PNGs are quantised to a 256-colour palette to stay small
 matplotlib: Debian's /usr/bin/python3 (python3-numpy, python3-matplotlib), not the pyenv python3.
 
 usage: bench/render.py [--work bench/results/work] [--out bench/results] [MESH ...]
+       bench/render.py --deviation-map MAP.ply [--view fandisk] [--out bench/results]
+--deviation-map renders a map of the CLI's --deviation-map: shaded, and in the file's own
+vertex colours (how far each point moved along the input's normal), its range from the file's
+comment; written as OUT/<map name>.png.
 """
 import argparse
 import io
@@ -122,12 +126,38 @@ def render(name, work, out):
     fig.suptitle(f"{name}: shaded (top), mean curvature x mean edge length, blue -{limit:.2g} .. "
                  f"red +{limit:.2g} (bottom)", fontsize=12)
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.92, wspace=0.02, hspace=0.04)
+    save(fig, os.path.join(out, f"{name}.png"))
+
+
+def save(fig, path):
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png")
     plt.close(fig)
-    path = os.path.join(out, f"{name}.png")
     Image.open(buffer).convert("RGB").quantize(256).save(path, optimize=True)
     print(f"{path}: {os.path.getsize(path) // 1024} KB")
+
+
+def render_deviation_map(path, view_name, out):
+    """A deviation map (the CLI's --deviation-map PLY, read by libmeshdenoise-io): shaded and
+    in its vertex colours, with the scale its comment gives."""
+    import sys
+    sys.path.insert(0, os.path.join(ROOT, "bindings/python"))
+    from meshdenoise import meshio
+    with meshio.MeshFile.read(path) as mesh:
+        xyz, tri = mesh.vertices, mesh.triangles.astype(np.int64)
+        colours = np.stack([mesh.properties[c] for c in ("red", "green", "blue")], axis=1) / 255
+        scale = next((c for c in mesh.comments if c.startswith("comment deviation colours:")), "")
+    view_xyz = camera(xyz, VIEWS.get(view_name, DEFAULT_VIEW))
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4.2), dpi=100)
+    draw(axes[0], view_xyz, tri, shade(view_xyz, tri))
+    draw(axes[1], view_xyz, tri, colours[tri].mean(axis=1))
+    axes[0].set_title("result, shaded", fontsize=11)
+    axes[1].set_title("deviation along the input's normal", fontsize=11)
+    for ax in axes:
+        ax.autoscale_view()
+    fig.suptitle(scale.replace("comment deviation colours: ", ""), fontsize=10)
+    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.01, top=0.86, wspace=0.02)
+    save(fig, os.path.join(out, os.path.splitext(os.path.basename(path))[0] + ".png"))
 
 
 def main():
@@ -135,7 +165,12 @@ def main():
     parser.add_argument("meshes", nargs="*", default=["fandisk", "ChineseDragon-10kv"])
     parser.add_argument("--work", default=os.path.join(ROOT, "bench/results/work"))
     parser.add_argument("--out", default=os.path.join(ROOT, "bench/results"))
+    parser.add_argument("--deviation-map", default=None)
+    parser.add_argument("--view", default="fandisk", help="the camera of that mesh's view")
     args = parser.parse_args()
+    if args.deviation_map:
+        render_deviation_map(args.deviation_map, args.view, args.out)
+        return
     for name in args.meshes:
         render(name, args.work, args.out)
 
