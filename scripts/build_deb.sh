@@ -24,8 +24,10 @@ arch=$(dpkg --print-architecture) multiarch=$(dpkg-architecture -qDEB_HOST_MULTI
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
       -DCMAKE_INSTALL_LIBDIR="lib/$multiarch" -DMDN_BUILD_TESTS=OFF >/dev/null
-cmake --build "$build" -j"$(nproc)" --target meshdenoise meshdenoise_static meshdenoise_io \
-      meshdenoise_cli meshdenoise_man_page
+targets=(meshdenoise meshdenoise_static meshdenoise_io meshdenoise_cli meshdenoise_man_page)
+# The API reference (Doxygen) goes into the -dev package where doxygen is installed.
+if grep -q '^MDN_DOXYGEN:FILEPATH=/' "$build/CMakeCache.txt"; then targets+=(api_docs); fi
+cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' "$build/CMakeCache.txt")
 
 rm -rf "$stage" && mkdir -p "$stage" "$dist"
@@ -45,6 +47,7 @@ dev_doc=$stage/libmeshdenoise-dev/usr/share/doc
 mv "$dev_doc/meshdenoise" "$dev_doc/libmeshdenoise-dev" && rm "$dev_doc/libmeshdenoise-dev/LICENSE"
 gzip -9n "$stage/meshdenoise-tools/usr/share/man/man1/meshdenoise.1"
 strip --strip-unneeded "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version" \
+      "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise-io.so.$version" \
       "$stage/meshdenoise-tools/usr/bin/meshdenoise"
 
 # Dependencies of the binaries: dpkg-shlibdeps reads a debian/control and, for our own

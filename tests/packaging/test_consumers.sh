@@ -41,6 +41,10 @@ for doc in copyright README.md CHANGELOG.md THIRD-PARTY.md docs/parameters.md; d
   [ "$doc" = copyright ] && [ "$prefix" != /usr ] && name=LICENSE
   test -f "$docdir/$name" || test -f "$docdir/$name.gz" || fail "no $docdir/$name"
 done
+# The API reference, wherever Doxygen could build it.
+if command -v doxygen >/dev/null; then
+  test -f "$docdir/html/index.html" || fail "no API reference $docdir/html/index.html"
+fi
 # The licence notices of the code in the binaries that is not ours (THIRD-PARTY.md).
 if [ "$prefix" = /usr ]; then
   for package in libmeshdenoise0 libmeshdenoise-dev meshdenoise-tools; do
