@@ -38,8 +38,9 @@ mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_tiles)
 mdn_add_cmocka_test(test_fusion)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
-if(TARGET mdn_tools) # one test reads a mesh file
+if(TARGET mdn_tools) # these read mesh files
   mdn_add_cmocka_test(test_gradient_nlm)
+  mdn_add_cmocka_test(test_controls)
 endif()
 
 # The C++ header as an application sees it: the public include directory and the shared library

@@ -175,7 +175,11 @@ MDN_API mdn_status mdn_mesh_get_vertices_strided(const mdn_mesh *mesh, void *pos
 /* ------------------------------------------------------------------------------------------ */
 
 /** A denoising method. Its parameters are listed by mdn_params_count() and mdn_params_name(),
- * and in docs/parameters.md. */
+ * and in docs/parameters.md. Every method has "strength" (0 .. 1, 0.5 = the defaults bit for
+ * bit; higher moves its parameters that were not set towards smoother results, lower towards
+ * gentler ones), "max_deviation" (model units, 0 = none: no vertex ends farther than this from
+ * its input position, exactly), "fix_boundary" and "threads". mdn_params_get_double() returns
+ * a value as a run uses it, the strength applied. */
 typedef enum mdn_method {
     MDN_METHOD_GRADIENT_NLM = 0,     /**< Wu et al. 2011, the default */
     MDN_METHOD_BILATERAL = 1,        /**< Fleishman et al. 2003 */

@@ -111,7 +111,9 @@ inline Method method_from_name(const std::string &name) {
 
 /// Parameters of one method (an mdn_params handle), starting from its defaults. The setters
 /// return *this, so settings chain; an unknown name or an out-of-bounds value throws Error (a
-/// value is never clamped) and leaves the parameter as it was.
+/// value is never clamped) and leaves the parameter as it was. Every method has "strength"
+/// (one smoothness knob, 0.5 = the defaults; parameters set explicitly win over it) and
+/// "max_deviation" (model units, 0 = none), e.g. params.set("strength", 0.7).
 class Params : public detail::Handle<mdn_params, mdn_params_destroy> {
 public:
     /// The parameters of method, at their defaults (mdn_params_create()).

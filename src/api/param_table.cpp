@@ -18,6 +18,10 @@ namespace {
 const char *const kFixBoundaryDoc =
     "1 = vertices on open boundaries keep their positions; 0 = they move like the others "
     "(vertices on non-manifold edges and bow-tie vertices are always fixed)";
+// Taubin's and Laplacian's strength (their StrengthRules).
+const char *const kUmbrellaStrengthDoc =
+    "one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise "
+    "rises with it): iterations, if not set, x 4^(strength - 0.5) (rounded, at least 1)";
 
 // The rows of one method's parameters, each bound to a member of its options struct O. The
 // default of a row is the member's initialiser.
@@ -60,8 +64,10 @@ public:
             });
     }
     // The parameters every method has.
-    Rows &common(const char *fix_boundary_doc = kFixBoundaryDoc) {
+    // strength_doc: which parameters the strength moves, and how (the method's StrengthRules).
+    Rows &common(const char *strength_doc, const char *fix_boundary_doc = kFixBoundaryDoc) {
         flag("fix_boundary", &O::fix_boundary, fix_boundary_doc);
+        real("strength", &O::strength, 0, 1, strength_doc);
         real("max_deviation", &O::max_deviation, 0, std::numeric_limits<double>::max(),
              "the farthest any vertex may end from its input position, in model units (not mean "
              "edges); exact: the result is projected onto that ball after the run, tiles and "
@@ -89,18 +95,38 @@ template <class O>
 using RunFunction = void (*)(const Mesh &, const Points &, const VertexMask &, const O &,
                              Progress &, Points &);
 
+// The strength's factor: 4^(strength - 0.5), from 0.5 at strength 0 to 2 at strength 1.
+double strength_factor(double strength) { return std::pow(4.0, strength - 0.5); }
+// A count or a width that grows with the strength (a count stays at least 1).
+double scaled_by_strength(double value, double strength) {
+    return std::max(1.0, std::round(value * strength_factor(strength)));
+}
+double widened_by_strength(double value, double strength) {
+    return value * strength_factor(strength);
+}
+// A ratio the adaptive rounds must beat to stop: closer to 1 (more rounds) with the strength.
+double ratio_by_strength(double value, double strength) {
+    return 1.0 - (1.0 - value) / strength_factor(strength);
+}
+
 template <class O>
 MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &rows,
-                  std::vector<Preset> presets = {}) {
-    return {
-        id, name, std::move(rows.rows), std::move(presets), O{}, [name, run](const std::any &any) {
-            const O options = std::any_cast<const O &>(any);
-            return MethodCall{
-                name, options.fix_boundary, options.threads, options.max_deviation,
-                [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
-                               Progress &progress,
-                               Points &out) { run(mesh, input, fixed, options, progress, out); }};
-        }};
+                  std::vector<StrengthRule> strength_rules, std::vector<Preset> presets = {}) {
+    return {id,
+            name,
+            std::move(rows.rows),
+            std::move(presets),
+            std::move(strength_rules),
+            O{},
+            [name, run](const std::any &any) {
+                const O options = std::any_cast<const O &>(any);
+                return MethodCall{
+                    name, options.fix_boundary, options.threads, options.max_deviation,
+                    [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
+                                   Progress &progress, Points &out) {
+                        run(mesh, input, fixed, options, progress, out);
+                    }};
+            }};
 }
 
 template <class O> void iterations(Rows<O> &rows, const char *what) {
@@ -219,10 +245,15 @@ MethodSpec gradient_nlm_row() {
               "shape auto: the input's noise in mean edge lengths as the fusion's model reads "
               "it (one of its features); 0 = measured (mdn_mesh_estimate_noise; tiled runs "
               "pass the whole mesh's)")
-        .common("1 = vertices on open boundaries keep their positions; 0 = they are denoised "
+        .common("one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the "
+                "method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): "
+                "stop_ratio becomes 1 - (1 - stop_ratio) / f (more adaptive rounds) and "
+                "normal_sigma normal_sigma x f",
+                "1 = vertices on open boundaries keep their positions; 0 = they are denoised "
                 "too, sliding along the surface normal and the boundary curve, never across it "
                 "(vertices on non-manifold edges and bow-tie vertices are always fixed)");
     return method(MDN_METHOD_GRADIENT_NLM, "gradient-nlm", &fusion::run, rows,
+                  {{"stop_ratio", &ratio_by_strength}, {"normal_sigma", &widened_by_strength}},
                   {{"paper",
                     {{"shape", 2},
                      {"iterations", 3},
@@ -252,8 +283,12 @@ MethodSpec bilateral_row() {
               "similarity (normal offset) standard deviation, in mean edge lengths")
         .real("support", &O::support, 0.5, 10,
               "neighbours within support x sigma_c (Fleishman et al.: 2)")
-        .common();
+        .common(
+            "one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method "
+            "noise rises with it); of the parameters not set, f = 4^(strength - 0.5): "
+            "iterations x f (rounded, at least 1) and sigma_s x f");
     return method(MDN_METHOD_BILATERAL, "bilateral", &bilateral::run, rows,
+                  {{"iterations", &scaled_by_strength}, {"sigma_s", &widened_by_strength}},
                   {{"paper", {{"sigma_c", 1.5}, {"sigma_s", 2.0}, {"iterations", 3}}}});
 }
 
@@ -273,8 +308,12 @@ MethodSpec vertex_nlm_row() {
         .real("spread_floor", &O::spread_floor, 1e-6, 10,
               "least edge-length spread in h, in mean edge lengths")
         .real("support", &O::support, 0.5, 10, "neighbours within support x sigma_d")
-        .common();
-    return method(MDN_METHOD_VERTEX_NLM, "vertex-nlm", &vertex_nlm::run, rows);
+        .common(
+            "one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method "
+            "noise rises with it); of the parameters not set, f = 4^(strength - 0.5): "
+            "iterations x f (rounded, at least 1) and h_scale x f");
+    return method(MDN_METHOD_VERTEX_NLM, "vertex-nlm", &vertex_nlm::run, rows,
+                  {{"iterations", &scaled_by_strength}, {"h_scale", &widened_by_strength}});
 }
 
 MethodSpec taubin_row() {
@@ -286,8 +325,9 @@ MethodSpec taubin_row() {
         .real("mu", &O::mu, -1, -1e-6,
               "inflating step size (negative); |mu| slightly above lambda keeps the volume");
     umbrella_weights(rows);
-    rows.common();
-    return method(MDN_METHOD_TAUBIN, "taubin", &taubin::run, rows);
+    rows.common(kUmbrellaStrengthDoc);
+    return method(MDN_METHOD_TAUBIN, "taubin", &taubin::run, rows,
+                  {{"iterations", &scaled_by_strength}});
 }
 
 MethodSpec laplacian_row() {
@@ -298,8 +338,9 @@ MethodSpec laplacian_row() {
               "step size, a fraction of the umbrella vector (1 = move to the weighted neighbour "
               "average)");
     umbrella_weights(rows);
-    rows.common();
-    return method(MDN_METHOD_LAPLACIAN, "laplacian", &laplacian::run, rows);
+    rows.common(kUmbrellaStrengthDoc);
+    return method(MDN_METHOD_LAPLACIAN, "laplacian", &laplacian::run, rows,
+                  {{"iterations", &scaled_by_strength}});
 }
 
 } // namespace

@@ -40,11 +40,19 @@ struct Preset {
     std::vector<PresetSetting> settings; // the rest stays at the defaults
 };
 
+// How the common "strength" moves one parameter the caller left alone: its value at strength
+// s from its default (s = 0.5 gives the default itself).
+struct StrengthRule {
+    const char *name;
+    double (*value)(double default_value, double strength);
+};
+
 struct MethodSpec {
     mdn_method id;
     const char *name;
     std::vector<ParamSpec> params;
     std::vector<Preset> presets;
+    std::vector<StrengthRule> strength_rules;
     std::any defaults; // the method's options struct, default-initialised
     // The method bound to a value of its options struct, for core/denoise.hpp.
     std::function<MethodCall(const std::any &options)> bind;

@@ -2,13 +2,29 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 
 namespace mdn {
 
-ParamSet::ParamSet(const MethodSpec &spec) : spec_(&spec), options_(spec.defaults) {}
+ParamSet::ParamSet(const MethodSpec &spec)
+    : spec_(&spec), options_(spec.defaults), effective_(spec.defaults),
+      set_(spec.params.size(), 0) {}
+
+void ParamSet::apply_strength() {
+    effective_ = options_;
+    const ParamSpec *strength = spec_->find("strength");
+    const double s = strength ? strength->get(options_) : 0.5;
+    if (s == 0.5) return; // the defaults bit for bit
+    for (const StrengthRule &rule : spec_->strength_rules) {
+        const ParamSpec &p = lookup(rule.name);
+        if (set_[static_cast<std::size_t>(&p - spec_->params.data())]) continue;
+        const double value = std::clamp(rule.value(p.get(options_), s), p.lo, p.hi);
+        p.set(effective_, value);
+    }
+}
 
 const ParamSpec &ParamSet::lookup(const char *name) const {
     require_not_null(name, "parameter name");
@@ -26,6 +42,8 @@ void ParamSet::store(const ParamSpec &p, double value) {
         throw Error(MDN_ERROR_INVALID_ARGUMENT, msg.str());
     }
     p.set(options_, value);
+    set_[static_cast<std::size_t>(&p - spec_->params.data())] = 1;
+    apply_strength();
 }
 
 void ParamSet::set_int(const char *name, long long value) {

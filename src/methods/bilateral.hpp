@@ -15,6 +15,7 @@ struct Options {
     bool fix_boundary = true;   // open-boundary vertices stay (core/denoise.hpp)
     int threads = 0;            // most threads inside the call; 0 = what the runtime offers
     double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
+    double strength = 0.5;      // the common smoothness knob (api/param_table.cpp)
 };
 
 // Shapes and conventions as gradient_nlm::run.

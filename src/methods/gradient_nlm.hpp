@@ -80,6 +80,7 @@ struct Options {
     bool fix_boundary = false;
     int threads = 0;            // most threads inside the call; 0 = what the runtime offers
     double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
+    double strength = 0.5;      // the common smoothness knob (api/param_table.cpp)
     // What the default fuses (methods/fusion.hpp): auto = the learned per-face fusion of several
     // candidates, freeform and prismatic = fixed settings for a user who knows the surface
     // (prismatic: this filter alone, the rounds as set above).

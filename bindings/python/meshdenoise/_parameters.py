@@ -63,6 +63,8 @@ class GradientNlmParameters(TypedDict, total=False):
     noise_level: float
     #: default 0, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they are denoised too, sliding along the surface normal and the boundary curve, never across it (vertices on non-manifold edges and bow-tie vertices are always fixed)
     fix_boundary: int
+    #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): stop_ratio becomes 1 - (1 - stop_ratio) / f (more adaptive rounds) and normal_sigma normal_sigma x f
+    strength: float
     #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
@@ -81,6 +83,8 @@ class BilateralParameters(TypedDict, total=False):
     support: float
     #: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
     fix_boundary: int
+    #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): iterations x f (rounded, at least 1) and sigma_s x f
+    strength: float
     #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
@@ -107,6 +111,8 @@ class VertexNlmParameters(TypedDict, total=False):
     support: float
     #: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
     fix_boundary: int
+    #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): iterations x f (rounded, at least 1) and h_scale x f
+    strength: float
     #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
@@ -119,9 +125,10 @@ class VertexNlmParameters(TypedDict, total=False):
 #   mu: default -0.53, in [-1, -1e-06]: inflating step size (negative); |mu| slightly above lambda keeps the volume
 #   weights: default uniform: Laplacian edge weights: uniform (umbrella) or cotangent (negative weights clamped to 0, normalised per vertex)
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
+#   strength: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it): iterations, if not set, x 4^(strength - 0.5) (rounded, at least 1)
 #   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
-TaubinParameters = TypedDict('TaubinParameters', {'iterations': int, 'lambda': float, 'mu': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'max_deviation': float, 'threads': int}, total=False)
+TaubinParameters = TypedDict('TaubinParameters', {'iterations': int, 'lambda': float, 'mu': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'strength': float, 'max_deviation': float, 'threads': int}, total=False)
 TaubinParameters.__doc__ = "taubin: every parameter optional; defaults from the library."
 
 
@@ -130,7 +137,8 @@ TaubinParameters.__doc__ = "taubin: every parameter optional; defaults from the 
 #   lambda: default 0.5, in [1e-06, 1]: step size, a fraction of the umbrella vector (1 = move to the weighted neighbour average)
 #   weights: default uniform: Laplacian edge weights: uniform (umbrella) or cotangent (negative weights clamped to 0, normalised per vertex)
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
+#   strength: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it): iterations, if not set, x 4^(strength - 0.5) (rounded, at least 1)
 #   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
-LaplacianParameters = TypedDict('LaplacianParameters', {'iterations': int, 'lambda': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'max_deviation': float, 'threads': int}, total=False)
+LaplacianParameters = TypedDict('LaplacianParameters', {'iterations': int, 'lambda': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'strength': float, 'max_deviation': float, 'threads': int}, total=False)
 LaplacianParameters.__doc__ = "laplacian: every parameter optional; defaults from the library."
