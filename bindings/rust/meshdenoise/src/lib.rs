@@ -375,6 +375,20 @@ impl Params {
         })
     }
 
+    /// Builder form of the common `strength` (every method; 0 ..= 1, 0.5 = the defaults): one
+    /// smoothness knob that moves the method's parameters not set explicitly.
+    pub fn with_strength(mut self, strength: f64) -> Result<Params, Error> {
+        self.set_double("strength", strength)?;
+        Ok(self)
+    }
+
+    /// Builder form of the common `max_deviation` (model units, 0 = none): no vertex ends
+    /// farther than this from its input position.
+    pub fn with_max_deviation(mut self, limit: f64) -> Result<Params, Error> {
+        self.set_double("max_deviation", limit)?;
+        Ok(self)
+    }
+
     /// Resets every parameter to its default, then applies the named preset (e.g. "paper").
     pub fn preset(&mut self, preset: &str) -> Result<(), Error> {
         let preset = c_string("preset", preset)?;

@@ -487,3 +487,26 @@ fn deviation_of_a_sphere_moved_outwards() {
     let bad = [[0, 1, sphere.len() as u32]];
     assert_eq!(deviation(&sphere, &out, &bad).unwrap_err().status, Status::InvalidArgument);
 }
+
+#[test]
+fn strength_and_deviation_limit_as_a_builder() {
+    let (noisy, triangles) = noisy_sphere();
+    let moved = |params: &Params| {
+        let mut mesh = Mesh::new(&noisy, &triangles).unwrap();
+        mesh.denoise(params, None).unwrap();
+        mesh.vertices()
+    };
+    let distance = |a: &[f64; 3], b: &[f64; 3]| {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    };
+    let mean_moved = |out: &[[f64; 3]]| {
+        noisy.iter().zip(out).map(|(a, b)| distance(a, b)).sum::<f64>() / noisy.len() as f64
+    };
+    let gentle = moved(&Params::new(Method::Taubin).unwrap().with_strength(0.2).unwrap());
+    let strong = moved(&Params::new(Method::Taubin).unwrap().with_strength(0.8).unwrap());
+    assert!(mean_moved(&strong) > mean_moved(&gentle));
+    let limited = moved(&Params::new(Method::Taubin).unwrap().with_max_deviation(0.005).unwrap());
+    assert!(noisy.iter().zip(&limited).all(|(a, b)| distance(a, b) <= 0.005));
+    let refused = Params::new(Method::Taubin).unwrap().with_strength(1.5);
+    assert_eq!(refused.err().unwrap().status, Status::InvalidArgument);
+}
