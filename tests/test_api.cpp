@@ -638,6 +638,20 @@ double farthest(const MeshData &a, const MeshData &b) {
     return most;
 }
 
+// a moved back towards b along each vertex's displacement until within limit of it.
+MeshData clamped(MeshData a, const MeshData &b, double limit) {
+    for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+        const Eigen::Vector3d from(b.xyz[3 * v], b.xyz[3 * v + 1], b.xyz[3 * v + 2]);
+        const Eigen::Vector3d d =
+            Eigen::Vector3d(a.xyz[3 * v], a.xyz[3 * v + 1], a.xyz[3 * v + 2]) - from;
+        if (d.norm() <= limit) continue;
+        const Eigen::Vector3d at = from + d * (limit / d.norm());
+        for (int k = 0; k < 3; ++k)
+            a.xyz[3 * v + k] = at[k];
+    }
+    return a;
+}
+
 void test_max_deviation_holds_exactly(void **) {
     const MeshData m = test::noisy(mdn::tools::icosphere(4, 3.7), 0.3, 12);
     const double sigma = 0.3 * mdn::tools::mean_edge_length(mdn::tools::icosphere(4, 3.7));
@@ -657,14 +671,16 @@ void test_max_deviation_holds_exactly(void **) {
                           mdn_method_name(static_cast<mdn_method>(index)), moved, limit,
                           farthest(limited, m));
             assert_true(farthest(limited, m) <= limit);
-            for (std::size_t v = 0; v < m.vertex_count(); ++v) { // within the limit: untouched
-                const Eigen::Vector3d d(free.xyz[3 * v] - m.xyz[3 * v],
-                                        free.xyz[3 * v + 1] - m.xyz[3 * v + 1],
-                                        free.xyz[3 * v + 2] - m.xyz[3 * v + 2]);
-                if (d.norm() <= limit)
-                    for (int k = 0; k < 3; ++k)
-                        assert_true(limited.xyz[3 * v + k] == free.xyz[3 * v + k]);
-            }
+            // Moved back along the normal first (and held inside the iterative methods), the
+            // result is nearer the true sphere than the unlimited result clamped along each
+            // vertex's displacement: by 3% or more for the methods that also slide vertices
+            // along the surface; bilateral and vertex-nlm move along the normal only, so only
+            // the hold inside differs (within 2% of the clamp).
+            const double limited_error = test::sphere_error(limited, 3.7),
+                         clamped_error = test::sphere_error(clamped(free, m, limit), 3.7);
+            print_message("  sphere error %.4g, clamped %.4g\n", limited_error, clamped_error);
+            const bool slides = index != MDN_METHOD_BILATERAL && index != MDN_METHOD_VERTEX_NLM;
+            assert_true(limited_error < (slides ? 0.97 : 1.02) * clamped_error);
             mdn_mesh *mesh = test::create(m);
             assert_int_equal(mdn_mesh_set_vertex_weights(mesh, weights.data(), weights.size()),
                              MDN_OK);
@@ -677,6 +693,22 @@ void test_max_deviation_holds_exactly(void **) {
                              MDN_ERROR_INVALID_ARGUMENT);
         mdn_params_destroy(p);
     }
+    // The filter alone runs free, so only the final projection moves its vertices: those it
+    // left within the limit keep their bits.
+    mdn_params *prismatic = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_choice(prismatic, "shape", "prismatic"), MDN_OK);
+    const MeshData free = test::denoise(m, prismatic);
+    assert_int_equal(mdn_params_set_double(prismatic, "max_deviation", 0.5 * sigma), MDN_OK);
+    const MeshData limited = test::denoise(m, prismatic);
+    for (std::size_t v = 0; v < m.vertex_count(); ++v) {
+        const Eigen::Vector3d d(free.xyz[3 * v] - m.xyz[3 * v],
+                                free.xyz[3 * v + 1] - m.xyz[3 * v + 1],
+                                free.xyz[3 * v + 2] - m.xyz[3 * v + 2]);
+        if (d.norm() <= 0.5 * sigma)
+            for (int k = 0; k < 3; ++k)
+                assert_true(limited.xyz[3 * v + k] == free.xyz[3 * v + k]);
+    }
+    mdn_params_destroy(prismatic);
     mdn_params *p = test::params(MDN_METHOD_GRADIENT_NLM);
     assert_int_equal(mdn_params_set_double(p, "max_deviation", 0.5 * sigma), MDN_OK);
     mdn_mesh *mesh = test::create(m);

@@ -70,8 +70,9 @@ public:
         real("strength", &O::strength, 0, 1, strength_doc);
         real("max_deviation", &O::max_deviation, 0, std::numeric_limits<double>::max(),
              "the farthest any vertex may end from its input position, in model units (not mean "
-             "edges); exact: the result is projected onto that ball after the run, tiles and "
-             "weights included; 0 = no limit");
+             "edges), exactly, tiles and weights included: the iterative methods hold their "
+             "vertices to it after each iteration, and after the run a vertex beyond it goes "
+             "back onto it, keeping its move along the normal first; 0 = no limit");
         return integer("threads", &O::threads, 0, 1024,
                        "maximum number of threads inside a call, never more than the processors "
                        "this process may run on; 0 = one per processor");
@@ -123,8 +124,10 @@ MethodSpec method(mdn_method id, const char *name, RunFunction<O> run, Rows<O> &
                 return MethodCall{
                     name, options.fix_boundary, options.threads, options.max_deviation,
                     [options, run](const Mesh &mesh, const Points &input, const VertexMask &fixed,
-                                   Progress &progress, Points &out) {
-                        run(mesh, input, fixed, options, progress, out);
+                                   double trust_radius, Progress &progress, Points &out) {
+                        O bound = options;
+                        bound.trust_radius = trust_radius;
+                        run(mesh, input, fixed, bound, progress, out);
                     }};
             }};
 }

@@ -1,5 +1,6 @@
 #include "core/denoise.hpp"
 
+#include "core/deviation_limit.hpp"
 #include "core/error.hpp"
 #include "core/normalization.hpp"
 #include "core/parallel.hpp"
@@ -12,22 +13,6 @@ namespace mdn {
 namespace {
 constexpr double kMethodShare = 0.97;
 
-// Moves every vertex of out farther than limit from its input position back along its
-// displacement, exactly: until |out - input|, computed in double, is at most limit.
-void limit_deviation(const Points &input, double limit, int threads, Points &out) {
-    parallel_for(threads, static_cast<int>(out.rows()), [&](int v) {
-        const Vec3 from = point(input, v), moved = point(out, v) - from;
-        const double distance = moved.norm();
-        if (!(distance > limit)) return;
-        double scale = limit / distance;
-        Vec3 at = from + scale * moved;
-        while ((at - from).norm() > limit && scale > 0.0) {
-            scale = std::nextafter(scale, 0.0);
-            at = from + scale * moved;
-        }
-        out.row(v) = at.transpose();
-    });
-}
 } // namespace
 
 void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
@@ -50,7 +35,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     // The method's share of the fraction; the rest is the copy back to the caller's frame
     // (page faults of a fresh n x 3 array: about 3% of a default run at 1.66M vertices).
     progress.set_method_range(0.0, kMethodShare);
-    method.run(mesh, normalized, fixed, progress, result);
+    method.run(mesh, normalized, fixed, method.max_deviation / frame->scale(), progress, result);
     progress.set_method_range(0.0, 1.0);
     progress.enter(kMethodShare, 1.0);
     progress.report(0.0, "finish");
@@ -62,7 +47,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
         }
     Points denoised = frame->undo(result, normalized, mesh.positions, fixed);
     if (method.max_deviation > 0.0)
-        limit_deviation(mesh.positions, method.max_deviation, resolve_threads(method.threads),
+        limit_deviation(mesh, mesh.positions, method.max_deviation, resolve_threads(method.threads),
                         denoised);
     if (!denoised.allFinite())
         throw Error(MDN_ERROR_NUMERICAL,

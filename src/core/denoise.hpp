@@ -12,9 +12,10 @@ namespace mdn {
 
 // One method with its options bound: reads input (one row per vertex of mesh, whose own
 // positions it ignores), must leave every vertex of fixed exactly where input has it, writes
-// its result into out and never modifies the mesh.
+// its result into out and never modifies the mesh. trust_radius: the max_deviation in input's
+// frame (0 = none), for the method to respect inside (core/deviation_limit.hpp).
 using MethodRun = std::function<void(const Mesh &mesh, const Points &input, const VertexMask &fixed,
-                                     Progress &progress, Points &out)>;
+                                     double trust_radius, Progress &progress, Points &out)>;
 
 struct MethodCall {
     const char *name;  // for messages
@@ -31,8 +32,9 @@ struct MethodCall {
 // a vertex of weight 0 is held fixed inside the method (its neighbours adapt to it) and keeps
 // its coordinates bit for bit; one of weight w in (0, 1) moves w times the method's
 // displacement; weight 1 is free, so all ones is bit-identical to none. Then, with a
-// max_deviation, every vertex farther than it from its input position is moved back along its
-// displacement until the distance computed in double is at most the limit. All or nothing: on
+// max_deviation, every vertex farther than it from its input position is moved back onto that
+// distance, its move along the normal kept first, until the distance computed in double is at
+// most the limit (core/deviation_limit.hpp). All or nothing: on
 // any error (cancellation included) the positions are unchanged.
 void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &weights,
              Progress &progress);

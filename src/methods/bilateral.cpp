@@ -6,6 +6,7 @@
 // on the input so every iteration filters at the same scale.
 #include "methods/bilateral.hpp"
 
+#include "core/deviation_limit.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
 #include "methods/normal_offset_filter.hpp"
@@ -37,6 +38,7 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
                               : std::exp(closeness * distance2 + similarity * offset * offset);
             },
             next);
+        limit_deviation(mesh, input, options.trust_radius, threads, next);
         current.swap(next);
     }
     out.swap(current);

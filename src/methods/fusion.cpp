@@ -163,6 +163,9 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     const int threads = resolve_threads(options.threads);
     gradient_nlm::Options adapted = options;
     adapted.shape = gradient_nlm::Shape::Prismatic;
+    // The filter's rounds run free: held vertices inside them cost more than the final
+    // projection does (bench/results/deviation_limit.md); the smoothers below respect it.
+    adapted.trust_radius = 0.0;
     gradient_nlm::RunRecord record;
     record.keep_first_round = true;
     adapted.record = &record;
@@ -188,10 +191,12 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     const VertexMask held = with_open_boundary(mesh.topology, fixed);
     taubin::Options taubin_options;
     taubin_options.threads = options.threads;
+    taubin_options.trust_radius = options.trust_radius;
     progress.set_outer_range(filtered, 0.5 * (filtered + smoothed));
     taubin::run(mesh, input, held, taubin_options, progress, out.positions[kTaubin]);
     laplacian::Options laplacian_options;
     laplacian_options.threads = options.threads;
+    laplacian_options.trust_radius = options.trust_radius;
     progress.set_outer_range(0.5 * (filtered + smoothed), smoothed);
     laplacian::run(mesh, input, held, laplacian_options, progress, out.positions[kLaplacian]);
     copy_rows(threads, input, out.positions[kInput]);

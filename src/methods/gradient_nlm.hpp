@@ -81,6 +81,10 @@ struct Options {
     int threads = 0;            // most threads inside the call; 0 = what the runtime offers
     double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
     double strength = 0.5;      // the common smoothness knob (api/param_table.cpp)
+    // max_deviation in the frame the method runs in, set by the pipeline; 0 = none. shape auto
+    // and freeform hold their smoother candidates to it after each iteration; the filter's own
+    // rounds run free (held vertices inside them cost more than the final projection).
+    double trust_radius = 0.0;
     // What the default fuses (methods/fusion.hpp): auto = the learned per-face fusion of several
     // candidates, freeform and prismatic = fixed settings for a user who knows the surface
     // (prismatic: this filter alone, the rounds as set above).

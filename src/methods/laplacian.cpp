@@ -6,7 +6,8 @@ namespace mdn::laplacian {
 
 void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const Options &options,
          Progress &progress, Points &out) {
-    iterate_umbrella(mesh, input, fixed, {options.iterations, options.weights, options.threads},
+    iterate_umbrella(mesh, input, fixed,
+                     {options.iterations, options.weights, options.threads, options.trust_radius},
                      {options.lambda}, progress, out);
 }
 

@@ -18,6 +18,9 @@ struct Options {
     int threads = 0;            // most threads inside the call; 0 = what the runtime offers
     double max_deviation = 0.0; // model units; 0 = no limit (core/denoise.hpp)
     double strength = 0.5;      // the common smoothness knob (api/param_table.cpp)
+    // max_deviation in the frame the method runs in, set by the pipeline: respected after each
+    // iteration or round (core/deviation_limit.hpp); 0 = none
+    double trust_radius = 0.0;
 };
 
 // Shapes and conventions as gradient_nlm::run.

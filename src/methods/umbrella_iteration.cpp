@@ -1,5 +1,6 @@
 #include "methods/umbrella_iteration.hpp"
 
+#include "core/deviation_limit.hpp"
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 
@@ -22,6 +23,7 @@ void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &f
             umbrella_step(mesh, current, weights, step, fixed, threads, next);
             current.swap(next);
         }
+        limit_deviation(mesh, input, settings.trust_radius, threads, current);
         progress.report(static_cast<double>(it + 1) / iterations, "smooth");
     }
     out.swap(current);

@@ -13,7 +13,8 @@ namespace mdn {
 struct UmbrellaIteration {
     int iterations;
     EdgeWeights weights;
-    int threads; // 0 = what the runtime offers
+    int threads;         // 0 = what the runtime offers
+    double trust_radius; // max_deviation after each iteration (core/deviation_limit.hpp); 0 = none
 };
 
 void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &fixed,

@@ -14,6 +14,7 @@
 // mean edge length measured once on the input.
 #include "methods/vertex_nlm.hpp"
 
+#include "core/deviation_limit.hpp"
 #include "core/parallel.hpp"
 
 #include "geometry/measures.hpp"
@@ -95,6 +96,7 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed, const O
                 return std::exp(spatial * distance2 - patches.distance2(v, q) * inverse_h2[v]);
             },
             next);
+        limit_deviation(mesh, input, options.trust_radius, threads, next);
         current.swap(next);
     }
     out.swap(current);

@@ -65,7 +65,7 @@ class GradientNlmParameters(TypedDict, total=False):
     fix_boundary: int
     #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): stop_ratio becomes 1 - (1 - stop_ratio) / f (more adaptive rounds) and normal_sigma normal_sigma x f
     strength: float
-    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
+    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges), exactly, tiles and weights included: the iterative methods hold their vertices to it after each iteration, and after the run a vertex beyond it goes back onto it, keeping its move along the normal first; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
     threads: int
@@ -85,7 +85,7 @@ class BilateralParameters(TypedDict, total=False):
     fix_boundary: int
     #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): iterations x f (rounded, at least 1) and sigma_s x f
     strength: float
-    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
+    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges), exactly, tiles and weights included: the iterative methods hold their vertices to it after each iteration, and after the run a vertex beyond it goes back onto it, keeping its move along the normal first; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
     threads: int
@@ -113,7 +113,7 @@ class VertexNlmParameters(TypedDict, total=False):
     fix_boundary: int
     #: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it); of the parameters not set, f = 4^(strength - 0.5): iterations x f (rounded, at least 1) and h_scale x f
     strength: float
-    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
+    #: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges), exactly, tiles and weights included: the iterative methods hold their vertices to it after each iteration, and after the run a vertex beyond it goes back onto it, keeping its move along the normal first; 0 = no limit
     max_deviation: float
     #: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
     threads: int
@@ -126,7 +126,7 @@ class VertexNlmParameters(TypedDict, total=False):
 #   weights: default uniform: Laplacian edge weights: uniform (umbrella) or cotangent (negative weights clamped to 0, normalised per vertex)
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
 #   strength: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it): iterations, if not set, x 4^(strength - 0.5) (rounded, at least 1)
-#   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
+#   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges), exactly, tiles and weights included: the iterative methods hold their vertices to it after each iteration, and after the run a vertex beyond it goes back onto it, keeping its move along the normal first; 0 = no limit
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
 TaubinParameters = TypedDict('TaubinParameters', {'iterations': int, 'lambda': float, 'mu': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'strength': float, 'max_deviation': float, 'threads': int}, total=False)
 TaubinParameters.__doc__ = "taubin: every parameter optional; defaults from the library."
@@ -138,7 +138,7 @@ TaubinParameters.__doc__ = "taubin: every parameter optional; defaults from the 
 #   weights: default uniform: Laplacian edge weights: uniform (umbrella) or cotangent (negative weights clamped to 0, normalised per vertex)
 #   fix_boundary: default 1, in [0, 1]: 1 = vertices on open boundaries keep their positions; 0 = they move like the others (vertices on non-manifold edges and bow-tie vertices are always fixed)
 #   strength: default 0.5, in [0, 1]: one smoothness knob, 0.5 = the defaults, lower gentler, higher smoother (the method noise rises with it): iterations, if not set, x 4^(strength - 0.5) (rounded, at least 1)
-#   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges); exact: the result is projected onto that ball after the run, tiles and weights included; 0 = no limit
+#   max_deviation: default 0, in [0, 1.79769e+308]: the farthest any vertex may end from its input position, in model units (not mean edges), exactly, tiles and weights included: the iterative methods hold their vertices to it after each iteration, and after the run a vertex beyond it goes back onto it, keeping its move along the normal first; 0 = no limit
 #   threads: default 0, in [0, 1024]: maximum number of threads inside a call, never more than the processors this process may run on; 0 = one per processor
 LaplacianParameters = TypedDict('LaplacianParameters', {'iterations': int, 'lambda': float, 'weights': Literal['uniform', 'cotangent'], 'fix_boundary': int, 'strength': float, 'max_deviation': float, 'threads': int}, total=False)
 LaplacianParameters.__doc__ = "laplacian: every parameter optional; defaults from the library."
