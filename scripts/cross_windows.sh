@@ -6,7 +6,18 @@
 # MinGW: it is built from Debian's source package (apt-get source, through an apt configuration
 # of the script's own). As root it installs the Debian packages it needs; otherwise it prints
 # the apt-get command. Exits non-zero on any failure.
+# --package: also the zip for MSVC users, dist/meshdenoise-VERSION-windows-x64.zip: the headers,
+# the DLL, meshdenoise.def and the MSVC import library meshdenoise.lib made from it (dlltool),
+# a CMake config, the licences; checked (the .lib names exactly the DLL's mdn_* exports) and, under
+# wine, consumed by a CMake project that finds it (tests/packaging/windows_consumer).
 set -euo pipefail
+package=0
+for arg in "$@"; do
+  case $arg in
+    --package) package=1 ;;
+    *) echo "usage: $0 [--package]" >&2; exit 2 ;;
+  esac
+done
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$root/build-windows
 jobs=$(nproc)
@@ -88,6 +99,52 @@ done
 echo "denoise_off.exe imports: $(x86_64-w64-mingw32-objdump -p "$build/bin/denoise_off.exe" |
                                  awk '/DLL Name:/ {printf "%s ", $3}')"
 
+# ---- the package for MSVC users (--package) -------------------------------------------------------
+if [ "$package" -eq 1 ]; then
+  header=$root/include/meshdenoise/meshdenoise.h
+  version=$(for part in MAJOR MINOR PATCH; do
+              sed -n "s/^#define MDN_VERSION_$part \([0-9]*\).*/\1/p" "$header"
+            done | paste -sd.)
+  name=meshdenoise-$version-windows-x64
+  stage=$build/package/$name
+  rm -rf "$build/package"
+  mkdir -p "$stage/bin" "$stage/lib/cmake/meshdenoise" "$stage/include/meshdenoise"
+  x86_64-w64-mingw32-strip -o "$stage/bin/meshdenoise.dll" "$build/bin/meshdenoise.dll"
+  # (Not meshdenoise_io.h: libmeshdenoise-io is not built for Windows.)
+  cp "$root/include/meshdenoise/meshdenoise.h" "$root/include/meshdenoise/meshdenoise.hpp" \
+     "$stage/include/meshdenoise/"
+  cp "$root/LICENSE" "$root/THIRD-PARTY.md" "$root/CHANGELOG.md" "$stage/"
+  # The .def lists the DLL's exports as its export table has them; dlltool makes the import
+  # library MSVC's link.exe reads from it.
+  { echo "LIBRARY meshdenoise.dll"; echo "EXPORTS"
+    x86_64-w64-mingw32-objdump -p "$build/bin/meshdenoise.dll" |
+      sed -n '/\[Ordinal\/Name Pointer\] Table/,/^$/p' | sed '1d' | awk 'NF {print "    " $NF}'
+  } >"$stage/lib/meshdenoise.def"
+  # (In lib/: dlltool names the import descriptor after the output path, _head_meshdenoise_lib.)
+  (cd "$stage/lib" && x86_64-w64-mingw32-dlltool --machine i386:x86-64 --input-def meshdenoise.def \
+     --dllname meshdenoise.dll --output-lib meshdenoise.lib)
+  "$root/tests/check_import_lib.sh" "$stage/lib/meshdenoise.lib" "$stage/bin/meshdenoise.dll"
+  cp "$root/cmake/meshdenoise-windows-config.cmake" \
+     "$stage/lib/cmake/meshdenoise/meshdenoise-config.cmake"
+  cmake -DVERSION="$version" -DOUT="$stage/lib/cmake/meshdenoise/meshdenoise-config-version.cmake" \
+        -P "$root/cmake/write_version_file.cmake"
+  mkdir -p "$root/dist"
+  rm -f "$root/dist/$name.zip"
+  (cd "$build/package" && zip -qr "$root/dist/$name.zip" "$name")
+  echo "package: dist/$name.zip ($(stat -c %s "$root/dist/$name.zip") bytes)"
+  # A consumer of the unzipped package, linking meshdenoise.lib through the package's config
+  # (named by meshdenoise_DIR: the toolchain file confines package searches to its sysroot).
+  consumer=$build/consumer
+  rm -rf "$consumer"
+  mkdir -p "$consumer"
+  unzip -q "$root/dist/$name.zip" -d "$consumer"
+  cmake -S "$root/tests/packaging/windows_consumer" -B "$consumer/build" \
+        -DCMAKE_TOOLCHAIN_FILE="$root/cmake/mingw-w64.cmake" -DCMAKE_BUILD_TYPE=Release \
+        -Dmeshdenoise_DIR="$consumer/$name/lib/cmake/meshdenoise" >/dev/null
+  cmake --build "$consumer/build" >/dev/null
+  cp "$consumer/$name/bin/meshdenoise.dll" "$consumer/build/"
+fi
+
 # ---- under wine ----------------------------------------------------------------------------------
 if [ -z "$wine" ]; then
   echo "wine is not installed: nothing was run"
@@ -107,3 +164,7 @@ fi
 # One test at a time: parallel wine starts race for the wineserver ("wine client error: recvmsg:
 # Connection reset by peer", seen once in CI).
 ctest --test-dir "$build" --output-on-failure -j1
+if [ "$package" -eq 1 ]; then
+  "$wine" "$consumer/build/consumer.exe"
+  echo "the package's consumer ran under wine"
+fi
