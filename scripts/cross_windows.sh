@@ -24,8 +24,9 @@ jobs=$(nproc)
 
 # ---- Debian packages -----------------------------------------------------------------------------
 # dpkg-dev: apt-get source unpacks with dpkg-source. wine: the wrapper that runs wine64's loader.
+# zip, unzip: the --package zip and its consumer.
 build_packages=(cmake make dpkg-dev libeigen3-dev g++-mingw-w64-x86-64-posix
-                gcc-mingw-w64-x86-64-posix)
+                gcc-mingw-w64-x86-64-posix zip unzip)
 wine_packages=(wine wine64)
 missing_of() {
   for p in "$@"; do
