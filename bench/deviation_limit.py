@@ -25,31 +25,13 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOLS = os.path.join(ROOT, "build/src/tools")
+sys.path.insert(0, os.path.join(ROOT, "bindings/python"))
+os.environ.setdefault("MESHDENOISE_LIBRARY", os.path.join(ROOT, "build/libmeshdenoise.so.0"))
+import meshdenoise  # noqa: E402
+from meshdenoise.meshio import read_mesh, write_mesh  # noqa: E402
+
 BENCHMARK = ["fandisk", "ChineseDragon-10kv", "armadillo", "bunny00", "turbine", "holes"]
 METHODS = ["gradient-nlm", "taubin", "laplacian", "bilateral", "vertex-nlm"]
-
-
-def read_off(path):
-    with open(path) as f:
-        words = f.read().split()
-    assert words[0] == "OFF", path
-    n, m = int(words[1]), int(words[2])
-    vertices = np.array(words[4:4 + 3 * n], dtype=float).reshape(n, 3)
-    faces = np.array(words[4 + 3 * n:4 + 3 * n + 4 * m], dtype=np.int64).reshape(m, 4)[:, 1:]
-    return vertices, faces
-
-
-def write_off(path, vertices, faces):
-    with open(path, "w") as f:
-        f.write(f"OFF\n{len(vertices)} {len(faces)} 0\n")
-        f.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in vertices.tolist())
-        f.writelines(f"3 {a} {b} {c}\n" for a, b, c in faces.tolist())
-
-
-def mean_edge(vertices, faces):
-    edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), 1)
-    edges = np.unique(edges, axis=0)
-    return float(np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1).mean())
 
 
 def clamp(noisy, result, limit):
@@ -92,19 +74,19 @@ def main():
                     "--method", method, "-o", out, "-q", "--clean-output", clean,
                     "--noisy-output", noisy]
                 subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
-                noisy_v, faces = read_off(noisy)
-                sigma = args.level * mean_edge(*read_off(clean))
-                free_v, _ = read_off(out)
+                noisy_v, faces = read_mesh(noisy)
+                sigma = args.level * meshdenoise.Mesh(*read_mesh(clean)).mean_edge_length()
+                free_v, _ = read_mesh(out)
                 free = evaluate(args, clean, out)
                 for factor in limits:
                     limit = factor * sigma
                     subprocess.run(command[:-4] + ["--max_deviation", repr(limit)], check=True,
                                    stdout=subprocess.DEVNULL)
-                    limited_v, _ = read_off(out)
+                    limited_v, _ = read_mesh(out)
                     worst = float(np.linalg.norm(limited_v - noisy_v, axis=1).max())
                     assert worst <= limit, (name, method, worst, limit)
                     limited = evaluate(args, clean, out)
-                    write_off(clamped, clamp(noisy_v, free_v, limit), faces)
+                    write_mesh(clamped, clamp(noisy_v, free_v, limit), faces)
                     plain = evaluate(args, clean, clamped)
                     rows.append({"mesh": name, "method": method, "limit_sigma": factor,
                                  "msae_free": free[0], "msae_limit": limited[0],
