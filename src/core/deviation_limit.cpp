@@ -23,9 +23,10 @@ void limit_deviation(const Mesh &mesh, const Points &origin, double radius, int 
     vertex_normals(mesh, points, threads, normals);
     parallel_for(threads, n, [&](int v) {
         const Vec3 from = point(origin, v), moved = point(points, v) - from;
-        if (!(moved.norm() > radius)) return;
+        const double distance = moved.norm();
+        if (!(distance > radius)) return;
         const Vec3 &normal = normals[v];
-        Vec3 kept = moved * (radius / moved.norm());
+        Vec3 kept = moved * (radius / distance);
         if (normal.squaredNorm() > 0.0) {
             const double along = moved.dot(normal);
             const double held = std::clamp(along, -radius, radius);
