@@ -60,6 +60,36 @@ file(GLOB_RECURSE MDN_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/geometry/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/solve/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/methods/*.cpp)
+# The hot kernels, one object per instruction set (src/kernels/kernels.hpp): baseline on every
+# architecture, AVX2 and AVX-512 variants on x86-64, chosen at run time.
+# Their reductions are `omp simd` loops (-fopenmp-simd: the pragmas only, no OpenMP runtime);
+# clang warns where it cannot vectorise one (always under the sanitizers): not an error.
+list(APPEND MDN_CORE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/dispatch.cpp
+                             ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/variant_baseline.cpp)
+set(mdn_variant_flags_baseline -fopenmp-simd $<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/variant_baseline.cpp
+  PROPERTIES COMPILE_OPTIONS "${mdn_variant_flags_baseline}")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(MDN_KERNELS_X86_VARIANTS 1)
+  set(mdn_variant_flags_avx2 ${mdn_variant_flags_baseline} -march=x86-64-v3)
+  set(mdn_variant_flags_avx512 ${mdn_variant_flags_baseline} -march=x86-64-v4
+      -mprefer-vector-width=512)
+  foreach(isa avx2 avx512)
+    set(source ${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/variant_${isa}.cpp)
+    list(APPEND MDN_CORE_SOURCES ${source})
+    set(flags ${mdn_variant_flags_${isa}})
+    if(WIN32 AND NOT MSVC)
+      # MinGW cannot align the stack beyond 16 bytes, so a spilled 32- or 64-byte vector must
+      # be moved unaligned (binutils >= 2.38 rewrites the aligned moves).
+      list(APPEND flags -Wa,-muse-unaligned-vector-move)
+    endif()
+    set_source_files_properties(${source} PROPERTIES COMPILE_OPTIONS "${flags}")
+  endforeach()
+else()
+  set(MDN_KERNELS_X86_VARIANTS 0)
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/kernels/dispatch.cpp PROPERTIES
+  COMPILE_DEFINITIONS MDN_KERNELS_X86_VARIANTS=${MDN_KERNELS_X86_VARIANTS})
 add_library(mdn_objects OBJECT ${MDN_CORE_SOURCES})
 target_include_directories(mdn_objects
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,6 +5,9 @@
 # FUZZ_READER_SECONDS (default 15).
 # A crash leaves its input in build-fuzz/crashes/; turn it into a regression test.
 set -euo pipefail
+# On the kernels' baseline variant (src/kernels): the vector variants get the normal build's
+# extra test runs (tests/CMakeLists.txt).
+export MDN_ISA=baseline
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${FUZZ_SECONDS:-60}
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g -O1"

@@ -4,6 +4,9 @@
 #     UndefinedBehaviorSanitizer (build-asan/), every cmocka test run clean (leaks included);
 #  2. valgrind memcheck on the C API tests of the normal build: zero errors, zero leaks.
 set -euo pipefail
+# On the kernels' baseline variant (src/kernels): the vector variants get the normal build's
+# extra test runs (tests/CMakeLists.txt).
+export MDN_ISA=baseline
 root=$(cd "$(dirname "$0")/.." && pwd)
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 # clang links its sanitizer runtime into executables only; the shared runtime (-shared-libsan)
@@ -17,7 +20,7 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-asan" -DCMAKE_BUILD_TYPE=R
       -DMDN_WARNINGS_AS_ERRORS=ON \
       -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
       -DCMAKE_EXE_LINKER_FLAGS="$link" -DCMAKE_SHARED_LINKER_FLAGS="$link" >/dev/null
-tests=(test_api test_io test_header_c11 test_components test_smoothing test_gradient_nlm test_comparison_methods test_robustness test_failure_atomicity test_tiles)
+tests=(test_api test_io test_header_c11 test_kernels test_components test_smoothing test_gradient_nlm test_comparison_methods test_robustness test_failure_atomicity test_tiles)
 cmake --build "$root/build-asan" -j"$(nproc)" --target "${tests[@]}"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -4,6 +4,9 @@
 # Builds only what test_robustness needs (build-tsan/) and runs its threaded tests: four handles
 # denoising at once with a team each, and the thread cap (every method, threads = 1024).
 set -euo pipefail
+# On the kernels' baseline variant (src/kernels): the vector variants get the normal build's
+# extra test runs (tests/CMakeLists.txt).
+export MDN_ISA=baseline
 root=$(cd "$(dirname "$0")/.." && pwd)
 flags="-fsanitize=thread -fno-omit-frame-pointer -g -O1"
 cmake -S "$root" -B "$root/build-tsan" -DCMAKE_BUILD_TYPE=RelWithDebInfo \

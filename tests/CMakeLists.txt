@@ -38,10 +38,31 @@ mdn_add_cmocka_test(test_components)
 mdn_add_cmocka_test(test_tiles)
 mdn_add_cmocka_test(test_fusion)
 mdn_add_cmocka_test(test_failure_atomicity LIBRARY meshdenoise_faults)
+mdn_add_cmocka_test(test_kernels)
 if(TARGET mdn_tools) # these read mesh files
   mdn_add_cmocka_test(test_gradient_nlm)
   mdn_add_cmocka_test(test_controls)
 endif()
+
+# The fast suites once more on the kernels' other instruction-set variants (src/kernels): the
+# runs above use the best the CPU has (AVX-512 where present), these the baseline and AVX2 (a
+# variant the CPU lacks falls back to the best it has; test_kernels says so and skips).
+if(MDN_KERNELS_X86_VARIANTS)
+  set(mdn_fast_suites test_kernels test_api test_smoothing test_comparison_methods
+      test_components test_robustness test_tiles test_fusion)
+  if(TARGET mdn_tools)
+    list(APPEND mdn_fast_suites test_gradient_nlm)
+  endif()
+  foreach(isa baseline avx2)
+    foreach(suite ${mdn_fast_suites})
+      add_test(NAME ${suite}_${isa} COMMAND ${suite})
+      set_tests_properties(${suite}_${isa} PROPERTIES ENVIRONMENT MDN_ISA=${isa})
+    endforeach()
+  endforeach()
+endif()
+add_test(NAME test_kernel_symbols
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernel_symbols.sh
+                 $<TARGET_FILE:meshdenoise_static> ${CMAKE_NM})
 
 # The C++ header as an application sees it: the public include directory and the shared library
 # only, strict warnings.

@@ -45,7 +45,7 @@ check "the parameter table has parameters" test "$(wc -l <"$work/parameters")" -
 missing=$(while read -r p; do grep -q -- "--$p" <(sed 's/\\-/-/g' "$work/man") || echo "$p"; done <"$work/parameters")
 check "man page lists every parameter" test -z "$missing"
 check "man page lists --vertex-weights" grep -q 'vertex\\-weights' "$work/man"
-check "man page names the version" grep -q "^\.TH MESHDENOISE 1 .*meshdenoise $("$cli" --version | cut -d' ' -f2)" "$work/man"
+check "man page names the version" grep -q "^\.TH MESHDENOISE 1 .*meshdenoise $("$cli" --version | head -1 | cut -d' ' -f2)" "$work/man"
 if command -v groff >/dev/null; then
   check "groff renders the man page without warnings" \
     bash -c "groff -man -Tutf8 -ww -z '$work/man' 2>&1 | (! grep .)"
@@ -93,7 +93,9 @@ check "binary element without properties is skipped at once" timeout 20 "$cli" "
 hostile nan.stl "line 4: coordinate 'nan' is not finite" "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n"
 hostile obj-index-zero.obj "vertex index 0" "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"
 must_fail "subdivide out of memory is an error, not an abort" "out of memory" bash -c "ulimit -v 300000; exec '$cli' --generate sphere --subdivide 8 --method taubin -q"
-check "--version" bash -c "'$cli' --version | grep -qE '^meshdenoise [0-9]+\.[0-9]+\.[0-9]+$'"
+check "--version" bash -c "'$cli' --version | head -1 | grep -qE '^meshdenoise [0-9]+\.[0-9]+\.[0-9]+$'"
+check "--version names the kernels" bash -c "'$cli' --version | grep -qxE 'kernels (baseline|avx2|avx512)'"
+check "MDN_ISA=baseline chooses the baseline kernels" bash -c "MDN_ISA=baseline '$cli' --version | grep -qx 'kernels baseline'"
 exit_code "exit 2 for a usage error" 2 "$cli" "$work/a.off" --method taubin --sigma 2
 exit_code "exit 2 for a bad parameter value" 2 "$cli" "$work/a.off" --method taubin --lambda 3
 exit_code "exit 2 for an empty --vertex-weights" 2 "$cli" "$work/a.off" --vertex-weights ''

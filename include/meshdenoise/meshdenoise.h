@@ -76,6 +76,14 @@ MDN_API unsigned mdn_version(void);
 /** The run-time library's version as "major.minor.patch", a static string. Never fails. */
 MDN_API const char *mdn_version_string(void);
 
+/** The instruction set the library's vector kernels use in this process, a static string:
+ *  "baseline", "avx2" (x86-64-v3: AVX2 + FMA) or "avx512" (x86-64-v4). On x86-64 the library
+ *  holds all three and picks, on first use, the best the CPU runs, or the one the environment
+ *  variable MDN_ISA names (a variant the CPU lacks falls back to the best it has); on other
+ *  architectures it is "baseline". Results differ between variants by rounding only; within
+ *  one they do not depend on the number of threads. Never fails. */
+MDN_API const char *mdn_isa(void);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Status and errors                                                                            */
 /* ------------------------------------------------------------------------------------------ */

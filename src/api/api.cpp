@@ -7,6 +7,7 @@
 #include "core/locality.hpp"
 #include "core/parallel.hpp"
 #include "geometry/measures.hpp"
+#include "kernels/kernels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +52,8 @@ const char *mdn_version_string(void) {
 #undef MDN_STR
 #undef MDN_STR2
 }
+
+const char *mdn_isa(void) { return mdn::kernels::isa_name(mdn::kernels::active_isa()); }
 
 const char *mdn_status_string(mdn_status status_argument) {
     int raw = 0;

@@ -3,12 +3,19 @@
 #include <cmath>
 
 namespace mdn::detail {
+namespace {
 
-const std::array<double, kExpTableSize> kExpPowers = [] {
-    std::array<double, kExpTableSize> powers{};
-    for (int i = 0; i < kExpTableSize; ++i)
-        powers[static_cast<std::size_t>(i)] = std::exp2(static_cast<double>(i) / kExpTableSize);
-    return powers;
-}();
+struct ExpPowers {
+    ExpPowers() {
+        for (int i = 0; i < kExpTableSize; ++i)
+            values[i] = std::exp2(static_cast<double>(i) / kExpTableSize);
+    }
+    double values[kExpTableSize];
+};
+const ExpPowers powers;
+
+} // namespace
+
+const double *const kExpPowers = powers.values;
 
 } // namespace mdn::detail

@@ -1,6 +1,7 @@
 #include "geometry/laplacian.hpp"
 
 #include "core/parallel.hpp"
+#include "kernels/kernels.hpp"
 
 #include <algorithm>
 
@@ -41,30 +42,20 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
     });
 }
 
-void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd &weights, double step,
+void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd *weights, double step,
                    const VertexMask &fixed, int threads, Points &out) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
     const int n = mesh.vertex_count();
     resize_for_fill(out, n, 3);
-    parallel_for(threads, n, [&](int v) {
-        if (fixed[v] || nb.size(v) == 0) {
-            out.row(v) = p.row(v);
-            return;
-        }
-        Vec3 sum = Vec3::Zero();
-        double total = 0.0;
-        for (int s = nb.begin(v); s < nb.end(v); ++s) {
-            const double w = std::max(weights[s], 0.0);
-            sum += w * point(p, nb.items[s]);
-            total += w;
-        }
-        if (!(total > 0.0)) {
-            sum.setZero();
-            for (int s = nb.begin(v); s < nb.end(v); ++s)
-                sum += point(p, nb.items[s]);
-            total = nb.size(v);
-        }
-        out.row(v) = p.row(v) + step * (sum / total - point(p, v)).transpose();
+    // Blocks of vertices for the kernel (kernels/kernels.hpp), small enough for the loop's
+    // checkpoints (progress, cancellation) to come often.
+    constexpr int kBlock = 1024;
+    const kernels::Kernels &kernel = kernels::kernels();
+    const unsigned char *held = fixed.empty() ? nullptr : fixed.data();
+    parallel_for(threads, (n + kBlock - 1) / kBlock, [&](int b) {
+        kernel.umbrella_step(nb.offsets.data(), nb.items.data(),
+                             weights ? weights->data() : nullptr, held, p.data(), step, b * kBlock,
+                             std::min(n, (b + 1) * kBlock), out.data());
     });
 }
 

@@ -23,9 +23,10 @@ void edge_weights(const Mesh &mesh, const Points &positions, EdgeWeights kind, i
                   Eigen::VectorXd &weights);
 
 // One explicit umbrella step, out_i = p_i + step * sum_j w_ij (p_j - p_i) / sum_j w_ij with
-// negative weights clamped to 0 (falling back to uniform where all are 0). Fixed vertices
-// (fixed[i] != 0) are copied unchanged. out must not alias p.
-void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd &weights, double step,
+// negative weights clamped to 0 (falling back to uniform where all are 0); weights nullptr:
+// uniform (w_ij = 1, nothing to compute). Fixed vertices (fixed[i] != 0) are copied unchanged.
+// out must not alias p.
+void umbrella_step(const Mesh &mesh, const Points &p, const Eigen::VectorXd *weights, double step,
                    const VertexMask &fixed, int threads, Points &out);
 
 } // namespace mdn

@@ -41,7 +41,6 @@
 // Every constant is an option (gradient_nlm.hpp): spread_floor, domain_step.
 #include "methods/gradient_nlm.hpp"
 
-#include "core/fast_exp.hpp"
 #include "core/fault_injection.hpp"
 #include "core/parallel.hpp"
 #include "geometry/boundary_slide.hpp"
@@ -51,6 +50,7 @@
 #include "geometry/neighbourhood.hpp"
 #include "geometry/noise_estimate.hpp"
 #include "geometry/patch_descriptor.hpp"
+#include "kernels/kernels.hpp"
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -84,9 +84,9 @@ constexpr double kRatioGrowth = 2.2;
 struct Scratch {
     explicit Scratch(const Mesh &mesh) : walker(mesh) {}
     NeighbourhoodWalker walker;
-    std::vector<int> items;     // a descriptor's vertex rings
-    FillVector<int> window;     // the filter's search window
-    FillVector<double> weights; // the filter's, one per window face
+    std::vector<int> items;                // a descriptor's vertex rings
+    FillVector<int> window;                // the filter's search window
+    FillVector<double> exponents, weights; // the filter's, one per window face
     std::vector<double> heights;
 };
 
@@ -127,8 +127,6 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
                               std::vector<std::uint8_t> *folded_before) {
     Points smoothed, next;
     copy_rows(threads, input, smoothed);
-    Eigen::VectorXd uniform;
-    edge_weights(mesh, input, EdgeWeights::Uniform, threads, uniform);
     FaceGradients domain;
     for (int k = 0; k < o.domain_smoothing; ++k) {
         if (o.domain_until_unfolded) {
@@ -137,7 +135,7 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
             if (folded_before && folded) (*folded_before)[k] = 1;
             if (!folded_before && !folded) return domain;
         }
-        umbrella_step(mesh, smoothed, uniform, o.domain_step, held, threads, next);
+        umbrella_step(mesh, smoothed, nullptr, o.domain_step, held, threads, next);
         smoothed.swap(next);
     }
     compute_face_gradients(mesh, smoothed, threads, domain);
@@ -145,57 +143,44 @@ FaceGradients smoothed_domain(const Mesh &mesh, const Points &input, const Verte
 }
 
 // A weighted sum of gradients of the coordinates, sum_f c_f G(f), G(f) = |r_f|^2 I - r_f r_f^T
-// (face_gradients.hpp): the scalar and the six entries of the symmetric part it needs.
-class GradientSum {
-public:
-    void add(double c, const Vec3 &r) {
-        const Vec3 cr = c * r;
-        scale_ += cr.dot(r);
-        xx_ += cr.x() * r.x(), xy_ += cr.x() * r.y(), xz_ += cr.x() * r.z();
-        yy_ += cr.y() * r.y(), yz_ += cr.y() * r.z(), zz_ += cr.z() * r.z();
-    }
-    Mat3 matrix() const {
-        Mat3 m;
-        m << scale_ - xx_, -xy_, -xz_, -xy_, scale_ - yy_, -yz_, -xz_, -yz_, scale_ - zz_;
-        return m;
-    }
-
-private:
-    double scale_ = 0.0, xx_ = 0.0, xy_ = 0.0, xz_ = 0.0, yy_ = 0.0, yz_ = 0.0, zz_ = 0.0;
-};
+// (face_gradients.hpp), from its moments: sum c |r|^2 and the six entries of sum c r r^T
+// (kernels::WindowMoments: xx xy xz yy yz zz).
+Mat3 gradient_sum(const double (&m)[7]) {
+    Mat3 sum;
+    sum << m[0] - m[1], -m[2], -m[3], -m[2], m[0] - m[4], -m[5], -m[3], -m[5], m[0] - m[6];
+    return sum;
+}
 
 // Weighted least squares of G(q) = A + q_u B_u + q_v B_v over the window, q a barycenter's
-// offset in the tangent plane (in mean edges): the moments of the normal equations
+// offset in the tangent plane (u, v) (in mean edges): the moments of the normal equations
 //     [S0 S1^T; S1 S2] [A; B] = [M0; M1],
-// S0 and M0 being the weighted mean's own sums. A = (M0 - S1^T S2^-1 M1) / (S0 - S1^T S2^-1 S1).
+// S0 and M0 being the weighted mean's own sums (the kernel sums them all in one pass).
+// A = (M0 - S1^T S2^-1 M1) / (S0 - S1^T S2^-1 S1).
 class LinearFit {
 public:
     explicit LinearFit(const Vec3 &normal) : u_(normal.unitOrthogonal()), v_(normal.cross(u_)) {}
-
-    // gradient: G's vector r (face_gradients.hpp).
-    void add(double c, const Vec3 &offset, const Vec3 &gradient) {
-        const Eigen::Vector2d q(offset.dot(u_), offset.dot(v_));
-        s1_ += c * q;
-        s2_ += c * q * q.transpose();
-        m1u_.add(c * q[0], gradient);
-        m1v_.add(c * q[1], gradient);
-    }
+    const Vec3 &u() const { return u_; }
+    const Vec3 &v() const { return v_; }
 
     // Replaces w by A unless the window is too thin for a plane: its offsets nearly on a line
     // (the determinant of the normalised second moment below 1e-3) or the centre far outside
-    // them (the Schur complement below 5% of S0); then the mean stays.
-    void value_at_centre(const Mat3 &m0, double s0, Mat3 &w) const {
-        if (!(s2_.determinant() > 1e-3 * s0 * s0)) return;
-        const Eigen::Vector2d a = s2_.inverse() * s1_;
-        const double schur = s0 - s1_.dot(a);
-        if (schur > 0.05 * s0) w = (m0 - a[0] * m1u_.matrix() - a[1] * m1v_.matrix()) / schur;
+    // them (the Schur complement below 5% of S0); then the mean stays. m0: gradient_sum of
+    // the moments.
+    static void value_at_centre(const kernels::WindowMoments &m, const Mat3 &m0, Mat3 &w) {
+        const double s0 = m.total;
+        const Eigen::Vector2d s1(m.first[0], m.first[1]);
+        Eigen::Matrix2d s2;
+        s2 << m.second[0], m.second[1], m.second[1], m.second[2];
+        if (!(s2.determinant() > 1e-3 * s0 * s0)) return;
+        const Eigen::Vector2d a = s2.inverse() * s1;
+        const double schur = s0 - s1.dot(a);
+        if (schur > 0.05 * s0)
+            w = (m0 - a[0] * gradient_sum(m.gradient_u) - a[1] * gradient_sum(m.gradient_v)) /
+                schur;
     }
 
 private:
     Vec3 u_, v_;
-    Eigen::Vector2d s1_ = Eigen::Vector2d::Zero();
-    Eigen::Matrix2d s2_ = Eigen::Matrix2d::Zero();
-    GradientSum m1u_, m1v_;
 };
 
 class GradientNlm {
@@ -431,38 +416,30 @@ private:
                              : s_.h_rule == HRule::Noise ? s_.h_scale * round_noise_ / mean_edge
                                                          : s_.h_scale * spread_[t] / mean_edge;
             const double inverse_h2 = 1.0 / (h * h);
-            GradientSum sum;
-            double total = 0.0;
-            LinearFit fit(frames_[t]);
-            // Three passes over the window, faster than one (the gathers of frame normals, exp's
-            // dependency chain and the sums no longer wait on each other): the exponents, the
-            // weights (-1 marks one below e^-kNegligibleExponent, skipped; t's own is 1), the
-            // sums. The range term compares frame normals (see the top of this file).
+            // The window's passes are the kernels' (kernels/kernels.hpp: vectorised for the
+            // CPU; separate passes, so the gathers of frame normals, exp and the sums do not
+            // wait on each other): the range term's exponents, the patch term added to those
+            // not already negligible, then the weights (t's own is 1) and the window's moments.
+            // The range term compares frame normals (see the top of this file).
             const int count = static_cast<int>(scratch.window.size());
-            const int *window = scratch.window.data();
+            const kernels::Window window{scratch.window.data(), count, frames_[0].data(),
+                                         gradient_[0].data(), g.barycenters[0].data()};
+            scratch.exponents.resize(static_cast<std::size_t>(count));
             scratch.weights.resize(static_cast<std::size_t>(count));
-            double *weights = scratch.weights.data();
-            const Vec3 frame = frames_[t];
-            for (int i = 0; i < count; ++i)
-                weights[i] = (frame - frames_[window[i]]).squaredNorm() * inverse_normal2;
+            double *exponents = scratch.exponents.data();
+            const kernels::Kernels &kernel = kernels::kernels();
+            kernel.window_exponents(window, inverse_normal2, exponents);
             if (s_.patch_similarity)
                 for (int i = 0; i < count; ++i)
-                    if (weights[i] <= kNegligibleExponent)
-                        weights[i] += patches_.distance2(t, window[i]) * inverse_h2;
-            for (int i = 0; i < count; ++i)
-                weights[i] = weights[i] > kNegligibleExponent ? -1.0 : exp_nonpositive(-weights[i]);
-            for (int i = 0; i < count; ++i) {
-                if (weights[i] < 0.0) continue;
-                const int f = window[i];
-                const double c = weights[i];
-                sum.add(c, gradient_[f]);
-                total += c;
-                if (linear)
-                    fit.add(c, (g.barycenters[f] - g.barycenters[t]) / mean_edge, gradient_[f]);
-            }
-            const Mat3 weighted = sum.matrix();
-            Mat3 w = weighted / total; // total >= 1: t itself has weight 1
-            if (linear) fit.value_at_centre(weighted, total, w);
+                    if (exponents[i] <= kNegligibleExponent)
+                        exponents[i] += patches_.distance2(t, window.faces[i]) * inverse_h2;
+            const LinearFit fit(frames_[t]);
+            kernels::WindowMoments moments;
+            kernel.window_moments(window, exponents, kNegligibleExponent, linear, fit.u().data(),
+                                  fit.v().data(), 1.0 / mean_edge, scratch.weights.data(), moments);
+            const Mat3 weighted = gradient_sum(moments.gradient);
+            Mat3 w = weighted / moments.total; // total >= 1: t itself has weight 1
+            if (linear) LinearFit::value_at_centre(moments, weighted, w);
             if (s_.reproject) {
                 Eigen::SelfAdjointEigenSolver<Mat3> eigen;
                 eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));

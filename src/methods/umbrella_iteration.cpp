@@ -19,8 +19,10 @@ void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &f
     for (int it = 0; it < iterations; ++it) {
         for (double step : steps) {
             MDN_FAULT_POINT();
-            edge_weights(mesh, current, kind, threads, weights);
-            umbrella_step(mesh, current, weights, step, fixed, threads, next);
+            // Uniform weights do not depend on the positions: none to compute.
+            const bool uniform = kind == EdgeWeights::Uniform;
+            if (!uniform) edge_weights(mesh, current, kind, threads, weights);
+            umbrella_step(mesh, current, uniform ? nullptr : &weights, step, fixed, threads, next);
             current.swap(next);
         }
         limit_deviation(mesh, input, settings.trust_radius, threads, current);

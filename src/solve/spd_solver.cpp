@@ -3,6 +3,7 @@
 #include "core/parallel.hpp"
 
 #include "core/error.hpp"
+#include "kernels/kernels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -60,32 +61,13 @@ void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const Iterat
 bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
                                    const IterationReport &report, int most) {
     const Eigen::Index n = B.rows(), k = B.cols(), blocks = (n + kBlock - 1) / kBlock;
-    // M is symmetric, so its compressed columns are also its compressed rows: the product runs
-    // row by row, summed entry by entry (Eigen's sparse-row-times-dense product allocates a
-    // temporary per row: a third of the solve's time at scan size).
-    const int *outer = matrix_->outerIndexPtr(), *inner = matrix_->innerIndexPtr();
-    const double *values = matrix_->valuePtr(), *inverse_diagonal = inverse_diagonal_.data();
-    // out.row(row) = (M y).row(row), three columns per pass over the row's entries (the
-    // coordinates: one pass).
-    auto row_product = [&](const Block &y, Eigen::Index row, Block &out) {
-        for (Eigen::Index c = 0; c < k; c += 3) {
-            const Eigen::Index width = std::min<Eigen::Index>(3, k - c);
-            const double *y0 = y.col(c).data();
-            const double *y1 = y.col(c + (width > 1 ? 1 : 0)).data();
-            const double *y2 = y.col(c + (width > 2 ? 2 : 0)).data();
-            double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-            for (int e = outer[row]; e < outer[row + 1]; ++e) {
-                const double v = values[e];
-                const int at = inner[e];
-                s0 += v * y0[at];
-                s1 += v * y1[at];
-                s2 += v * y2[at];
-            }
-            const double sums[3] = {s0, s1, s2};
-            for (Eigen::Index w = 0; w < width; ++w)
-                out(row, c + w) = sums[w];
-        }
-    };
+    // M is symmetric, so its compressed columns are also its compressed rows: the passes
+    // (kernels/kernels.hpp, vectorised for the CPU) run its products row by row.
+    const kernels::CsrMatrix M{matrix_->outerIndexPtr(), matrix_->innerIndexPtr(),
+                               matrix_->valuePtr()};
+    const double *inverse_diagonal = inverse_diagonal_.data();
+    const kernels::Kernels &kernel = kernels::kernels();
+    const int columns = static_cast<int>(k);
     // The iteration is memory-bound at scan size, so each pass over the vectors does all it can
     // (the product with the dot product it needs, the update of x and r with the two the next
     // step needs; z = D^-1 r is never stored). pass(first, last, sums) runs on fixed blocks of
@@ -108,17 +90,8 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
     // r = B - M x, p = z = D^-1 r; sums r.z, r.r and B.B.
     const Eigen::VectorXd start =
         blockwise(3 * k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
-            for (Eigen::Index row = first; row < last; ++row)
-                row_product(x, row, q);
-            for (Eigen::Index c = 0; c < k; ++c)
-                for (Eigen::Index row = first; row < last; ++row) {
-                    const double b = B(row, c), residual = b - q(row, c);
-                    r(row, c) = residual;
-                    p(row, c) = inverse_diagonal[row] * residual;
-                    sums[c] += residual * p(row, c);
-                    sums[k + c] += residual * residual;
-                    sums[2 * k + c] += b * b;
-                }
+            kernel.cg_start(M, n, columns, first, last, B.data(), x.data(), inverse_diagonal,
+                            r.data(), p.data(), q.data(), sums);
         });
     Eigen::VectorXd rz = start.head(k), residual = start.segment(k, k).cwiseSqrt();
     const Eigen::VectorXd initial = residual, scale = start.tail(k).cwiseSqrt();
@@ -150,24 +123,15 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
         // q = M p; sums p.q.
         const Eigen::VectorXd pq =
             blockwise(k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
-                for (Eigen::Index row = first; row < last; ++row)
-                    row_product(p, row, q);
-                for (Eigen::Index c = 0; c < k; ++c)
-                    for (Eigen::Index row = first; row < last; ++row)
-                        sums[c] += p(row, c) * q(row, c);
+                kernel.cg_product(M, n, columns, first, last, p.data(), q.data(), sums);
             });
         for (Eigen::Index c = 0; c < k; ++c)
             alpha[c] = done[c] || pq[c] <= 0 ? 0.0 : rz[c] / pq[c];
         // x += alpha p, r -= alpha q; sums r.z and r.r of the new r.
         const Eigen::VectorXd next =
             blockwise(2 * k, [&](Eigen::Index first, Eigen::Index last, double *sums) {
-                for (Eigen::Index c = 0; c < k; ++c)
-                    for (Eigen::Index row = first; row < last; ++row) {
-                        x(row, c) += alpha[c] * p(row, c);
-                        const double left = r(row, c) -= alpha[c] * q(row, c);
-                        sums[c] += left * inverse_diagonal[row] * left;
-                        sums[k + c] += left * left;
-                    }
+                kernel.cg_update(n, columns, first, last, alpha.data(), p.data(), q.data(),
+                                 inverse_diagonal, x.data(), r.data(), sums);
             });
         for (Eigen::Index c = 0; c < k; ++c)
             beta[c] = rz[c] > 0 ? next[c] / rz[c] : 0.0;
@@ -175,9 +139,8 @@ bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
         residual = next.tail(k).cwiseSqrt();
         // p = z + beta p (no sums).
         blockwise(0, [&](Eigen::Index first, Eigen::Index last, double *) {
-            for (Eigen::Index c = 0; c < k; ++c)
-                for (Eigen::Index row = first; row < last; ++row)
-                    p(row, c) = inverse_diagonal[row] * r(row, c) + beta[c] * p(row, c);
+            kernel.cg_direction(n, columns, first, last, beta.data(), r.data(), inverse_diagonal,
+                                p.data());
         });
     }
     return false;

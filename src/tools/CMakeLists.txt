@@ -57,3 +57,12 @@ add_executable(meshdenoise_fusion_data fusion_data.cpp)
 set_target_properties(meshdenoise_fusion_data PROPERTIES OUTPUT_NAME meshdenoise-fusion-data)
 target_compile_options(meshdenoise_fusion_data PRIVATE ${MDN_WARNINGS})
 target_link_libraries(meshdenoise_fusion_data PRIVATE mdn_tools mdn_internal meshdenoise_static)
+
+# Each hot kernel's time per instruction-set variant (bench/kernels.cpp, through the internal
+# headers; bench/results/kernels.md). Not installed.
+add_executable(meshdenoise_bench_kernels ${PROJECT_SOURCE_DIR}/bench/kernels.cpp)
+set_target_properties(meshdenoise_bench_kernels PROPERTIES OUTPUT_NAME meshdenoise-bench-kernels)
+target_compile_options(meshdenoise_bench_kernels PRIVATE ${MDN_WARNINGS})
+target_compile_definitions(meshdenoise_bench_kernels
+  PRIVATE MDN_DATA_DIR="${PROJECT_SOURCE_DIR}/.cache/data/meshes")
+target_link_libraries(meshdenoise_bench_kernels PRIVATE mdn_tools mdn_internal meshdenoise_static)

@@ -427,7 +427,7 @@ Request parse(int argc, char **argv) {
             print_help();
             std::exit(0);
         } else if (arg == "--version") {
-            std::printf("meshdenoise %s\n", mdn_version_string());
+            std::printf("meshdenoise %s\nkernels %s\n", mdn_version_string(), mdn_isa());
             std::exit(0);
         } else if (arg == "--man-page") {
             print_man_page();
@@ -685,7 +685,8 @@ void print_tsv(const Request &r, const Outcome &o) {
                 vs_input.mean_vertex_distance / vs_input.bbox_diagonal);
     for (const auto &[stage, stage_seconds] : o.progress.stage_seconds)
         std::printf("\tseconds_%s=%.4f", stage.c_str(), stage_seconds);
-    std::printf("\tread_seconds=%.4f\twrite_seconds=%.4f", o.read_seconds, o.write_seconds);
+    std::printf("\tread_seconds=%.4f\twrite_seconds=%.4f\tkernels=%s", o.read_seconds,
+                o.write_seconds, mdn_isa());
     const std::array<double, 4> deviation = deviation_percentiles(o.deviation);
     const double edge = mdn::tools::mean_edge_length(o.noisy);
     const char *names[] = {"p50", "p95", "p99", "max"};

@@ -29,7 +29,7 @@ version=$(pkg-config --modversion meshdenoise)
 test -f "$libdir/libmeshdenoise.so.$version" && test -L "$libdir/libmeshdenoise.so.0" ||
   fail "no libmeshdenoise.so.$version with its SONAME link in $libdir"
 test -f "$libdir/libmeshdenoise.a" || fail "no libmeshdenoise.a in $libdir"
-[ "$("$prefix/bin/meshdenoise" --version)" = "meshdenoise $version" ] ||
+[ "$("$prefix/bin/meshdenoise" --version | head -1)" = "meshdenoise $version" ] ||
   fail "$prefix/bin/meshdenoise --version does not say $version"
 man=$(find "$prefix/share/man/man1" -name 'meshdenoise.1*' | head -n 1)
 [ -n "$man" ] || fail "no man page under $prefix/share/man/man1"

@@ -69,6 +69,7 @@ _c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
 PROTOTYPES = {
     "mdn_version": (ctypes.c_uint, []),
     "mdn_version_string": (ctypes.c_char_p, []),
+    "mdn_isa": (ctypes.c_char_p, []),
     "mdn_status_string": (ctypes.c_char_p, [c_status]),
     "mdn_last_error": (ctypes.c_char_p, []),
     "mdn_mesh_create": (c_status, [_c_double_p, ctypes.c_size_t, _c_uint32_p, ctypes.c_size_t,

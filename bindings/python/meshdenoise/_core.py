@@ -81,6 +81,12 @@ def version() -> str:
     return _text(_capi.lib().mdn_version_string())
 
 
+def isa() -> str:
+    """The instruction set of the library's vector kernels in this process: "baseline", "avx2"
+    or "avx512" (the best the CPU runs, or the one the environment variable MDN_ISA names)."""
+    return _text(_capi.lib().mdn_isa())
+
+
 class _Owned:
     """The lifetime of a C handle: close() (idempotent, refused while in use), the finaliser and
     the context manager. Subclasses set _handle and _lock and name their destroy function."""

@@ -97,6 +97,7 @@ def bits(vertices):
 class LibraryTest(unittest.TestCase):
     def test_version_and_methods(self):
         self.assertRegex(meshdenoise.version(), r"^0\.\d+\.\d+$")
+        self.assertIn(meshdenoise.isa(), ("baseline", "avx2", "avx512"))
         self.assertEqual(meshdenoise.methods(),
                          ["gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian"][
                              :len(meshdenoise.methods())])

@@ -130,6 +130,9 @@ extern "C" {
     pub fn mdn_version() -> c_uint;
     /// The run-time library's version as "major.minor.patch", a static string. Never fails.
     pub fn mdn_version_string() -> *const c_char;
+    /// The instruction set of the library's vector kernels in this process, a static string:
+    /// "baseline", "avx2" or "avx512" (`MDN_ISA` in the environment may lower it). Never fails.
+    pub fn mdn_isa() -> *const c_char;
 
     /// A static, human-readable name of a status ("ok", "invalid argument", ...). An unknown value
     /// gives "unknown status". Never null, never fails.

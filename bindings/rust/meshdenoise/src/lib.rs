@@ -169,6 +169,13 @@ pub fn version_string() -> &'static str {
     unsafe { static_str(sys::mdn_version_string()) }.unwrap_or("")
 }
 
+/// The instruction set of the library's vector kernels in this process: "baseline", "avx2" or
+/// "avx512" (the best the CPU runs, or the one the environment variable `MDN_ISA` names).
+pub fn isa() -> &'static str {
+    // SAFETY: never fails, a static string.
+    unsafe { static_str(sys::mdn_isa()) }.unwrap_or("")
+}
+
 // ---- methods ----------------------------------------------------------------------------------
 
 /// A denoising method (`mdn_method`); the discriminants are the C values. Some may not be built

@@ -100,6 +100,7 @@ fn version_and_methods() {
     assert_eq!(major, meshdenoise::sys::MDN_VERSION_MAJOR);
     assert!(minor >= meshdenoise::sys::MDN_VERSION_MINOR);
     assert!(meshdenoise::version_string().starts_with("0."));
+    assert!(["baseline", "avx2", "avx512"].contains(&meshdenoise::isa()));
     let names: Vec<&str> = Method::all().iter().map(|m| m.name()).collect();
     assert_eq!(names, ["gradient-nlm", "bilateral", "vertex-nlm", "taubin", "laplacian"]);
     for method in Method::ALL {
