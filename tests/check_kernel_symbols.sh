@@ -16,8 +16,9 @@ status=0
 for member in $members; do
   isa=${member#variant_}; isa=${isa%%.*}
   (cd "$work" && ar x "$lib" "$member")
+  # Not symbols of code: local labels, sections, and PE's .refptr data pointers (to extern data).
   symbols=$("$nm" -C --defined-only "$work/$member" | sed -E 's/^[0-9a-f]* +[A-Za-z] //' |
-            grep -vE '^\.L' || true)
+            grep -vE '^\.' || true)
   foreign=$(grep -vE "^mdn::kernels::$isa::" <<<"$symbols" || true)
   if [ -n "$foreign" ]; then
     echo "$member defines symbols outside mdn::kernels::$isa::"; echo "$foreign"; status=1
