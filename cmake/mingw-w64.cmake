@@ -9,13 +9,8 @@ set(CMAKE_C_COMPILER ${mdn_mingw_triplet}-gcc-posix)
 set(CMAKE_CXX_COMPILER ${mdn_mingw_triplet}-g++-posix)
 set(CMAKE_RC_COMPILER ${mdn_mingw_triplet}-windres)
 
-set(CMAKE_FIND_ROOT_PATH /usr/${mdn_mingw_triplet})
-set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
-set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
-set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE ONLY)
-# Eigen is header-only: the host's copy serves any target.
-set(Eigen3_DIR /usr/share/eigen3/cmake CACHE PATH "Eigen3Config.cmake (the host's, header-only)")
+set(mdn_cross_sysroot /usr/${mdn_mingw_triplet})
+include(${CMAKE_CURRENT_LIST_DIR}/cross-sysroot.cmake)
 
 # libstdc++, libgcc and winpthread linked in: the DLL and the programs need no DLL beyond
 # Windows' own (KERNEL32, msvcrt).

@@ -3,9 +3,9 @@
 # meshdenoise.dll with its import library, the static archive, the C example and the cmocka
 # tests (no tools: they need OpenMesh). Where wine is installed, runs the test suite of the cross
 # build under it: the C example, the cmocka tests, the DLL's exports. Debian has no cmocka for
-# MinGW: it is built from Debian's source package (apt-get source, through an apt configuration
-# of the script's own). As root it installs the Debian packages it needs; otherwise it prints
-# the apt-get command. Exits non-zero on any failure.
+# MinGW: scripts/cross_cmocka.sh builds it from Debian's source package. As root it installs
+# the Debian packages it needs; otherwise it prints the apt-get command. Exits non-zero on any
+# failure.
 # --package: also the zip for MSVC users, dist/meshdenoise-VERSION-windows-x64.zip: the headers,
 # the DLL, meshdenoise.def and the MSVC import library meshdenoise.lib made from it (dlltool),
 # a CMake config, the licences; checked (the .lib names exactly the DLL's mdn_* exports) and, under
@@ -51,25 +51,7 @@ fi
 # ---- cmocka for MinGW, from Debian's source package ----------------------------------------------
 cmocka=$build/cmocka
 if [ ! -f "$cmocka/prefix/lib/cmake/cmocka/cmocka-config.cmake" ]; then
-  rm -rf "$cmocka"
-  mkdir -p "$cmocka/apt/lists/partial" "$cmocka/apt/cache" "$cmocka/source"
-  # A deb-src entry in a sources list of our own: the system's apt configuration is untouched.
-  codename=$(sed -n "s/^VERSION_CODENAME=//p" /etc/os-release)
-  echo "deb-src [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg]" \
-       "${MDN_DEBIAN_MIRROR:-http://deb.debian.org/debian} $codename main" >"$cmocka/apt/sources.list"
-  apt_options=(-o "Dir::Etc::SourceList=$cmocka/apt/sources.list"
-               -o "Dir::Etc::SourceParts=$cmocka/apt/sources.list.d"
-               -o "Dir::State::Lists=$cmocka/apt/lists" -o "Dir::Cache=$cmocka/apt/cache"
-               -o "APT::Sandbox::User=$(id -un)")
-  apt-get "${apt_options[@]}" update -qq
-  (cd "$cmocka/source" && apt-get "${apt_options[@]}" source -qq cmocka)
-  source_dir=$(find "$cmocka/source" -mindepth 1 -maxdepth 1 -type d -name 'cmocka-*')
-  echo "cmocka: $(basename "$source_dir") from Debian's source package"
-  cmake -S "$source_dir" -B "$cmocka/build" -DCMAKE_TOOLCHAIN_FILE="$root/cmake/mingw-w64.cmake" \
-        -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$cmocka/prefix" \
-        -DWITH_EXAMPLES=OFF -DUNIT_TESTING=OFF >/dev/null
-  cmake --build "$cmocka/build" -j"$jobs" >/dev/null
-  cmake --install "$cmocka/build" >/dev/null
+  "$root/scripts/cross_cmocka.sh" "$root/cmake/mingw-w64.cmake" "$cmocka"
   # cmocka 1.1.5's cmocka-config.cmake names the import library cmocka.dll.a; its build writes
   # libcmocka.dll.a.
   cp "$cmocka/prefix/lib/libcmocka.dll.a" "$cmocka/prefix/lib/cmocka.dll.a"

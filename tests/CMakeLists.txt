@@ -47,7 +47,7 @@ endif()
 # The fast suites once more on the kernels' other instruction-set variants (src/kernels): the
 # runs above use the best the CPU has (AVX-512 where present), these the baseline and AVX2 (a
 # variant the CPU lacks falls back to the best it has; test_kernels says so and skips).
-if(MDN_KERNELS_X86_VARIANTS)
+if(MDN_KERNELS_X86_VARIANTS AND NOT CMAKE_CROSSCOMPILING)
   set(mdn_fast_suites test_kernels test_api test_smoothing test_comparison_methods
       test_components test_robustness test_tiles test_fusion)
   if(TARGET mdn_tools)
