@@ -123,8 +123,11 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
             const Triangle &tri = mesh_.triangles[t];
             const int corner = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
             for (int a = 0; a < 3; ++a) {
-                const int at =
-                    static_cast<int>(std::lower_bound(inner + first, inner + last, tri[a]) - inner);
+                // The entry's slot in the short sorted column: a count, not a binary search
+                // (whose branches the predictor misses).
+                int at = first;
+                for (int e = first; e < last; ++e)
+                    at += inner[e] < tri[a];
                 k[at] += domain.areas[t] *
                          domain.gradients[t].col(a).dot(domain.gradients[t].col(corner));
             }
