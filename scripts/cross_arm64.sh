@@ -11,18 +11,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=$root/build-arm64
 triplet=aarch64-linux-gnu
 
-packages=(cmake make dpkg-dev libeigen3-dev gcc-$triplet g++-$triplet qemu-user)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  [ "$(id -u)" -eq 0 ] || { echo "missing Debian packages; run as root: apt-get install ${missing[*]}" >&2; exit 1; }
-  echo "installing: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+"$root/scripts/install_deps.sh" arm64
 
 cmocka=$build/cmocka
 "$root/scripts/cross_cmocka.sh" "$root/cmake/$triplet.cmake" "$cmocka"

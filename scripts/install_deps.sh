@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the build, the tests and the benchmark need. As root it runs
-# apt-get; otherwise it prints the command to run. Usage: scripts/install_deps.sh [test|bench|train]
+# apt-get; otherwise it prints the command to run.
+# Usage: scripts/install_deps.sh [test|bench|train|arm64]
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libopenmesh-dev libcmocka-dev)
 case "${1:-test}" in
   test) packages+=(doxygen libcgal-dev python3 python3-numpy python3-pip python3-setuptools python3-wheel valgrind clang libclang-rt-14-dev clang-format abigail-tools dpkg-dev fakeroot groff-base python3-venv python3-distributed) ;;
   bench) packages+=(libcgal-dev python3 python3-numpy python3-matplotlib python3-distributed) ;;
   train) packages+=(python3 python3-numpy python3-torch) ;; # bench/train_fusion.py
+  arm64) packages+=(dpkg-dev gcc-aarch64-linux-gnu g++-aarch64-linux-gnu qemu-user) ;; # scripts/cross_arm64.sh
 esac
 missing=()
 for p in "${packages[@]}"; do

@@ -155,33 +155,21 @@ Mat3 gradient_sum(const double (&m)[7]) {
 // offset in the tangent plane (u, v) (in mean edges): the moments of the normal equations
 //     [S0 S1^T; S1 S2] [A; B] = [M0; M1],
 // S0 and M0 being the weighted mean's own sums (the kernel sums them all in one pass).
-// A = (M0 - S1^T S2^-1 M1) / (S0 - S1^T S2^-1 S1).
-class LinearFit {
-public:
-    explicit LinearFit(const Vec3 &normal) : u_(normal.unitOrthogonal()), v_(normal.cross(u_)) {}
-    const Vec3 &u() const { return u_; }
-    const Vec3 &v() const { return v_; }
-
-    // Replaces w by A unless the window is too thin for a plane: its offsets nearly on a line
-    // (the determinant of the normalised second moment below 1e-3) or the centre far outside
-    // them (the Schur complement below 5% of S0); then the mean stays. m0: gradient_sum of
-    // the moments.
-    static void value_at_centre(const kernels::WindowMoments &m, const Mat3 &m0, Mat3 &w) {
-        const double s0 = m.total;
-        const Eigen::Vector2d s1(m.first[0], m.first[1]);
-        Eigen::Matrix2d s2;
-        s2 << m.second[0], m.second[1], m.second[1], m.second[2];
-        if (!(s2.determinant() > 1e-3 * s0 * s0)) return;
-        const Eigen::Vector2d a = s2.inverse() * s1;
-        const double schur = s0 - s1.dot(a);
-        if (schur > 0.05 * s0)
-            w = (m0 - a[0] * gradient_sum(m.gradient_u) - a[1] * gradient_sum(m.gradient_v)) /
-                schur;
-    }
-
-private:
-    Vec3 u_, v_;
-};
+// A = (M0 - S1^T S2^-1 M1) / (S0 - S1^T S2^-1 S1). Replaces w by A unless the window is too
+// thin for a plane: its offsets nearly on a line (the determinant of the normalised second
+// moment below 1e-3) or the centre far outside them (the Schur complement below 5% of S0);
+// then the mean stays. m0: gradient_sum of the moments.
+void linear_fit_at_centre(const kernels::WindowMoments &m, const Mat3 &m0, Mat3 &w) {
+    const double s0 = m.total;
+    const Eigen::Vector2d s1(m.first[0], m.first[1]);
+    Eigen::Matrix2d s2;
+    s2 << m.second[0], m.second[1], m.second[1], m.second[2];
+    if (!(s2.determinant() > 1e-3 * s0 * s0)) return;
+    const Eigen::Vector2d a = s2.inverse() * s1;
+    const double schur = s0 - s1.dot(a);
+    if (schur > 0.05 * s0)
+        w = (m0 - a[0] * gradient_sum(m.gradient_u) - a[1] * gradient_sum(m.gradient_v)) / schur;
+}
 
 class GradientNlm {
 public:
@@ -409,6 +397,8 @@ private:
         const int most = most_faces_within(s_.search_radius);
         const double inverse_normal2 = range_ > 0 ? 1.0 / (range_ * range_) : 0.0;
         const bool linear = s_.field_fit == FieldFit::Linear && round_ > 0;
+        const double inverse_mean_edge = 1.0 / mean_edge;
+        const kernels::Kernels &kernel = kernels::kernels();
         for_faces("filter", [&](int t, Scratch &scratch) {
             scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.window);
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
@@ -427,19 +417,20 @@ private:
             scratch.exponents.resize(static_cast<std::size_t>(count));
             scratch.weights.resize(static_cast<std::size_t>(count));
             double *exponents = scratch.exponents.data();
-            const kernels::Kernels &kernel = kernels::kernels();
             kernel.window_exponents(window, inverse_normal2, exponents);
             if (s_.patch_similarity)
                 for (int i = 0; i < count; ++i)
                     if (exponents[i] <= kNegligibleExponent)
                         exponents[i] += patches_.distance2(t, window.faces[i]) * inverse_h2;
-            const LinearFit fit(frames_[t]);
+            // The linear fit's tangent frame (unused by the plain mean).
+            Vec3 u = Vec3::Zero(), v = Vec3::Zero();
+            if (linear) u = frames_[t].unitOrthogonal(), v = frames_[t].cross(u);
             kernels::WindowMoments moments;
-            kernel.window_moments(window, exponents, kNegligibleExponent, linear, fit.u().data(),
-                                  fit.v().data(), 1.0 / mean_edge, scratch.weights.data(), moments);
+            kernel.window_moments(window, exponents, kNegligibleExponent, linear, u.data(),
+                                  v.data(), inverse_mean_edge, scratch.weights.data(), moments);
             const Mat3 weighted = gradient_sum(moments.gradient);
             Mat3 w = weighted / moments.total; // total >= 1: t itself has weight 1
-            if (linear) LinearFit::value_at_centre(moments, weighted, w);
+            if (linear) linear_fit_at_centre(moments, weighted, w);
             if (s_.reproject) {
                 Eigen::SelfAdjointEigenSolver<Mat3> eigen;
                 eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));

@@ -16,11 +16,11 @@ void iterate_umbrella(const Mesh &mesh, const Points &input, const VertexMask &f
     Points current, next;
     copy_rows(threads, input, current);
     Eigen::VectorXd weights;
+    // Uniform weights do not depend on the positions: none to compute.
+    const bool uniform = kind == EdgeWeights::Uniform;
     for (int it = 0; it < iterations; ++it) {
         for (double step : steps) {
             MDN_FAULT_POINT();
-            // Uniform weights do not depend on the positions: none to compute.
-            const bool uniform = kind == EdgeWeights::Uniform;
             if (!uniform) edge_weights(mesh, current, kind, threads, weights);
             umbrella_step(mesh, current, uniform ? nullptr : &weights, step, fixed, threads, next);
             current.swap(next);
