@@ -43,8 +43,19 @@ set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-set(THREADS_PREFER_PTHREAD_FLAG ON)
-find_package(Threads REQUIRED)
+if(EMSCRIPTEN)
+  # WebAssembly's own exceptions (the library throws inside and catches at its C boundary):
+  # emscripten's JavaScript-based ones route every call under a cleanup through JavaScript.
+  add_compile_options(-fwasm-exceptions)
+  add_link_options(-fwasm-exceptions)
+  # WebAssembly (scripts/build_wasm.sh): one thread, no -pthread (that would need
+  # SharedArrayBuffer and cross-origin isolation in every page); the library's loops run on the
+  # calling thread (core/parallel.hpp: a thread that cannot start is not an error).
+  add_library(Threads::Threads INTERFACE IMPORTED)
+else()
+  set(THREADS_PREFER_PTHREAD_FLAG ON)
+  find_package(Threads REQUIRED)
+endif()
 if(MDN_WITH_CHOLMOD)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CHOLMOD REQUIRED IMPORTED_TARGET cholmod)
@@ -103,9 +114,28 @@ if(MDN_WITH_CHOLMOD)
   target_link_libraries(mdn_objects PUBLIC PkgConfig::CHOLMOD)
 endif()
 
-# Both packagings take the objects; neither links mdn_objects itself (that would add the
-# objects a second time).
+# Both packagings (the archive, the shared object) take the objects; neither links mdn_objects
+# itself (that would add the objects a second time).
 set(MDN_PRIVATE_DEPS Threads::Threads $<$<BOOL:${MDN_WITH_CHOLMOD}>:PkgConfig::CHOLMOD>)
+add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
+add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)
+# libmeshdenoise.a beside the shared library; MSVC's meshdenoise.lib is the DLL's import library.
+if(NOT MSVC)
+  set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
+endif()
+# On Windows a caller of the archive must not declare the functions dllimport (the header).
+target_compile_definitions(meshdenoise_static INTERFACE MDN_STATIC)
+target_link_libraries(meshdenoise_static PUBLIC ${MDN_PRIVATE_DEPS})
+
+if(EMSCRIPTEN)
+  # WebAssembly: the archive linked into the npm package's module (bindings/js), nothing else
+  # (no shared object, tools, tests or install rules: scripts/build_wasm.sh packs and tests it).
+  target_include_directories(meshdenoise_static PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  add_subdirectory(bindings/js)
+  return()
+endif()
+
+# The shared object (and its bundled copy), packaged from the same objects.
 add_library(meshdenoise SHARED $<TARGET_OBJECTS:mdn_objects>)
 add_library(meshdenoise::meshdenoise ALIAS meshdenoise)
 set(mdn_shared_targets meshdenoise)
@@ -145,16 +175,6 @@ foreach(target ${mdn_shared_targets})
   endif()
   target_link_libraries(${target} PRIVATE ${MDN_PRIVATE_DEPS})
 endforeach()
-
-add_library(meshdenoise_static STATIC $<TARGET_OBJECTS:mdn_objects>)
-add_library(meshdenoise::meshdenoise_static ALIAS meshdenoise_static)
-# libmeshdenoise.a beside the shared library; MSVC's meshdenoise.lib is the DLL's import library.
-if(NOT MSVC)
-  set_target_properties(meshdenoise_static PROPERTIES OUTPUT_NAME meshdenoise)
-endif()
-# On Windows a caller of the archive must not declare the functions dllimport (the header).
-target_compile_definitions(meshdenoise_static INTERFACE MDN_STATIC)
-target_link_libraries(meshdenoise_static PUBLIC ${MDN_PRIVATE_DEPS})
 
 foreach(target meshdenoise meshdenoise_static)
   target_include_directories(${target} PUBLIC
