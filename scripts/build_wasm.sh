@@ -2,8 +2,10 @@
 # Builds the library as WebAssembly with Debian's emscripten into the npm package
 # (bindings/js: an ES module, the .wasm, TypeScript declarations), tests it with Node.js's test
 # runner against the native CLI (MESHDENOISE_CLI, default build/src/tools/meshdenoise from
-# scripts/build.sh), checks the declarations with tsc, and packs it offline into
-# dist/meshdenoise-VERSION.tgz. Prints the sizes. As root it installs the Debian packages it
+# scripts/build.sh), checks the declarations with tsc, runs the demo page's tests (web/: its
+# mesh files, and the page in Debian's headless Chromium denoising the Fandisk, which needs
+# scripts/fetch_data.sh), and packs the package offline into dist/meshdenoise-VERSION.tgz.
+# Prints the sizes. As root it installs the Debian packages it
 # needs; otherwise it prints the apt-get command. Exits non-zero on any failure.
 # Usage: scripts/build_wasm.sh [--no-test]
 set -euo pipefail
@@ -33,7 +35,7 @@ fi
 rm -rf "$package"
 mkdir -p "$package"
 cp -r "$root/bindings/js/package.json" "$root/bindings/js/README.md" "$root/bindings/js/index.d.ts" \
-      "$root/bindings/js/src" "$root/bindings/js/test" "$package/"
+      "$root/bindings/js/example.mjs" "$root/bindings/js/src" "$root/bindings/js/test" "$package/"
 cp "$root/LICENSE" "$package/"
 mkdir -p "$package/src/wasm"
 cp "$build/bindings/js/wasm/meshdenoise.mjs" "$build/bindings/js/wasm/meshdenoise.wasm" "$package/src/wasm/"
@@ -48,6 +50,14 @@ if [ "$run_tests" -eq 1 ]; then
     exit 1
   fi
   (cd "$package" && npm test --silent)
+  # The package README's example is example.mjs, which runs importing the package by its name
+  # (a package may import itself).
+  sed -n '/^<!-- js-example -->$/,/^<!-- \/js-example -->$/p' "$root/bindings/js/README.md" |
+    sed '1,2d;$d' | sed '$d' | diff -u "$root/bindings/js/example.mjs" - ||
+    { echo "bindings/js/README.md's example differs from bindings/js/example.mjs" >&2; exit 1; }
+  (cd "$package" && node example.mjs)
+  # The demo takes the package from build-wasm/package (a file: dependency, linked offline).
+  (cd "$root/web" && npm install --offline --no-package-lock --no-audit --no-fund --silent && npm test --silent)
 fi
 
 mkdir -p "$root/dist"

@@ -10,7 +10,9 @@
 #  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
 #  6. shipping: the Windows cross build (mingw-w64), its tests under wine and the MSVC package
 #     with its consumer (scripts/cross_windows.sh --package), the Linux arm64 cross build and its
-#     tests under qemu-user (scripts/cross_arm64.sh), the ABI against its baseline (scripts/check_abi.sh), the Debian
+#     tests under qemu-user (scripts/cross_arm64.sh), the WebAssembly build with its npm package's
+#     tests in Node.js and the demo page's in headless Chromium (scripts/build_wasm.sh), the ABI
+#     against its baseline (scripts/check_abi.sh), the Debian
 #     packages built, installed with apt-get and consumed from /usr, the machine left as found
 #     (tests/packaging/test_install_leaves_machine.sh, scripts/build_deb.sh --install-test;
 #     root);
@@ -30,6 +32,7 @@ if [ "$status" -eq 0 ]; then
   echo "sanitizers, valgrind and fuzzing: clean"
   "$root/scripts/cross_windows.sh" --package
   "$root/scripts/cross_arm64.sh"
+  "$root/scripts/build_wasm.sh"
   "$root/scripts/check_abi.sh"
   if [ "$(id -u)" -eq 0 ]; then
     "$root/tests/packaging/test_install_leaves_machine.sh"
