@@ -102,7 +102,7 @@ try {
   console.log(`- meshdenoise.wasm: ${wasm.length} bytes, ${gzipSync(wasm, { level: 9 }).length} gzipped; `
     + `the JavaScript of the module ${glue} bytes.`);
   console.log(`- Input: the Fandisk (${noisy.positions.length / 3} vertices) with 0.2 mean edges of Gaussian noise; `
-    + `each figure the best of ${repeat} runs of mdn_denoise, in milliseconds (native: the CLI's \`seconds\`).\n`);
+    + `each figure the best of ${repeat} runs of mdn_denoise, in milliseconds (native: the CLI's \`seconds\`, printed to 0.1 ms).\n`);
   console.log(`| method | native (${kernels.replace('kernels ', '')}) | native (baseline) | Node.js | Chromium | Node.js / native | Chromium / native |`);
   console.log('|---|---|---|---|---|---|---|');
   for (const method of methods) {
