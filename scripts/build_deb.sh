@@ -11,19 +11,52 @@
 # Usage: scripts/build_deb.sh                 build the packages
 #        scripts/build_deb.sh --install-test  also apt-get install them, run the install-consumer
 #                                             test against /usr, then remove them (root only)
+#        scripts/build_deb.sh --arch arm64    the packages for Linux on arm64, cross-built with
+#                                             gcc-aarch64-linux-gnu into build-deb-arm64/ (OpenMesh
+#                                             from Debian's source package; the man page written
+#                                             by the CLI under qemu-user); tested by
+#                                             tests/packaging/test_arm64_debs.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=$root/build-deb dist=$root/dist
-stage=$build/stage
+dist=$root/dist
+install_test=0 cross=""
+while [ $# -gt 0 ]; do
+  case $1 in
+    --install-test) install_test=1 ;;
+    --arch) cross=$2; shift ;;
+    *) echo "usage: $0 [--install-test] [--arch arm64]" >&2; exit 2 ;;
+  esac
+  shift
+done
 for tool in dpkg-deb dpkg-shlibdeps fakeroot; do
   command -v "$tool" >/dev/null && continue
   [ "$(id -u)" -eq 0 ] || { echo "build_deb: needs dpkg-dev and fakeroot (apt-get install dpkg-dev fakeroot)" >&2; exit 1; }
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends dpkg-dev fakeroot >/dev/null
 done
-arch=$(dpkg --print-architecture) multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+configure=() shlib_paths=() strip=strip
+if [ -z "$cross" ] || [ "$cross" = "$(dpkg --print-architecture)" ]; then
+  build=$root/build-deb
+  arch=$(dpkg --print-architecture) multiarch=$(dpkg-architecture -qDEB_HOST_MULTIARCH)
+elif [ "$cross" = arm64 ]; then
+  [ "$install_test" -eq 0 ] || { echo "build_deb: --install-test installs on this machine: not for arm64" >&2; exit 2; }
+  build=$root/build-deb-arm64
+  arch=arm64 multiarch=aarch64-linux-gnu strip=aarch64-linux-gnu-strip
+  "$root/scripts/install_deps.sh" arm64
+  toolchain=$root/cmake/$multiarch.cmake
+  openmesh=$build/openmesh
+  "$root/scripts/cross_source.sh" openmesh "$toolchain" "$openmesh" -DBUILD_APPS=OFF
+  configure=(-DCMAKE_TOOLCHAIN_FILE="$toolchain" -DOpenMesh_DIR="$openmesh/prefix/lib/cmake/OpenMesh"
+             -DCMAKE_BUILD_RPATH="$openmesh/prefix/lib"
+             "-DCMAKE_CROSSCOMPILING_EMULATOR=qemu-aarch64;-L;/usr/$multiarch")
+  # The cross toolchain's libraries (their shlibs files name the arm64 packages) and OpenMesh's.
+  shlib_paths=(-l"/usr/$multiarch/lib" -l"$openmesh/prefix/lib")
+else
+  echo "build_deb: --arch $cross: only arm64 can be cross-built" >&2; exit 2
+fi
+stage=$build/stage
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX=/usr \
-      -DCMAKE_INSTALL_LIBDIR="lib/$multiarch" -DMDN_BUILD_TESTS=OFF >/dev/null
+      -DCMAKE_INSTALL_LIBDIR="lib/$multiarch" -DMDN_BUILD_TESTS=OFF "${configure[@]}" >/dev/null
 targets=(meshdenoise meshdenoise_static meshdenoise_io meshdenoise_cli meshdenoise_man_page)
 # The API reference (Doxygen) goes into the -dev package where doxygen is installed.
 if grep -q '^MDN_DOXYGEN:FILEPATH=/' "$build/CMakeCache.txt"; then targets+=(api_docs); fi
@@ -46,18 +79,27 @@ install_component meshdenoise-tools tools
 dev_doc=$stage/libmeshdenoise-dev/usr/share/doc
 mv "$dev_doc/meshdenoise" "$dev_doc/libmeshdenoise-dev" && rm "$dev_doc/libmeshdenoise-dev/LICENSE"
 gzip -9n "$stage/meshdenoise-tools/usr/share/man/man1/meshdenoise.1"
-strip --strip-unneeded "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version" \
+"$strip" --strip-unneeded "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise.so.$version" \
       "$stage/libmeshdenoise0/usr/lib/$multiarch/libmeshdenoise-io.so.$version" \
       "$stage/meshdenoise-tools/usr/bin/meshdenoise"
 
 # Dependencies of the binaries: dpkg-shlibdeps reads a debian/control and, for our own
-# library (not installed from a package), a shlibs.local line.
+# library (not installed from a package), a shlibs.local line; a cross build also names the
+# package of the OpenMesh built from source (Debian's libopenmesh1, as on the build machine) and
+# runs dpkg-shlibdeps for the target (whose packages come back as NAME:arm64 or, from the cross
+# toolchain's symbols files, NAME-arm64-cross: both are Debian's NAME on the target).
 mkdir -p "$build/debian"
 printf 'Source: meshdenoise\n\nPackage: meshdenoise-tools\nArchitecture: any\n' >"$build/debian/control"
 printf 'libmeshdenoise 0 libmeshdenoise0 (>= %s)\n' "$version" >"$build/debian/shlibs.local"
+shlib_environment=()
+if [ "$arch" != "$(dpkg --print-architecture)" ]; then
+  echo "libOpenMeshCore 9.0 libopenmesh1 (>= 9.0)" >>"$build/debian/shlibs.local"
+  shlib_environment=(DEB_HOST_ARCH="$arch" DEB_HOST_MULTIARCH="$multiarch" DEB_HOST_GNU_TYPE="$multiarch")
+fi
 depends() { # depends BINARY... : the Depends line of those binaries
-  (cd "$build" && dpkg-shlibdeps -O -l"$stage/libmeshdenoise0/usr/lib/$multiarch" "$@" 2>/dev/null) |
-    sed -n 's/^shlibs:Depends=//p'
+  (cd "$build" && env "${shlib_environment[@]}" dpkg-shlibdeps -O -l"$stage/libmeshdenoise0/usr/lib/$multiarch" \
+     "${shlib_paths[@]}" "$@" 2>/dev/null) |
+    sed -n "/^shlibs:Depends=/{s/^shlibs:Depends=//; s/:$arch\b//g; s/-$arch-cross\b//g; p}"
 }
 
 package() { # package NAME SECTION DEPENDS SUMMARY DESCRIPTION
@@ -128,7 +170,10 @@ package meshdenoise-tools graphics "$(depends "$stage/meshdenoise-tools/usr/bin/
   "mesh denoising library (gradient-field NLM): command-line tool" \
   "$about This package holds the meshdenoise command (OBJ, OFF, PLY, STL) and its manual."
 
-[ "${1:-}" = "--install-test" ] || exit 0
+if [ "$arch" = arm64 ]; then
+  "$root/tests/packaging/test_arm64_debs.sh" "$dist" "$openmesh/prefix/lib" "$build/test"
+fi
+[ "$install_test" -eq 1 ] || exit 0
 [ "$(id -u)" -eq 0 ] || { echo "build_deb: --install-test installs packages: run as root" >&2; exit 1; }
 packages=(libmeshdenoise0 libmeshdenoise-dev meshdenoise-tools)
 # The machine is left as found: packages of meshdenoise that are already installed (a user's

@@ -3,7 +3,7 @@
 # meshdenoise.dll with its import library, the static archive, the C example and the cmocka
 # tests (no tools: they need OpenMesh). Where wine is installed, runs the test suite of the cross
 # build under it: the C example, the cmocka tests, the DLL's exports. Debian has no cmocka for
-# MinGW: scripts/cross_cmocka.sh builds it from Debian's source package. As root it installs
+# MinGW: scripts/cross_source.sh builds it from Debian's source package. As root it installs
 # the Debian packages it needs; otherwise it prints the apt-get command. Exits non-zero on any
 # failure.
 # --package: also the zip for MSVC users, dist/meshdenoise-VERSION-windows-x64.zip: the headers,
@@ -51,7 +51,8 @@ fi
 # ---- cmocka for MinGW, from Debian's source package ----------------------------------------------
 cmocka=$build/cmocka
 if [ ! -f "$cmocka/prefix/lib/cmake/cmocka/cmocka-config.cmake" ]; then
-  "$root/scripts/cross_cmocka.sh" "$root/cmake/mingw-w64.cmake" "$cmocka"
+  "$root/scripts/cross_source.sh" cmocka "$root/cmake/mingw-w64.cmake" "$cmocka" \
+    -DWITH_EXAMPLES=OFF -DUNIT_TESTING=OFF
   # cmocka 1.1.5's cmocka-config.cmake names the import library cmocka.dll.a; its build writes
   # libcmocka.dll.a.
   cp "$cmocka/prefix/lib/libcmocka.dll.a" "$cmocka/prefix/lib/cmocka.dll.a"

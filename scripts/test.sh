@@ -9,13 +9,13 @@
 #  4. ThreadSanitizer over the concurrency tests (scripts/tsan.sh);
 #  5. bounded libFuzzer runs: the C API 60 s, each file reader 15 s (scripts/fuzz.sh);
 #  6. shipping: the Windows cross build (mingw-w64), its tests under wine and the MSVC package
-#     with its consumer (scripts/cross_windows.sh --package), the Linux arm64 cross build and its
-#     tests under qemu-user (scripts/cross_arm64.sh), the WebAssembly build with its npm package's
-#     tests in Node.js and the demo page's in headless Chromium (scripts/build_wasm.sh), the ABI
-#     against its baseline (scripts/check_abi.sh), the Debian
-#     packages built, installed with apt-get and consumed from /usr, the machine left as found
-#     (tests/packaging/test_install_leaves_machine.sh, scripts/build_deb.sh --install-test;
-#     root);
+#     with its consumer (scripts/cross_windows.sh --package); the Linux arm64 cross build, its
+#     tests and its Debian packages' under qemu-user (scripts/cross_arm64.sh --package); the
+#     WebAssembly build with its npm package's tests in Node.js and the demo page's in headless
+#     Chromium (scripts/build_wasm.sh); the ABI against its baseline (scripts/check_abi.sh); the
+#     Debian packages built, installed with apt-get and consumed from /usr, the machine left as
+#     found (tests/packaging/test_install_leaves_machine.sh, scripts/build_deb.sh
+#     --install-test; root);
 # then prints CTest's summary last.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -31,7 +31,7 @@ if [ "$status" -eq 0 ]; then
   "$root/scripts/fuzz.sh"
   echo "sanitizers, valgrind and fuzzing: clean"
   "$root/scripts/cross_windows.sh" --package
-  "$root/scripts/cross_arm64.sh"
+  "$root/scripts/cross_arm64.sh" --package
   "$root/scripts/build_wasm.sh"
   "$root/scripts/check_abi.sh"
   if [ "$(id -u)" -eq 0 ]; then

@@ -25,9 +25,14 @@ if(NOT "${CMAKE_INSTALL_FULL_LIBDIR}" IN_LIST CMAKE_PLATFORM_IMPLICIT_LINK_DIREC
 endif()
 install(TARGETS meshdenoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
-# The man page is the CLI's own --man-page: the options and the library's parameter table.
+# The man page is the CLI's own --man-page: the options and the library's parameter table (in a
+# cross build the CLI runs through the emulator, e.g. qemu-user for the arm64 packages).
+set(mdn_run_cli $<TARGET_FILE:meshdenoise_cli>)
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set(mdn_run_cli ${CMAKE_CROSSCOMPILING_EMULATOR} ${mdn_run_cli})
+endif()
 add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1
-  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:meshdenoise_cli>;--man-page"
+  COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${mdn_run_cli};--man-page"
           -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/meshdenoise.1
           -P ${PROJECT_SOURCE_DIR}/cmake/write_command_output.cmake
   DEPENDS meshdenoise_cli ${PROJECT_SOURCE_DIR}/cmake/write_command_output.cmake
