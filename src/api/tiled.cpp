@@ -17,7 +17,8 @@ namespace {
 constexpr double kRoundReach = 2.0;
 // The descriptor's data: two rings around the face's corners.
 constexpr double kPatchRings = 2.0;
-// Where the Poisson solve's coupling to the held rim has died down (bench/results/tiles.md).
+// The least halo: where the Poisson solve's coupling to the held rim has died down
+// (bench/results/tiles.md).
 constexpr double kSolveMargin = 4.0;
 // The parameters in mean edge lengths.
 constexpr const char *kLengths[] = {"search_radius", "patch_radius", "spread_floor"};
@@ -85,11 +86,11 @@ int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vecto
 
 } // namespace
 
-double halo_width_for(const ParamSet &params, int rounds) {
+double halo_width_for(const ParamSet &params) {
     const gradient_nlm::Options &o = options_of(params);
-    double per_round = o.search_radius + kRoundReach;
-    if (o.patch_similarity) per_round += o.patch_radius + kPatchRings;
-    return rounds * per_round + o.domain_smoothing + kSolveMargin;
+    double first_round = o.search_radius + kRoundReach;
+    if (o.patch_similarity) first_round += o.patch_radius + kPatchRings;
+    return std::max(first_round + o.domain_smoothing, kSolveMargin);
 }
 
 TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
@@ -116,11 +117,11 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
     if (plan.rounds == 0) {
         const std::size_t middle = count / 2;
         const Tile probe =
-            builder.build(cores[middle], cores[middle + 1], halo_width_for(params, 1) * mean_edge);
+            builder.build(cores[middle], cores[middle + 1], halo_width_for(params) * mean_edge);
         const double scale = tile_facts(mesh, probe, options, weights, mean_edge).length_scale;
         plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
     }
-    plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params, plan.rounds);
+    plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params);
     if (options.shape == gradient_nlm::Shape::Auto && !(options.noise_level > 0.0) &&
         mean_edge > 0.0)
         plan.noise_level = estimate_noise_sigma(mesh, mesh.positions, 1) / mean_edge;

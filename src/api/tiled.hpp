@@ -26,20 +26,22 @@ struct TilePlan {
     double noise_level = 0.0;
 };
 
-// The halo a run with params needs, in mean edge lengths, for `rounds` rounds: per round the
-// filter reads faces within search_radius (plus patch_radius and the descriptor's two rings
-// with patch_similarity), whose gradients and frame normals reach two more edges; the first
-// round's domain smoothing one edge per step; the Poisson solve couples the whole tile, but
-// its barycenter constraints damp that within a few edges (kSolveMargin, measured:
-// bench/results/tiles.md).
-double halo_width_for(const ParamSet &params, int rounds);
+// The halo a run with params needs, in mean edge lengths: what the first round reads (its
+// search window, search_radius, whose faces' gradients and frame normals reach two more edges;
+// with patch_similarity also patch_radius and the descriptor's two rings) and its domain
+// smoothing (one edge per step), at least the margin where the Poisson solve's coupling to the
+// held rim has died down. Later rounds reach further in principle, but each moves the surface
+// far less than the first, and measured, a wider halo no longer brings a tile closer to the
+// whole-mesh run (bench/halo_reach.py on training meshes: bench/results/halo_reach.md; the
+// difference that remains has other causes, docs/scale.md "Tiles").
+double halo_width_for(const ParamSet &params);
 
 // Plans the tiles of mesh (gradient-nlm only: MDN_ERROR_INVALID_ARGUMENT otherwise) with at
-// most tile_vertices core vertices each. halo_width: in mean edge lengths, 0 = halo_width_for
-// the planned rounds. weights: the caller's vertex weights in internal order, or empty. An
-// adaptive run (iterations 0) of more than one tile is given a fixed round count: the count
-// the adaptive rule chooses on the middle tile (a calibration run, reported to progress), so
-// that all tiles stop together. The domain smoothing's stop (domain_until_unfolded) is decided
+// most tile_vertices core vertices each. halo_width: in mean edge lengths, 0 = halo_width_for.
+// weights: the caller's vertex weights in internal order, or empty. An adaptive run
+// (iterations 0) of more than one tile is given a fixed round count: the count the adaptive
+// rule chooses on the middle tile (a calibration run, reported to progress), so that all tiles
+// stop together. The domain smoothing's stop (domain_until_unfolded) is decided
 // for the whole mesh from the fold checks of every tile's core faces.
 TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
                     int tile_vertices, double halo_width, Progress &progress);
