@@ -91,8 +91,9 @@ export class Denoiser {
   close(): Promise<void>;
 }
 
-/** The library on the calling thread (synchronous calls that block it). */
+/** The library on the calling thread (synchronous calls that block it); made by load(). */
 export class Library {
+  private constructor();
   version(): string;
   isa(): string;
   methods(): string[];

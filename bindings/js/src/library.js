@@ -118,7 +118,7 @@ export class Library {
           this.check(this.m._mdn_params_bounds(params, cname, scratch, scratch + 8));
           const [min, max] = this.heap(Float64Array, scratch, 2);
           this.check(this.m._mdn_params_default(params, cname, scratch));
-          let defaultValue = this.heap(Float64Array, scratch, 1)[0];
+          const defaultValue = this.heap(Float64Array, scratch, 1)[0];
           const entry = { name, type, default: defaultValue, min, max,
                           description: this.text(this.m._mdn_params_description(params, cname)) };
           if (type === 'choice') {

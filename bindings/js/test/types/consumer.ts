@@ -1,6 +1,6 @@
 // Compiled by scripts/build_wasm.sh with tsc --strict --noEmit: the declarations (index.d.ts)
 // describe a typical use, and what they forbid stays forbidden.
-import { CancelledError, Denoiser, MeshdenoiseError, denoise, load, parameters } from '../../index.js';
+import { CancelledError, Denoiser, Library, MeshdenoiseError, denoise, load, parameters } from '../../index.js';
 import type { Parameter, StatusName } from '../../index.js';
 
 export async function typical(positions: Float32Array, triangles: Uint32Array): Promise<Float32Array> {
@@ -23,6 +23,8 @@ export async function typical(positions: Float32Array, triangles: Uint32Array): 
   const library = await load();
   const same: Float64Array = library.denoise(new Float64Array(9), new Uint32Array(3), { cancelled: () => false });
   void same;
+  // @ts-expect-error: a Library comes from load()
+  void new Library();
   // @ts-expect-error: triangles are a Uint32Array
   await denoise(positions, [0, 1, 2]);
   // @ts-expect-error: onProgress takes (fraction, stage)
