@@ -2,14 +2,14 @@
 // out, errors carrying the C status of the same bad input, progress and cancelling.
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { test } from 'node:test';
+import { after, test } from 'node:test';
 import * as meshdenoise from '../src/index.js';
 import { CancelledError, Denoiser, InvalidArgumentError, InvalidMeshError, MeshdenoiseError } from '../src/index.js';
 import { cli, noisyShape } from './helpers.js';
 
 const skip = cli ? false : 'MESHDENOISE_CLI (the native CLI) is not set';
 const denoiser = new Denoiser();
-test.after(() => denoiser.close());
+after(() => denoiser.close());
 
 // A 20 x 20 grid with a deterministic bump pattern (no CLI needed).
 function grid(n = 20) {

@@ -2,13 +2,13 @@
 // weights and the noise estimate, within 1e-6 of the bounding box's diagonal (the native run on
 // one thread with the baseline kernels; libm and rounding may differ in the last bits).
 import assert from 'node:assert/strict';
-import { test } from 'node:test';
+import { after, test } from 'node:test';
 import { Denoiser } from '../src/index.js';
 import { cli, diagonal, largestDistance, nativeDenoise, noisyShape } from './helpers.js';
 
 const skip = cli ? false : 'MESHDENOISE_CLI (the native CLI) is not set';
 const denoiser = new Denoiser();
-test.after(() => denoiser.close());
+after(() => denoiser.close());
 
 const CASES = [
   ['box', 'gradient-nlm', {}],
