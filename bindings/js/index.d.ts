@@ -13,18 +13,19 @@ export type StatusName =
   | 'MDN_ERROR_CANCELLED'
   | 'MDN_ERROR_INTERNAL';
 
-/** A failed call: the C status's name and code, the library's message. */
+/** A failed call: the C status's name and code (each subclass has its own; the base class
+ * takes a code, default 6), the library's message. */
 export class MeshdenoiseError extends Error {
-  constructor(message: string, status?: StatusName, code?: number);
+  constructor(message: string, code?: number);
   readonly status: StatusName;
   readonly code: number;
 }
-export class InvalidArgumentError extends MeshdenoiseError {}
-export class InvalidMeshError extends MeshdenoiseError {}
-export class OutOfMemoryError extends MeshdenoiseError {}
-export class NumericalError extends MeshdenoiseError {}
-export class CancelledError extends MeshdenoiseError {}
-export class InternalError extends MeshdenoiseError {}
+export class InvalidArgumentError extends MeshdenoiseError { constructor(message: string); }
+export class InvalidMeshError extends MeshdenoiseError { constructor(message: string); }
+export class OutOfMemoryError extends MeshdenoiseError { constructor(message: string); }
+export class NumericalError extends MeshdenoiseError { constructor(message: string); }
+export class CancelledError extends MeshdenoiseError { constructor(message: string); }
+export class InternalError extends MeshdenoiseError { constructor(message: string); }
 
 export type MethodName = 'gradient-nlm' | 'bilateral' | 'vertex-nlm' | 'taubin' | 'laplacian';
 

@@ -14,9 +14,11 @@ export * from './errors.js';
 export { load, Library } from './library.js';
 
 const isNode = typeof process !== 'undefined' && !!(process.versions && process.versions.node);
+// Whether an abort can reach a running library through a shared flag (see above).
+const sharedCancel = typeof SharedArrayBuffer === 'function' && (isNode || globalThis.crossOriginIsolated === true);
 
 function cancelledError(message = 'cancelled: the AbortSignal was aborted') {
-  return new CancelledError(message, 'MDN_ERROR_CANCELLED', 5);
+  return new CancelledError(message);
 }
 
 async function startWorker() {
@@ -82,7 +84,7 @@ export class Denoiser {
     if (this.worker !== worker) return;
     this.worker = null;
     for (const request of this.pending.values()) {
-      request.reject(new InternalError(`meshdenoise worker lost: ${error.message}`, 'MDN_ERROR_INTERNAL', 6));
+      request.reject(new InternalError(`meshdenoise worker lost: ${error.message}`));
     }
     this.pending.clear();
   }
@@ -91,11 +93,9 @@ export class Denoiser {
   request(op, args, { onProgress, signal } = {}) {
     const run = async () => {
       if (signal && signal.aborted) throw cancelledError();
-      const connection = this.connect();
-      const worker = await connection;
+      const worker = await this.connect();
       const id = this.nextId++;
-      const shared = typeof SharedArrayBuffer === 'function' && (isNode || globalThis.crossOriginIsolated);
-      const cancel = shared && !this.terminateOnAbort ? new Int32Array(new SharedArrayBuffer(4)) : null;
+      const cancel = sharedCancel && !this.terminateOnAbort ? new Int32Array(new SharedArrayBuffer(4)) : null;
       return new Promise((resolve, reject) => {
         const finish = () => { if (signal) signal.removeEventListener('abort', abort); if (this.pending.size === 0) worker.hold(false); };
         const abort = () => {

@@ -3,7 +3,7 @@
 // weights, the noise estimate). Every call copies its inputs into the module's memory and frees
 // them before returning, whatever happens; a result is a new array. The package's denoise()
 // runs this inside a worker (src/worker.js); `load()` gives it to callers that run their own.
-import { errorFor, InvalidArgumentError, INVALID_ARGUMENT } from './errors.js';
+import { errorFor, InvalidArgumentError, OutOfMemoryError } from './errors.js';
 import { instantiate } from './module.js';
 
 const FLOAT32 = 0; // mdn_scalar
@@ -11,8 +11,8 @@ const FLOAT64 = 1;
 const UINT32 = 0; // mdn_index
 const PARAM_TYPES = ['int', 'real', 'choice']; // mdn_param_type, by value
 
-function argumentError(message) {
-  return new InvalidArgumentError(message, 'MDN_ERROR_INVALID_ARGUMENT', INVALID_ARGUMENT);
+function scalarOf(positions) {
+  return positions instanceof Float32Array ? FLOAT32 : FLOAT64;
 }
 
 function isFloatArray(array) {
@@ -31,7 +31,7 @@ export class Library {
   // ---- memory ----
   alloc(bytes) {
     const pointer = this.m._malloc(Math.max(bytes, 8));
-    if (!pointer) throw errorFor(3, `cannot allocate ${bytes} bytes in the module's memory`);
+    if (!pointer) throw new OutOfMemoryError(`cannot allocate ${bytes} bytes in the module's memory`);
     return pointer;
   }
   // Views are made at each use: a growing memory detaches the old ones.
@@ -84,7 +84,7 @@ export class Library {
   }
   methodId(method) {
     if (method === undefined || method === null) return this.m._mdn_default_method();
-    if (typeof method !== 'string') throw argumentError(`method must be a name, got ${typeof method}`);
+    if (typeof method !== 'string') throw new InvalidArgumentError(`method must be a name, got ${typeof method}`);
     return this.withScratch((scratch, own) => {
       this.check(this.m._mdn_method_from_name(own(this.string(method)), scratch));
       return this.heap(Int32Array, scratch, 1)[0];
@@ -158,11 +158,11 @@ export class Library {
       this.check(this.m._mdn_params_set_choice(params, cname, own(this.string(value))));
     } else if (type === 'int' || type === 'choice') {
       if (!Number.isInteger(value) && typeof value !== 'bigint') {
-        throw argumentError(`parameter "${name}" takes an integer${type === 'choice' ? ' or an option name' : ''}, got ${String(value)}`);
+        throw new InvalidArgumentError(`parameter "${name}" takes an integer${type === 'choice' ? ' or an option name' : ''}, got ${String(value)}`);
       }
       this.check(this.m._mdn_params_set_int(params, cname, BigInt(value)));
     } else {
-      if (typeof value !== 'number') throw argumentError(`parameter "${name}" takes a number, got ${typeof value}`);
+      if (typeof value !== 'number') throw new InvalidArgumentError(`parameter "${name}" takes a number, got ${typeof value}`);
       this.check(this.m._mdn_params_set_double(params, cname, value));
     }
   }
@@ -171,23 +171,23 @@ export class Library {
       this.check(this.m._mdn_params_apply_preset(params, own(this.string(String(options.preset)))));
     }
     const values = options.params || {};
-    if (typeof values !== 'object') throw argumentError('params must be an object of name: value');
+    if (typeof values !== 'object') throw new InvalidArgumentError('params must be an object of name: value');
     for (const [name, value] of Object.entries(values)) this.setParameter(params, name, value, own);
   }
 
   // ---- meshes ----
   // Copies the arrays into a new mdn_mesh (positions of either float type, uint32 triangles).
   createMesh(positions, triangles, own) {
-    if (!isFloatArray(positions)) throw argumentError('positions must be a Float32Array or Float64Array');
-    if (!(triangles instanceof Uint32Array)) throw argumentError('triangles must be a Uint32Array');
-    if (positions.length % 3 !== 0) throw argumentError(`positions has ${positions.length} numbers, not a multiple of 3 (x, y, z per vertex)`);
-    if (triangles.length % 3 !== 0) throw argumentError(`triangles has ${triangles.length} indices, not a multiple of 3`);
+    if (!isFloatArray(positions)) throw new InvalidArgumentError('positions must be a Float32Array or Float64Array');
+    if (!(triangles instanceof Uint32Array)) throw new InvalidArgumentError('triangles must be a Uint32Array');
+    if (positions.length % 3 !== 0) throw new InvalidArgumentError(`positions has ${positions.length} numbers, not a multiple of 3 (x, y, z per vertex)`);
+    if (triangles.length % 3 !== 0) throw new InvalidArgumentError(`triangles has ${triangles.length} indices, not a multiple of 3`);
     const xyz = own(this.alloc(positions.byteLength));
     this.heap(positions.constructor, xyz, positions.length).set(positions);
     const indices = own(this.alloc(triangles.byteLength));
     this.heap(Uint32Array, indices, triangles.length).set(triangles);
     return this.withScratch((scratch) => {
-      this.check(this.m._mdn_mesh_create_strided(xyz, positions instanceof Float32Array ? FLOAT32 : FLOAT64, 0,
+      this.check(this.m._mdn_mesh_create_strided(xyz, scalarOf(positions), 0,
         positions.length / 3, indices, UINT32, 0, triangles.length / 3, scratch));
       return this.heap(Uint32Array, scratch, 1)[0];
     });
@@ -232,7 +232,7 @@ export class Library {
   /** Denoised copies of positions (the input's type); see the package's denoise(). Extra option
    * `cancelled`: a function polled at each progress report, true to stop. */
   denoise(positions, triangles, options = {}) {
-    if (this.job) throw argumentError('this library instance is already denoising (a call from onProgress?)');
+    if (this.job) throw new InvalidArgumentError('this library instance is already denoising (a call from onProgress?)');
     return this.withParams(options.method, (params) =>
       this.withMesh(positions, triangles, (mesh, scratch, own) => {
         this.configure(params, options, own);
@@ -253,7 +253,7 @@ export class Library {
         if (job.error) throw job.error;
         this.check(code);
         const out = own(this.alloc(positions.byteLength));
-        this.check(this.m._mdn_mesh_get_vertices_strided(mesh, out, positions instanceof Float32Array ? FLOAT32 : FLOAT64,
+        this.check(this.m._mdn_mesh_get_vertices_strided(mesh, out, scalarOf(positions),
           0, positions.length / 3));
         return this.heap(positions.constructor, out, positions.length).slice();
       }));

@@ -94,6 +94,19 @@ test('bad input fails with the C status and message', async () => {
   assert.ok((await denoiser.denoise(positions, triangles, { method: 'laplacian' })) instanceof Float64Array);
 });
 
+test('each error class carries its own C status', () => {
+  const cases = [[InvalidArgumentError, 1], [InvalidMeshError, 2], [meshdenoise.OutOfMemoryError, 3],
+    [meshdenoise.NumericalError, 4], [CancelledError, 5], [meshdenoise.InternalError, 6]];
+  for (const [Type, code] of cases) {
+    const error = new Type('why');
+    assert.ok(error instanceof MeshdenoiseError && error instanceof Error);
+    assert.deepEqual([error.code, error.name, error.message], [code, Type.name, 'why']);
+    assert.match(error.status, /^MDN_ERROR_[A-Z_]+$/);
+  }
+  assert.equal(new CancelledError('x').status, 'MDN_ERROR_CANCELLED');
+  assert.equal(new MeshdenoiseError('x').status, 'MDN_ERROR_INTERNAL');
+});
+
 test('progress: fractions in [0, 1], non-decreasing, ending at 1, with stage names', async () => {
   const { positions, triangles } = grid(30);
   const reports = [];
