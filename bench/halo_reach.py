@@ -24,18 +24,8 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "bindings", "python"))
-
-
-def training_meshes():
-    path = os.path.join(ROOT, "bench", "fusion", "training_meshes.txt")
-    with open(path) as listing:
-        return [line.split()[0] for line in listing if line.strip() and not line.startswith("#")]
-
-
-def mean_edge(vertices, triangles):
-    edges = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
-    edges = np.unique(np.sort(edges, axis=1), axis=0)
-    return float(np.linalg.norm(vertices[edges[:, 0]] - vertices[edges[:, 1]], axis=1).mean())
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from train_fusion import LIST, read_list  # noqa: E402
 
 
 def main():
@@ -54,7 +44,7 @@ def main():
     import meshdenoise
     from meshdenoise import meshio
 
-    allowed = set(training_meshes())
+    allowed = {name for names in read_list(LIST).values() for name in names}
     os.makedirs(args.work, exist_ok=True)
     cli = os.path.join(args.tools, "meshdenoise")
     commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
@@ -80,7 +70,8 @@ def main():
         whole_seconds = time.perf_counter() - start
         noisy, triangles = meshio.read_mesh(noisy_path)
         whole, _ = meshio.read_mesh(whole_path)
-        unit = mean_edge(noisy, triangles)
+        with meshdenoise.Mesh(noisy, triangles) as mesh:
+            unit = mesh.mean_edge_length()
         print("### %s: %d vertices (subdivided %d times)\n" % (name, len(noisy), levels))
         print("Whole-mesh run (the CLI, including its file I/O): %.1f s.\n" % whole_seconds)
         print("| halo (mean edges) | tiles | vertices added | mean diff | p99.9 diff | max diff | tiled s |")
