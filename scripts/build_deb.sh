@@ -171,7 +171,7 @@ package meshdenoise-tools graphics "$(depends "$stage/meshdenoise-tools/usr/bin/
   "$about This package holds the meshdenoise command (OBJ, OFF, PLY, STL) and its manual."
 
 if [ "$arch" = arm64 ]; then
-  "$root/tests/packaging/test_arm64_debs.sh" "$dist" "$openmesh/prefix/lib" "$build/test"
+  "$root/tests/packaging/test_arm64_debs.sh" "$version" "$dist" "$openmesh/prefix/lib" "$build/test"
 fi
 [ "$install_test" -eq 1 ] || exit 0
 [ "$(id -u)" -eq 0 ] || { echo "build_deb: --install-test installs packages: run as root" >&2; exit 1; }

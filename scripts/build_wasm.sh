@@ -25,8 +25,7 @@ emcmake cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$build" -j"$(nproc)"
 
 # The package: the sources of bindings/js, the module built above, the licence.
-version=$(sed -n 's/^#define MDN_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
-          "$root/include/meshdenoise/meshdenoise.h" | paste -sd.)
+version=$("$root/scripts/header_version.sh")
 declared=$(node -p "require('$root/bindings/js/package.json').version")
 if [ "$declared" != "$version" ]; then
   echo "bindings/js/package.json says version $declared, the header $version" >&2

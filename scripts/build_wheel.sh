@@ -72,8 +72,7 @@ PIP_NO_INDEX=1 PIP_DISABLE_PIP_VERSION_CHECK=1 PYTHONDONTWRITEBYTECODE=1 \
   "$python" -m pip wheel --no-deps --no-build-isolation -q -w "$dist" "$stage"
 version=$(sed -n 's/^version = "\(.*\)"/\1/p' "$source/pyproject.toml")
 # One version (docs/compatibility.md): the package's is the header's.
-header_version=$(sed -n 's/^#define MDN_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
-                   "$root/include/meshdenoise/meshdenoise.h" | paste -sd.)
+header_version=$("$root/scripts/header_version.sh")
 [ "$version" = "$header_version" ] ||
   { echo "FAIL: pyproject.toml says $version, the header $header_version" >&2; exit 1; }
 wheel=$dist/meshdenoise-$version-py3-none-$platform.whl

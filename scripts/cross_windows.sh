@@ -50,13 +50,11 @@ fi
 
 # ---- cmocka for MinGW, from Debian's source package ----------------------------------------------
 cmocka=$build/cmocka
-if [ ! -f "$cmocka/prefix/lib/cmake/cmocka/cmocka-config.cmake" ]; then
-  "$root/scripts/cross_source.sh" cmocka "$root/cmake/mingw-w64.cmake" "$cmocka" \
-    -DWITH_EXAMPLES=OFF -DUNIT_TESTING=OFF
-  # cmocka 1.1.5's cmocka-config.cmake names the import library cmocka.dll.a; its build writes
-  # libcmocka.dll.a.
-  cp "$cmocka/prefix/lib/libcmocka.dll.a" "$cmocka/prefix/lib/cmocka.dll.a"
-fi
+"$root/scripts/cross_source.sh" cmocka "$root/cmake/mingw-w64.cmake" "$cmocka" \
+  -DWITH_EXAMPLES=OFF -DUNIT_TESTING=OFF
+# cmocka 1.1.5's cmocka-config.cmake names the import library cmocka.dll.a; its build writes
+# libcmocka.dll.a.
+cp "$cmocka/prefix/lib/libcmocka.dll.a" "$cmocka/prefix/lib/cmocka.dll.a"
 
 # ---- the library, the C example and the tests ----------------------------------------------------
 wine=$(command -v wine || true)
@@ -85,10 +83,7 @@ echo "denoise_off.exe imports: $(x86_64-w64-mingw32-objdump -p "$build/bin/denoi
 
 # ---- the package for MSVC users (--package) -------------------------------------------------------
 if [ "$package" -eq 1 ]; then
-  header=$root/include/meshdenoise/meshdenoise.h
-  version=$(for part in MAJOR MINOR PATCH; do
-              sed -n "s/^#define MDN_VERSION_$part \([0-9]*\).*/\1/p" "$header"
-            done | paste -sd.)
+  version=$("$root/scripts/header_version.sh")
   name=meshdenoise-$version-windows-x64
   stage=$build/package/$name
   rm -rf "$build/package"

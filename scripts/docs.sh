@@ -9,8 +9,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 out=$(realpath -m "${1:-$root/build/docs}")
 command -v doxygen >/dev/null ||
   { echo "docs: needs doxygen (apt-get install doxygen; scripts/install_deps.sh installs it)" >&2; exit 1; }
-version=$(sed -n 's/^#define MDN_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
-            "$root/include/meshdenoise/meshdenoise.h" | paste -sd.)
+version=$("$root/scripts/header_version.sh")
 rm -rf "$out/html"
 mkdir -p "$out"
 log=$out/doxygen-warnings.log

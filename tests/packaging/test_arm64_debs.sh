@@ -5,13 +5,11 @@
 # into a folder, the CLI runs under qemu-user (--version, a denoise), the C consumer builds
 # with the -dev package's pkg-config file and the cross compiler and runs, and the man page is
 # the CLI's.
-# Usage: test_arm64_debs.sh DIST_DIR OPENMESH_LIB_DIR WORK
+# Usage: test_arm64_debs.sh VERSION DIST_DIR OPENMESH_LIB_DIR WORK
 set -euo pipefail
-dist=$1 openmesh=$2 work=$3
+version=$1 dist=$2 openmesh=$3 work=$4
 here=$(cd "$(dirname "$0")" && pwd)
 triplet=aarch64-linux-gnu
-version=$(sed -n 's/^#define MDN_VERSION_\(MAJOR\|MINOR\|PATCH\) \([0-9]*\)$/\2/p' \
-          "$here/../../include/meshdenoise/meshdenoise.h" | paste -sd.)
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$work" && mkdir -p "$work/root"
 
