@@ -1,4 +1,4 @@
-// Two WebGL2 views of a mesh side by side (input and result) with one camera: drag to turn,
+// Two WebGL2 views of a mesh side by side (input and result) with one camera: drag to rotate,
 // wheel to zoom. Faces are shaded flat (the screen-space derivatives give each face's normal),
 // so sharp features and noise show as they are; a view may carry per-vertex colours.
 
