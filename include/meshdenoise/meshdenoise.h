@@ -467,6 +467,60 @@ MDN_API mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, cons
 MDN_API mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t tile_vertices,
                                      mdn_progress_fn progress, void *user);
 
+/* ---- tiles through files: meshes larger than the planning process's memory ---- */
+
+/** Plans tiles like mdn_tiling_create() for a mesh that is never held whole: it is read from
+ * the folder (a path every worker can read and write: a local disk, or a shared file system
+ * for a cluster) in passes of bounded memory, and each tile is written there for
+ * mdn_tiling_run_file(). The folder holds the input as `positions` (3 doubles per vertex) and
+ * `triangles` (3 uint32 vertex indices per triangle), raw, in the machine's byte order
+ * (mdn_io_spill() writes them from a mesh file); the plan adds `plan` and `tile-K` (and scratch
+ * it removes). The tiles are the ones mdn_tiling_create(mesh, params, tile_vertices,
+ * halo_width, ...) makes of the same mesh without vertex weights, in the same order, with the
+ * same parameters, so every tile's result is bit-identical. The planner's memory is a bit per
+ * vertex, buffers of bounded size and one tile's neighbourhood (an adaptive plan also runs the
+ * middle tile, as mdn_tiling_create() does). *tile_count (may be NULL) receives the number of
+ * tiles. Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, files that cannot be read or
+ * written, and as of mdn_tiling_create(); MDN_ERROR_INVALID_MESH for input files of a partial
+ * record, no vertices or triangles, an index out of range or a non-finite coordinate;
+ * MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. */
+MDN_API mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *params,
+                                         size_t tile_vertices, double halo_width,
+                                         mdn_progress_fn progress, void *user, size_t *tile_count);
+
+/** Denoises tile number tile of the plan in folder (mdn_tiling_plan_files()) with params (the
+ * plan's: NULL is the default method's defaults) and writes its core's result to
+ * `result-K` in the folder (written whole, then renamed: a failed run leaves no partial file).
+ * Any process may run any tile, in any order, many at once. progress as of mdn_denoise().
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, a tile not in the plan, params of
+ * another method, files that cannot be read or written; a tile's failure as "tile K: " and its
+ * message; MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. */
+MDN_API mdn_status mdn_tiling_run_file(const char *folder, size_t tile, const mdn_params *params,
+                                       mdn_progress_fn progress, void *user);
+
+/** The tiles' results read back in the mesh's vertex order (a merge of every `result-K`, with
+ * buffers of bounded size). */
+typedef struct mdn_tiling_results mdn_tiling_results;
+
+/** Opens the results of the plan in folder. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL
+ * arguments, a folder without a plan, or a tile without a result; MDN_ERROR_OUT_OF_MEMORY. On
+ * failure *out is NULL. */
+MDN_API mdn_status mdn_tiling_results_open(const char *folder, mdn_tiling_results **out);
+
+/** Releases the reader. NULL is a no-op. */
+MDN_API void mdn_tiling_results_close(mdn_tiling_results *results);
+
+/** The mesh's vertex count (0 for NULL). */
+MDN_API size_t mdn_tiling_results_vertex_count(const mdn_tiling_results *results);
+
+/** Reads the next vertices: up to capacity of them, 3 doubles each into xyz, and their unit
+ * normals (area-weighted, from the tile's result; zero where no face has area) into normals
+ * (may be NULL); *count (may be NULL) receives how many, 0 at the end. Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for a NULL results or xyz, or results that are not the plan's (a
+ * vertex missing). */
+MDN_API mdn_status mdn_tiling_results_read(mdn_tiling_results *results, double *xyz,
+                                           double *normals, size_t capacity, size_t *count);
+
 /** The mean length of the mesh's edges (each edge once), in the mesh's units: the unit every
  * length parameter is given in ("mean edges"), so mdn_mesh_estimate_noise() divided by it is the
  * noise in mean edges, as the methods see it. 0 for a mesh without triangles. Deterministic,

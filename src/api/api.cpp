@@ -2,6 +2,7 @@
 // internal C++ code. Nothing else lives here.
 #include "api/guarded.hpp"
 #include "api/handles.hpp"
+#include "api/tiled_files.hpp"
 #include "core/buffers.hpp"
 #include "core/denoise.hpp"
 #include "core/locality.hpp"
@@ -101,6 +102,22 @@ std::vector<double> internal_weights(const mdn_mesh &mesh) {
     }
     return weights;
 }
+
+} // namespace
+
+void denoise_tile(std::vector<double> &xyz, const std::vector<std::uint32_t> &triangles,
+                  std::vector<double> weights, const mdn::ParamSet &params,
+                  mdn::Progress &progress) {
+    const std::size_t n = xyz.size() / 3;
+    mdn_mesh piece = prepared({xyz.data(), MDN_FLOAT64, 0, n},
+                              {triangles.data(), MDN_UINT32, 0, triangles.size() / 3});
+    piece.weights = std::move(weights);
+    mdn::denoise(piece.mesh, params.call(), internal_weights(piece), progress);
+    mdn::export_positions(piece.mesh.positions, piece.original_vertex, xyz.data(), MDN_FLOAT64, 0,
+                          n);
+}
+
+namespace {
 
 // Marks the mesh busy for a call that writes it; fails if another such call is under way (from
 // the progress callback of a run on this mesh, or from another thread against the contract).
@@ -618,22 +635,65 @@ mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t ti
                 for (int c = 0; c < 3; ++c)
                     triangles[3 * f + c] = static_cast<std::uint32_t>(tile.triangles[f][c]);
             try {
-                // As a caller would run it: mdn_mesh_create, the tile's weights and parameters.
-                mdn_mesh piece = prepared({tile_xyz.data(), MDN_FLOAT64, 0, tile.vertices.size()},
-                                          {triangles.data(), MDN_UINT32, 0, tile.triangles.size()});
-                piece.weights = mdn::tile_weights(tile, tiling.weights);
                 TileProgress share{progress, user, k + 1, count + 1};
                 mdn::Progress tracker(progress ? TileProgress::forward : nullptr, &share);
-                mdn::denoise(piece.mesh, mdn::tile_params(tiling.plan, set, k).call(),
-                             internal_weights(piece), tracker);
-                mdn::export_positions(piece.mesh.positions, piece.original_vertex, tile_xyz.data(),
-                                      MDN_FLOAT64, 0, tile.vertices.size());
+                denoise_tile(tile_xyz, triangles, mdn::tile_weights(tile, tiling.weights),
+                             mdn::tile_params(tiling.plan, set, k), tracker);
             } catch (const Error &e) {
                 throw Error(e.status(), "tile " + std::to_string(k) + ": " + e.what());
             }
             stitch_core(tiling, tile, tile_xyz.data(), result.data(), false);
         }
         mesh->mesh.positions.swap(result); // the only write: all or nothing
+    });
+}
+
+mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *params,
+                                 size_t tile_vertices, double halo_width, mdn_progress_fn progress,
+                                 void *user, size_t *tile_count) {
+    return guarded([&] {
+        require_not_null(folder, "folder");
+        const mdn::ParamSet defaults(mdn::default_method());
+        mdn::Progress tracker(progress, user);
+        const int most = static_cast<int>(std::min<std::size_t>(tile_vertices, INT32_MAX));
+        const std::size_t count = mdn::plan_tile_files(
+            folder, params_or_default(params, defaults), most, halo_width, tracker);
+        if (tile_count) *tile_count = count;
+    });
+}
+
+mdn_status mdn_tiling_run_file(const char *folder, size_t tile, const mdn_params *params,
+                               mdn_progress_fn progress, void *user) {
+    return guarded([&] {
+        require_not_null(folder, "folder");
+        const mdn::ParamSet defaults(mdn::default_method());
+        mdn::Progress tracker(progress, user);
+        mdn::run_tile_file(folder, tile, params_or_default(params, defaults), tracker);
+    });
+}
+
+mdn_status mdn_tiling_results_open(const char *folder, mdn_tiling_results **out) {
+    return guarded([&] {
+        require_not_null(out, "out");
+        *out = nullptr;
+        require_not_null(folder, "folder");
+        *out = new mdn_tiling_results{mdn::TileResults(folder)};
+    });
+}
+
+void mdn_tiling_results_close(mdn_tiling_results *results) { delete results; }
+
+size_t mdn_tiling_results_vertex_count(const mdn_tiling_results *results) {
+    return results ? results->reader.vertex_count() : 0;
+}
+
+mdn_status mdn_tiling_results_read(mdn_tiling_results *results, double *xyz, double *normals,
+                                   size_t capacity, size_t *count) {
+    return guarded([&] {
+        require_not_null(results, "results");
+        require_not_null(xyz, "xyz");
+        const std::size_t done = results->reader.read(xyz, normals, capacity);
+        if (count) *count = done;
     });
 }
 

@@ -3,9 +3,12 @@
 
 #include "api/params.hpp"
 #include "api/tiled.hpp"
+#include "api/tiled_files.hpp"
 #include "core/mesh.hpp"
+#include "core/progress.hpp"
 
 #include <atomic>
+#include <cstdint>
 #include <vector>
 
 // The mesh in locality order (core/locality.hpp) and, per internal vertex and triangle, the
@@ -33,3 +36,16 @@ struct mdn_tiling {
     std::vector<int> original_vertex;
     std::vector<double> weights;
 };
+
+// A reader of tiles' results (api/tiled_files.hpp).
+struct mdn_tiling_results {
+    mdn::TileResults reader;
+};
+
+// Denoises a tile as a caller would run it (mdn_mesh_create from the tile's vertices and
+// triangles, its weights in the tile's order, mdn_denoise with params): xyz, 3 per vertex in the
+// tile's order, becomes the result. Shared by mdn_denoise_tiled and mdn_tiling_run_file, so a
+// tile gives the same bits whichever runs it.
+void denoise_tile(std::vector<double> &xyz, const std::vector<std::uint32_t> &triangles,
+                  std::vector<double> weights, const mdn::ParamSet &params,
+                  mdn::Progress &progress);

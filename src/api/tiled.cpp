@@ -39,16 +39,39 @@ ParamSet without_later_domains(ParamSet params) {
     return params;
 }
 
-// What the plan measures on each tile's own mesh.
-struct TileFacts {
-    double length_scale;              // the whole mesh's mean edge over the tile's
-    std::vector<std::uint8_t> folded; // gradient_nlm::domain_fold_checks of its core faces
-};
+// params with its lengths in mean edge lengths multiplied by scale.
+ParamSet scaled_lengths(const ParamSet &params, double scale) {
+    ParamSet result = params;
+    for (const char *name : kLengths)
+        result.set_double(name, params.value(name) * scale);
+    return result;
+}
 
-TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const gradient_nlm::Options &options,
-                     const std::vector<double> &weights, double mean_edge) {
+} // namespace
+
+int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                      const Tile &tile, double length_scale, Progress &progress) {
+    Mesh piece = tile_mesh(tile, mesh.positions);
+    gradient_nlm::Options options =
+        options_of(without_later_domains(scaled_lengths(params, length_scale)));
+    gradient_nlm::RunRecord record;
+    options.record = &record;
+    denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
+    return record.rounds;
+}
+
+// Whether the plan measures the whole mesh's noise for the fusion's model (tile_params).
+bool PlanFacts::wants_noise(const gradient_nlm::Options &options, double mean_edge) {
+    return options.shape == gradient_nlm::Shape::Auto && !(options.noise_level > 0.0) &&
+           mean_edge > 0.0;
+}
+
+TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const ParamSet &params,
+                     const std::vector<double> &weights, double mean_edge, int whole_vertex_count,
+                     int core_first) {
+    const gradient_nlm::Options &options = options_of(params);
     const Mesh piece = tile_mesh(tile, mesh.positions);
-    TileFacts facts{mean_edge / mean_edge_length(piece, piece.positions), {}};
+    TileFacts facts{mean_edge / mean_edge_length(piece, piece.positions), {}, {}};
     if (options.domain_until_unfolded) {
         VertexMask fixed = fixed_vertices(piece.topology, options.fix_boundary);
         const std::vector<double> w = tile_weights(tile, weights);
@@ -61,30 +84,37 @@ TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const gradient_nlm::Opt
         facts.folded =
             gradient_nlm::domain_fold_checks(piece, piece.positions, fixed, options, counted);
     }
+    if (PlanFacts::wants_noise(options, mean_edge)) {
+        // The whole mesh's samples that fall in the core, measured on the tile (core first).
+        std::vector<int> sampled =
+            noise_sample_vertices(whole_vertex_count, core_first, core_first + tile.core);
+        for (int &v : sampled)
+            v -= core_first;
+        facts.noise_samples = NoiseEstimator(piece, 1, std::move(sampled)).samples(piece.positions);
+    }
     return facts;
 }
 
-// params with its lengths in mean edge lengths multiplied by scale.
-ParamSet scaled_lengths(const ParamSet &params, double scale) {
-    ParamSet result = params;
-    for (const char *name : kLengths)
-        result.set_double(name, params.value(name) * scale);
-    return result;
+PlanFacts::PlanFacts(const ParamSet &params, double mean_edge)
+    : options_(options_of(params)), mean_edge_(mean_edge),
+      folded_(static_cast<std::size_t>(options_.domain_smoothing), 0) {}
+
+void PlanFacts::add(TileFacts &&facts) {
+    for (std::size_t step = 0; step < facts.folded.size(); ++step)
+        folded_[step] |= facts.folded[step];
+    noise_samples_.insert(noise_samples_.end(), facts.noise_samples.begin(),
+                          facts.noise_samples.end());
 }
 
-// The rounds the adaptive rule chooses on one tile.
-int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
-                      const Tile &tile, double length_scale, Progress &progress) {
-    Mesh piece = tile_mesh(tile, mesh.positions);
-    gradient_nlm::Options options =
-        options_of(without_later_domains(scaled_lengths(params, length_scale)));
-    gradient_nlm::RunRecord record;
-    options.record = &record;
-    denoise(piece, params.spec().bind(options), tile_weights(tile, weights), progress);
-    return record.rounds;
+void PlanFacts::finish(TilePlan &plan) const {
+    if (wants_noise(options_, mean_edge_))
+        plan.noise_level = noise_sigma_of_samples(noise_samples_) / mean_edge_;
+    plan.domain_steps = options_.domain_smoothing;
+    if (options_.domain_until_unfolded) {
+        const auto first_unfolded = std::find(folded_.begin(), folded_.end(), 0);
+        plan.domain_steps = static_cast<int>(first_unfolded - folded_.begin());
+    }
 }
-
-} // namespace
 
 double halo_width_for(const ParamSet &params) {
     const gradient_nlm::Options &o = options_of(params);
@@ -118,33 +148,28 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
         const std::size_t middle = count / 2;
         const Tile probe =
             builder.build(cores[middle], cores[middle + 1], halo_width_for(params) * mean_edge);
-        const double scale = tile_facts(mesh, probe, options, weights, mean_edge).length_scale;
+        const double scale = tile_facts(mesh, probe, params, weights, mean_edge, mesh.vertex_count(),
+                                        cores[middle])
+                                 .length_scale;
         plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
     }
     plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params);
-    if (options.shape == gradient_nlm::Shape::Auto && !(options.noise_level > 0.0) &&
-        mean_edge > 0.0)
-        plan.noise_level = estimate_noise_sigma(mesh, mesh.positions, 1) / mean_edge;
-    std::vector<std::uint8_t> folded(static_cast<std::size_t>(options.domain_smoothing), 0);
+    PlanFacts facts(params, mean_edge);
     for (std::size_t k = 0; k < count; ++k) {
         plan.tiles.push_back(builder.build(cores[k], cores[k + 1], plan.halo_width * mean_edge));
-        TileFacts facts = tile_facts(mesh, plan.tiles.back(), options, weights, mean_edge);
-        plan.length_scale.push_back(facts.length_scale);
-        for (std::size_t step = 0; step < facts.folded.size(); ++step)
-            folded[step] |= facts.folded[step];
+        TileFacts tile = tile_facts(mesh, plan.tiles.back(), params, weights, mean_edge,
+                                    mesh.vertex_count(), cores[k]);
+        plan.length_scale.push_back(tile.length_scale);
+        facts.add(std::move(tile));
         progress.report(static_cast<double>(k + 1) / count, "plan");
     }
-    plan.domain_steps = options.domain_smoothing;
-    if (options.domain_until_unfolded) {
-        const auto first_unfolded = std::find(folded.begin(), folded.end(), 0);
-        plan.domain_steps = static_cast<int>(first_unfolded - folded.begin());
-    }
+    facts.finish(plan);
     return plan;
 }
 
 ParamSet tile_params(const TilePlan &plan, const ParamSet &params, std::size_t tile) {
     ParamSet result = scaled_lengths(params, plan.length_scale[tile]);
-    if (plan.tiles.size() > 1) result = without_later_domains(result);
+    if (plan.length_scale.size() > 1) result = without_later_domains(result);
     result.set_int("iterations", plan.rounds);
     if (plan.noise_level > 0.0) result.set_double("noise_level", plan.noise_level);
     if (plan.domain_steps >= 0) {

@@ -6,6 +6,9 @@
 #include "api/params.hpp"
 #include "core/progress.hpp"
 #include "core/tiling.hpp"
+#include "methods/gradient_nlm.hpp"
+
+#include <cstdint>
 
 #include <vector>
 
@@ -45,6 +48,42 @@ double halo_width_for(const ParamSet &params);
 // for the whole mesh from the fold checks of every tile's core faces.
 TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
                     int tile_vertices, double halo_width, Progress &progress);
+
+// What the plan measures on each tile's own mesh (mesh: the whole mesh, or a region of it in the
+// whole mesh's vertex order with every vertex of the tile and its neighbours).
+struct TileFacts {
+    double length_scale;               // the whole mesh's mean edge over the tile's
+    std::vector<std::uint8_t> folded;  // gradient_nlm::domain_fold_checks of its core faces
+    std::vector<double> noise_samples; // the whole mesh's noise samples in the core
+};
+
+// tile's facts; whole_vertex_count: the whole mesh's vertices; core_first: the whole mesh's
+// index of the tile's first core vertex (the noise samples are the whole mesh's, taken where
+// they fall in the core and measured on the tile: an estimate that any plan of the same tiles
+// reproduces, whether it holds the whole mesh or not).
+TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const ParamSet &params,
+                     const std::vector<double> &weights, double mean_edge, int whole_vertex_count,
+                     int core_first);
+
+// The tiles' facts folded into what every tile shares: the domain smoothing's steps and the
+// whole mesh's noise level.
+class PlanFacts {
+public:
+    PlanFacts(const ParamSet &params, double mean_edge);
+    void add(TileFacts &&facts);
+    void finish(TilePlan &plan) const; // sets plan.domain_steps and plan.noise_level
+    static bool wants_noise(const gradient_nlm::Options &options, double mean_edge);
+
+private:
+    const gradient_nlm::Options &options_;
+    double mean_edge_;
+    std::vector<std::uint8_t> folded_;
+    std::vector<double> noise_samples_;
+};
+
+// The rounds the adaptive rule chooses on one tile of mesh (a calibration run).
+int calibrated_rounds(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                      const Tile &tile, double length_scale, Progress &progress);
 
 // The parameters of the run of plan.tiles[tile]: params with the pinned rounds and domain
 // smoothing steps, its lengths scaled by the tile's length_scale.

@@ -9,61 +9,6 @@
 namespace mdn {
 namespace {
 
-// Spreads the low 21 bits of x so that two zero bits separate consecutive ones.
-std::uint64_t spread_bits(std::uint64_t x) {
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
-    return x;
-}
-
-// The Z-order cell of a point in the bounding box of the used vertices (those of some
-// triangle): a vertex no triangle uses changes neither the box nor the others' codes.
-class MortonCode {
-public:
-    MortonCode(const Points &p, const std::vector<char> &used) {
-        Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
-        for (Eigen::Index v = 0; v < p.rows(); ++v)
-            if (used[static_cast<std::size_t>(v)]) {
-                lo = lo.cwiseMin(p.row(v).transpose());
-                hi = hi.cwiseMax(p.row(v).transpose());
-            }
-        if (!(lo.array() <= hi.array()).all()) lo = hi = Vec3::Zero(); // no used vertex
-        lo_ = lo;
-        const Vec3 extent = hi - lo_;
-        const double largest = extent.maxCoeff();
-        const double cells = (1 << 21) - 1;
-        // A tiny (subnormal) extent would make the scale infinite, and inf or NaN is no
-        // integer: the offsets are then first multiplied, exactly, by a power of two that
-        // brings the extent to 2^-512 (2^+-1023 is the most a double holds).
-        if (largest > 0 && !std::isfinite(cells / largest))
-            unit_ = std::ldexp(1.0, -512 - std::ilogb(largest));
-        scale_ = largest > 0 ? cells / (largest * unit_) : 0.0;
-    }
-    std::uint64_t operator()(const Vec3 &x) const {
-        std::uint64_t code = 0;
-        for (int k = 0; k < 3; ++k)
-            code |= spread_bits(cell((x[k] - lo_[k]) * unit_ * scale_)) << k;
-        return code;
-    }
-
-private:
-    // The cell of an offset. A face centre of coordinates near the largest double overflows to
-    // +-inf: it lands in the last or the first cell (a cast would be undefined behaviour).
-    static std::uint64_t cell(double offset) {
-        constexpr std::uint64_t last = (1 << 21) - 1;
-        return offset >= static_cast<double>(last) ? last
-               : offset > 0.0                      ? static_cast<std::uint64_t>(offset)
-                                                   : 0;
-    }
-
-    Vec3 lo_;
-    double unit_ = 1.0, scale_;
-};
-
 // Indices 0..n-1 sorted by key, ties by index (deterministic). One scatter of (key, index)
 // pairs into buckets by the highest kBucketBits bits in which keys differ, each of `threads`
 // parts scattering its own block of the input (the blocks' offsets keep the buckets in index
@@ -127,7 +72,46 @@ std::vector<int> sorted_by(const FillVector<std::uint64_t> &key, std::size_t n, 
     return order;
 }
 
+// Spreads the low 21 bits of x so that two zero bits separate consecutive ones.
+std::uint64_t spread_bits(std::uint64_t x) {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+}
+
 } // namespace
+
+MortonCode::MortonCode(const Vec3 &lo, const Vec3 &hi) {
+    const bool empty = !(lo.array() <= hi.array()).all(); // no used vertex
+    lo_ = empty ? Vec3::Zero() : lo;
+    const Vec3 extent = empty ? Vec3::Zero() : Vec3(hi - lo);
+    const double largest = extent.maxCoeff();
+    const double cells = (1 << 21) - 1;
+    // A tiny (subnormal) extent would make the scale infinite, and inf or NaN is no
+    // integer: the offsets are then first multiplied, exactly, by a power of two that
+    // brings the extent to 2^-512 (2^+-1023 is the most a double holds).
+    if (largest > 0 && !std::isfinite(cells / largest))
+        unit_ = std::ldexp(1.0, -512 - std::ilogb(largest));
+    scale_ = largest > 0 ? cells / (largest * unit_) : 0.0;
+}
+
+std::uint64_t MortonCode::operator()(const Vec3 &x) const {
+    std::uint64_t code = 0;
+    for (int k = 0; k < 3; ++k)
+        code |= spread_bits(cell((x[k] - lo_[k]) * unit_ * scale_)) << k;
+    return code;
+}
+
+std::uint64_t MortonCode::cell(double offset) {
+    constexpr std::uint64_t last = (1 << 21) - 1;
+    return offset >= static_cast<double>(last) ? last
+           : offset > 0.0                      ? static_cast<std::uint64_t>(offset)
+                                               : 0;
+}
 
 Locality reorder_for_locality(Mesh &mesh, int threads) {
     const int n = mesh.vertex_count(), m = mesh.triangle_count();
@@ -135,14 +119,20 @@ Locality reorder_for_locality(Mesh &mesh, int threads) {
     for (const Triangle &t : mesh.triangles)
         for (int v : t)
             used[static_cast<std::size_t>(v)] = 1;
-    const MortonCode morton(mesh.positions, used);
+    Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+    for (int v = 0; v < n; ++v)
+        if (used[static_cast<std::size_t>(v)]) {
+            lo = lo.cwiseMin(point(mesh.positions, v));
+            hi = hi.cwiseMax(point(mesh.positions, v));
+        }
+    const MortonCode morton(lo, hi);
     const std::size_t most = static_cast<std::size_t>(std::max(n, m));
     FillVector<std::uint64_t> key(most);
     FillVector<Entry> entries(most);
     // Unused vertices last, in their order: the used ones are numbered as without them.
     parallel_for(threads, n, [&](int v) {
         key[v] = used[static_cast<std::size_t>(v)] ? morton(point(mesh.positions, v))
-                                                   : ~std::uint64_t{0};
+                                                   : kUnusedVertexCode;
     });
     std::vector<int> original = sorted_by(key, static_cast<std::size_t>(n), threads, entries);
     std::vector<int> renamed(n);

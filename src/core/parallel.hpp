@@ -100,9 +100,10 @@ void parallel_for(int threads, Index count, Body &&body, std::int64_t chunk = 0)
 // The sum of term(i) over [0, count) from zero (a value with +=): fixed blocks of 4096 items
 // summed in parallel, then the block sums in order, so the result does not depend on the
 // number of threads.
+constexpr std::int64_t kSumBlock = 4096;
 template <class T, class Term>
 T parallel_sum(int threads, std::int64_t count, const T &zero, Term &&term) {
-    constexpr std::int64_t kBlock = 4096;
+    constexpr std::int64_t kBlock = kSumBlock;
     const std::int64_t blocks = (count + kBlock - 1) / kBlock;
     std::vector<T> partial(static_cast<std::size_t>(blocks), zero);
     parallel_for(threads, blocks, [&](std::int64_t b) {

@@ -7,17 +7,19 @@
 
 namespace mdn {
 
-double mean_edge_length(const Mesh &mesh, const Points &positions, int threads) {
+Eigen::Vector2d edges_to_later(const Mesh &mesh, const Points &positions, int v) {
     const Adjacency &nb = mesh.topology.vertex_neighbours;
+    Eigen::Vector2d sum(0.0, 0.0);
+    for (int s = nb.begin(v); s < nb.end(v); ++s)
+        if (nb.items[s] > v)
+            sum += Eigen::Vector2d((positions.row(v) - positions.row(nb.items[s])).norm(), 1.0);
+    return sum;
+}
+
+double mean_edge_length(const Mesh &mesh, const Points &positions, int threads) {
     const Eigen::Vector2d total =
         parallel_sum(threads, mesh.vertex_count(), Eigen::Vector2d(0.0, 0.0), [&](std::int64_t i) {
-            const int v = static_cast<int>(i);
-            Eigen::Vector2d sum(0.0, 0.0); // (length, count) of v's edges to later vertices
-            for (int s = nb.begin(v); s < nb.end(v); ++s)
-                if (nb.items[s] > v)
-                    sum += Eigen::Vector2d((positions.row(v) - positions.row(nb.items[s])).norm(),
-                                           1.0);
-            return sum;
+            return edges_to_later(mesh, positions, static_cast<int>(i));
         });
     return total[1] > 0.0 ? total[0] / total[1] : 0.0;
 }

@@ -8,6 +8,10 @@ namespace mdn {
 // Mean length of the mesh's edges (each undirected edge once); 0 for a mesh without edges.
 // Parallel over vertices with threads, the same for any thread count.
 double mean_edge_length(const Mesh &mesh, const Points &positions, int threads = 1);
+// Vertex v's share of mean_edge_length: (total length, number) of its edges to later vertices.
+// Summed in fixed blocks of vertices (parallel_sum), so a planner that sees the mesh tile by
+// tile (api/tiled_files.cpp) sums the same terms in the same blocks.
+Eigen::Vector2d edges_to_later(const Mesh &mesh, const Points &positions, int v);
 
 // Twice the area-weighted normal of the faces around vertex v, unnormalised (sum of the faces'
 // cross products): the direction of its area-weighted normal.

@@ -97,7 +97,7 @@ struct NoiseEstimator::State {
     State(const Mesh &mesh_in, int threads_in) : mesh(mesh_in), threads(threads_in) {}
     const Mesh &mesh;
     int threads;
-    int stride = 1, count = 0;       // every stride-th vertex is a sample; count samples
+    std::vector<int> sampled;        // the sample vertices
     std::vector<int> slot, needed;   // needed: the samples and their 1-rings; slot: index in it
     Adjacency rings;                 // the 2-ring of needed[i] (empty: skipped), v first
     std::vector<Residual> residuals; // per needed vertex
@@ -118,18 +118,27 @@ struct NoiseEstimator::State {
     std::vector<double> samples;
 };
 
+std::vector<int> noise_sample_vertices(int vertex_count, int first, int end) {
+    const int stride = std::max(1, (vertex_count + kMostSamples - 1) / kMostSamples);
+    std::vector<int> sampled;
+    for (int v = (first + stride - 1) / stride * stride; v < end; v += stride)
+        sampled.push_back(v);
+    return sampled;
+}
+
 NoiseEstimator::NoiseEstimator(const Mesh &mesh, int threads)
+    : NoiseEstimator(mesh, threads,
+                     noise_sample_vertices(mesh.vertex_count(), 0, mesh.vertex_count())) {}
+
+NoiseEstimator::NoiseEstimator(const Mesh &mesh, int threads, std::vector<int> sampled)
     : state_(std::make_unique<State>(mesh, threads)) {
     State &s = *state_;
     const int n = mesh.vertex_count();
     const Adjacency &nb = mesh.topology.vertex_neighbours;
-    // Every stride-th vertex is a sample (a fixed choice: the result is deterministic); the
-    // quadric residuals of the samples and of their 1-rings are computed once each.
-    s.stride = std::max(1, (n + kMostSamples - 1) / kMostSamples);
-    s.count = (n + s.stride - 1) / s.stride;
+    // The quadric residuals of the samples and of their 1-rings are computed once each.
+    s.sampled = std::move(sampled);
     s.slot.assign(static_cast<std::size_t>(n), -1);
-    for (int i = 0; i < s.count; ++i) {
-        const int v = i * s.stride;
+    for (const int v : s.sampled) {
         if (s.slot[v] < 0) s.slot[v] = static_cast<int>(s.needed.size()), s.needed.push_back(v);
         for (int k = nb.begin(v); k < nb.end(v); ++k)
             if (s.slot[nb.items[k]] < 0)
@@ -168,6 +177,17 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
 }
 
 double NoiseEstimator::estimate(const Points &positions) {
+    return noise_sigma_of_samples(samples(positions));
+}
+
+double noise_sigma_of_samples(std::vector<double> samples) {
+    if (samples.size() < static_cast<std::size_t>(kLeastVertices)) return 0.0;
+    const auto at = samples.begin() + static_cast<std::ptrdiff_t>(kQuantile * (samples.size() - 1));
+    std::nth_element(samples.begin(), at, samples.end());
+    return *at / kHalfNormalQuantile;
+}
+
+std::vector<double> NoiseEstimator::samples(const Points &positions) {
     State &s = *state_;
     const Mesh &mesh = s.mesh;
     const Adjacency &nb = mesh.topology.vertex_neighbours;
@@ -195,11 +215,11 @@ double NoiseEstimator::estimate(const Points &positions) {
     // Shape the quadric misses varies smoothly from vertex to vertex, the noise does not: the
     // sample is v's residual less the mean of its 1-ring's, divided by its standard deviation
     // under pure noise, sqrt(sum of squared coefficients) x sigma.
-    s.samples.assign(static_cast<std::size_t>(s.count), -1.0); // -1: no sample
+    s.samples.assign(s.sampled.size(), -1.0); // -1: no sample
     parallel_for(
-        s.threads, s.count,
+        s.threads, static_cast<int>(s.sampled.size()),
         [&](int i) {
-            const int v = i * s.stride;
+            const int v = s.sampled[static_cast<std::size_t>(i)];
             if (!s.valid[s.slot[v]]) return;
             State::Coefficients &c = s.coefficients[thread_index()];
             if (c.sum.empty()) c.sum.assign(static_cast<std::size_t>(mesh.vertex_count()), 0.0);
@@ -244,12 +264,9 @@ double NoiseEstimator::estimate(const Points &positions) {
             if (variance > 0.0) s.samples[i] = std::abs(value) / std::sqrt(variance);
         },
         64);
-    std::vector<double> &samples = s.samples;
+    std::vector<double> samples = s.samples;
     samples.erase(std::remove(samples.begin(), samples.end(), -1.0), samples.end());
-    if (samples.size() < static_cast<std::size_t>(kLeastVertices)) return 0.0;
-    const auto at = samples.begin() + static_cast<std::ptrdiff_t>(kQuantile * (samples.size() - 1));
-    std::nth_element(samples.begin(), at, samples.end());
-    return *at / kHalfNormalQuantile;
+    return samples;
 }
 
 } // namespace mdn

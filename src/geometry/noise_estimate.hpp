@@ -18,11 +18,20 @@
 #include "core/mesh.hpp"
 
 #include <memory>
+#include <vector>
 
 namespace mdn {
 
 // sigma in the units of positions; 0 when no vertex qualifies (fewer than 50 interior ones).
 double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threads);
+
+// The sample vertices among [first, end) of a mesh of vertex_count vertices: every k-th vertex
+// (a fixed choice: the result is deterministic), k such that there are at most 20,000.
+std::vector<int> noise_sample_vertices(int vertex_count, int first, int end);
+
+// The estimate from sample values (NoiseEstimator::samples, possibly pooled): 0 for fewer
+// than 50.
+double noise_sigma_of_samples(std::vector<double> samples);
 
 // The same estimate, for a caller that measures one mesh many times (the adaptive rounds): what
 // depends on the topology only (the samples, the vertices their residuals need, those vertices'
@@ -30,11 +39,18 @@ double estimate_noise_sigma(const Mesh &mesh, const Points &positions, int threa
 // estimate pays for the fits only. Not shared between threads; mesh must outlive it.
 class NoiseEstimator {
 public:
+    // Samples at noise_sample_vertices(mesh.vertex_count(), 0, mesh.vertex_count()).
     NoiseEstimator(const Mesh &mesh, int threads);
+    // Samples at the vertices sampled, for a caller that pools the samples of several meshes
+    // (tiles) into one estimate.
+    NoiseEstimator(const Mesh &mesh, int threads, std::vector<int> sampled);
     ~NoiseEstimator();
     NoiseEstimator(const NoiseEstimator &) = delete;
     NoiseEstimator &operator=(const NoiseEstimator &) = delete;
     double estimate(const Points &positions);
+    // The samples' values (|sample| over its standard deviation per unit sigma), in the order
+    // of the vertices sampled, those that do not qualify left out.
+    std::vector<double> samples(const Points &positions);
 
 private:
     struct State;
