@@ -648,16 +648,16 @@ mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t ti
     });
 }
 
-mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *params,
-                                 size_t tile_vertices, double halo_width, mdn_progress_fn progress,
-                                 void *user, size_t *tile_count) {
+mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *params, size_t tile_vertices,
+                                 double halo_width, mdn_progress_fn progress, void *user,
+                                 size_t *tile_count) {
     return guarded([&] {
         require_not_null(folder, "folder");
         const mdn::ParamSet defaults(mdn::default_method());
         mdn::Progress tracker(progress, user);
         const int most = static_cast<int>(std::min<std::size_t>(tile_vertices, INT32_MAX));
-        const std::size_t count = mdn::plan_tile_files(
-            folder, params_or_default(params, defaults), most, halo_width, tracker);
+        const std::size_t count = mdn::plan_tile_files(folder, params_or_default(params, defaults),
+                                                       most, halo_width, tracker);
         if (tile_count) *tile_count = count;
     });
 }

@@ -148,9 +148,9 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
         const std::size_t middle = count / 2;
         const Tile probe =
             builder.build(cores[middle], cores[middle + 1], halo_width_for(params) * mean_edge);
-        const double scale = tile_facts(mesh, probe, params, weights, mean_edge, mesh.vertex_count(),
-                                        cores[middle])
-                                 .length_scale;
+        const double scale =
+            tile_facts(mesh, probe, params, weights, mean_edge, mesh.vertex_count(), cores[middle])
+                .length_scale;
         plan.rounds = calibrated_rounds(mesh, params, weights, probe, scale, progress);
     }
     plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params);

@@ -22,10 +22,10 @@ namespace {
 
 constexpr char kPlanMagic[8] = {'M', 'D', 'N', 'P', 'L', 'A', 'N', '1'};
 constexpr char kTileMagic[8] = {'M', 'D', 'N', 'T', 'I', 'L', 'E', '1'};
-constexpr std::size_t kChunk = std::size_t{1} << 18;      // items per read of a large file
+constexpr std::size_t kChunk = std::size_t{1} << 18;        // items per read of a large file
 constexpr std::size_t kBucketBytes = std::size_t{32} << 20; // all buckets' buffers together
-constexpr std::size_t kMapChunk = std::size_t{1} << 25;    // vertices whose tiles are held at once
-constexpr std::size_t kCollect = std::size_t{1} << 20;     // entries a rank search sorts in memory
+constexpr std::size_t kMapChunk = std::size_t{1} << 25;     // vertices whose tiles are held at once
+constexpr std::size_t kCollect = std::size_t{1} << 20;      // entries a rank search sorts in memory
 constexpr int kHistogramBits = 12;
 
 std::string in_folder(const std::string &folder, const std::string &name) {
@@ -65,13 +65,13 @@ public:
     // Reads exactly count items (a short file is an error).
     template <class T> void get(T *data, std::size_t count) {
         if (count && std::fread(data, sizeof(T), count, file_) != count) {
-            if (!std::ferror(file_))
-                throw Error(MDN_ERROR_INVALID_ARGUMENT, path_ + " ends early");
+            if (!std::ferror(file_)) throw Error(MDN_ERROR_INVALID_ARGUMENT, path_ + " ends early");
             file_error(path_, "read");
         }
     }
     template <class T> void put(const T *data, std::size_t count) {
-        if (count && std::fwrite(data, sizeof(T), count, file_) != count) file_error(path_, "write");
+        if (count && std::fwrite(data, sizeof(T), count, file_) != count)
+            file_error(path_, "write");
     }
     template <class T> void put(const T &value) { put(&value, 1); }
     void close() {
@@ -102,7 +102,8 @@ void for_each_chunk(const std::string &path, std::uint64_t first, std::uint64_t 
     file.seek(first * sizeof(T));
     std::vector<T> chunk(static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, end - first)));
     for (std::uint64_t at = first; at < end;) {
-        const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, end - at));
+        const std::size_t count =
+            static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, end - at));
         file.get(chunk.data(), count);
         f(chunk.data(), count, at);
         at += count;
@@ -251,7 +252,7 @@ private:
     std::vector<std::uint64_t> used_; // a bit per vertex
     Vec3 lo_ = Vec3::Constant(INFINITY), hi_ = Vec3::Constant(-INFINITY);
     MortonCode morton_{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
-    std::vector<int> cores_;       // tile_cores: each core's first internal index, then n
+    std::vector<int> cores_;        // tile_cores: each core's first internal index, then n
     std::vector<Entry> thresholds_; // each core's first vertex but the first core's
 };
 
@@ -272,15 +273,16 @@ void Planner::read_counts() {
     if (m_ == 0) throw Error(MDN_ERROR_INVALID_MESH, "the mesh has no triangles");
     constexpr std::uint64_t most = std::numeric_limits<int>::max();
     if (n_ > most || m_ > most)
-        throw Error(MDN_ERROR_INVALID_MESH, "the mesh has " + std::to_string(n_) + " vertices and " +
-                                                std::to_string(m_) + " triangles; at most " +
-                                                std::to_string(most) + " of each are supported");
+        throw Error(MDN_ERROR_INVALID_MESH,
+                    "the mesh has " + std::to_string(n_) + " vertices and " + std::to_string(m_) +
+                        " triangles; at most " + std::to_string(most) + " of each are supported");
 }
 
 void Planner::mark_used_vertices() {
     used_.assign(static_cast<std::size_t>((n_ + 63) / 64), 0);
     for_each_chunk<std::uint32_t>(
-        triangles_, 0, 3 * m_, [&](const std::uint32_t *index, std::size_t count, std::uint64_t at) {
+        triangles_, 0, 3 * m_,
+        [&](const std::uint32_t *index, std::size_t count, std::uint64_t at) {
             for (std::size_t i = 0; i < count; ++i) {
                 if (index[i] >= n_)
                     throw Error(MDN_ERROR_INVALID_MESH,
@@ -318,7 +320,7 @@ std::vector<Entry> Planner::entries_at_ranks(const std::vector<std::uint64_t> &r
     struct Search {
         std::uint64_t rank;
         Entry lo{0, 0}, hi{~std::uint64_t{0}, ~std::uint32_t{0}}; // inclusive
-        std::uint64_t below = 0, inside;                         // entries before lo, in range
+        std::uint64_t below = 0, inside;                          // entries before lo, in range
         bool found = false;
         Entry result{};
     };
@@ -480,8 +482,8 @@ public:
             records.begin(), records.end(), v,
             [](const VertexRecord &r, std::uint32_t value) { return r.original < value; });
         if (at == records.end() || at->original != v)
-            throw Error(MDN_ERROR_INTERNAL, "vertex " + std::to_string(v) + " is not in tile " +
-                                                std::to_string(tile));
+            throw Error(MDN_ERROR_INTERNAL,
+                        "vertex " + std::to_string(v) + " is not in tile " + std::to_string(tile));
         return *at;
     }
     const std::vector<VertexRecord> &load(std::uint32_t tile) {
@@ -527,10 +529,10 @@ Planner::Region Planner::region_of(std::vector<VertexRecord> vertices,
     for (std::size_t f = 0; f < faces.size(); ++f) {
         const Triangle t = {local(faces[f].corner[0]), local(faces[f].corner[1]),
                             local(faces[f].corner[2])};
-        const Vec3 centre = (point(region.mesh.positions, t[0]) +
-                             point(region.mesh.positions, t[1]) +
-                             point(region.mesh.positions, t[2])) /
-                            3.0;
+        const Vec3 centre =
+            (point(region.mesh.positions, t[0]) + point(region.mesh.positions, t[1]) +
+             point(region.mesh.positions, t[2])) /
+            3.0;
         triangles[f] = {{morton_(centre), faces[f].original}, t};
     }
     std::sort(triangles.begin(), triangles.end(),
@@ -744,7 +746,8 @@ std::size_t Planner::run(int tile_vertices, double halo_width) {
     const double halo = plan.halo_width * mean_edge;
     for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(count); ++k) {
         const Region r = region(k, count > 1 ? halo : -1.0);
-        const Tile tile = TileBuilder(r.mesh).build(r.core_begin, r.core_end, count > 1 ? halo : 0.0);
+        const Tile tile =
+            TileBuilder(r.mesh).build(r.core_begin, r.core_end, count > 1 ? halo : 0.0);
         if (count > 1) {
             TileFacts tile_facts_k = tile_facts(r.mesh, tile, params_, {}, mean_edge, n, cores_[k]);
             plan.length_scale.push_back(tile_facts_k.length_scale);
@@ -824,12 +827,12 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
     TilePlan plan;
     const PlanHeader header = read_plan(folder, &plan.length_scale);
     if (k >= header.tile_count)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT, "tile " + std::to_string(k) + " is not in the plan (" +
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, "tile " + std::to_string(k) +
+                                                    " is not in the plan (" +
                                                     std::to_string(header.tile_count) + " tiles)");
     if (std::strncmp(header.method, params.spec().name, sizeof header.method) != 0)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    std::string("the plan is for method ") + header.method + ", not " +
-                        params.spec().name);
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, std::string("the plan is for method ") +
+                                                    header.method + ", not " + params.spec().name);
     plan.rounds = static_cast<int>(header.rounds);
     plan.domain_steps = static_cast<int>(header.domain_steps);
     plan.halo_width = header.halo_width;
@@ -865,9 +868,8 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
                       tile.original[i],
                       0};
     }
-    std::sort(records.begin(), records.end(), [](const ResultRecord &a, const ResultRecord &b) {
-        return a.original < b.original;
-    });
+    std::sort(records.begin(), records.end(),
+              [](const ResultRecord &a, const ResultRecord &b) { return a.original < b.original; });
     write_whole(tile_file(folder, "result", k),
                 [&](File &file) { file.put(records.data(), records.size()); });
 }
@@ -884,17 +886,17 @@ TileResults::TileResults(const std::string &folder) : folder_(folder) {
     vertex_count_ = static_cast<std::size_t>(header.vertex_count);
     const auto count = static_cast<std::size_t>(header.tile_count);
     streams_.resize(count);
-    const std::size_t room =
-        std::max<std::size_t>(16, kBucketBytes / sizeof(ResultRecord) / std::max<std::size_t>(1, count));
+    const std::size_t room = std::max<std::size_t>(16, kBucketBytes / sizeof(ResultRecord) /
+                                                           std::max<std::size_t>(1, count));
     for (std::size_t k = 0; k < count; ++k) {
         Stream &s = streams_[k];
         s.path = tile_file(folder, "result", k);
         errno = 0;
         std::FILE *probe = std::fopen(s.path.c_str(), "rb");
         if (!probe)
-            throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                        "tile " + std::to_string(k) + " has no result (" + s.path + ": " +
-                            std::strerror(errno) + "): run it first");
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, "tile " + std::to_string(k) +
+                                                        " has no result (" + s.path + ": " +
+                                                        std::strerror(errno) + "): run it first");
         std::fclose(probe);
         s.size = File(s.path, "rb").size() / sizeof(ResultRecord);
         s.buffer.reserve(room);
@@ -929,10 +931,11 @@ std::size_t TileResults::read(double *xyz, double *normals, std::size_t count) {
     };
     std::size_t done = 0;
     for (; done < count && next_ < vertex_count_; ++done, ++next_) {
-        if (heap_.empty() || streams_[heap_.front()].buffer[streams_[heap_.front()].at].original != next_)
-            throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                        "the tiles' results in " + folder_ + " hold no vertex " +
-                            std::to_string(next_) + ": they are not this plan's");
+        if (heap_.empty() ||
+            streams_[heap_.front()].buffer[streams_[heap_.front()].at].original != next_)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, "the tiles' results in " + folder_ +
+                                                        " hold no vertex " + std::to_string(next_) +
+                                                        ": they are not this plan's");
         std::pop_heap(heap_.begin(), heap_.end(), later);
         Stream &s = streams_[heap_.back()];
         const ResultRecord &r = s.buffer[s.at];

@@ -8,6 +8,7 @@
 // file; STL, which has no shared vertices, merges corners with identical coordinates. No
 // OpenMesh here, so the fuzz targets (tests/fuzz/fuzz_read.cpp) build this file alone.
 #include "tools/mesh_data.hpp"
+#include "tools/ply_format.hpp"
 
 #include <algorithm>
 #include <array>
@@ -268,47 +269,11 @@ MeshData read_obj(const std::string &path, const std::string &text, FileInfo *in
 
 // ---- PLY ----
 
-enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-bool scalar_of(std::string_view name, Scalar &out) {
-    static const std::map<std::string_view, Scalar> names = {
-        {"char", Scalar::Int8},      {"int8", Scalar::Int8},       {"uchar", Scalar::UInt8},
-        {"uint8", Scalar::UInt8},    {"short", Scalar::Int16},     {"int16", Scalar::Int16},
-        {"ushort", Scalar::UInt16},  {"uint16", Scalar::UInt16},   {"int", Scalar::Int32},
-        {"int32", Scalar::Int32},    {"uint", Scalar::UInt32},     {"uint32", Scalar::UInt32},
-        {"float", Scalar::Float32},  {"float32", Scalar::Float32}, {"double", Scalar::Float64},
-        {"float64", Scalar::Float64}};
-    const auto found = names.find(name);
-    if (found == names.end()) return false;
-    out = found->second;
-    return true;
-}
-
-std::size_t scalar_bytes(Scalar s) {
-    switch (s) {
-    case Scalar::Int8:
-    case Scalar::UInt8: return 1;
-    case Scalar::Int16:
-    case Scalar::UInt16: return 2;
-    case Scalar::Int32:
-    case Scalar::UInt32:
-    case Scalar::Float32: return 4;
-    case Scalar::Float64: return 8;
-    }
-    return 8;
-}
-
-struct Property {
-    std::string name, type_name; // type_name: the value type as the header spells it
-    bool list = false;
-    Scalar count{}, value{};
-};
-
-struct Element {
-    std::string name;
-    long long count = 0;
-    std::vector<Property> properties;
-};
+using ply::Element;
+using ply::Property;
+using ply::Scalar;
+using ply::scalar_bytes;
+using ply::scalar_of;
 
 // Values of a binary PLY body, bounds-checked.
 class BinaryReader {
@@ -320,30 +285,13 @@ public:
         const std::size_t n = scalar_bytes(s);
         if (position_ + n > bytes_.size())
             fail(path_, e.name + " " + std::to_string(i), "the file ends inside the binary data");
-        unsigned char raw[8];
-        std::memcpy(raw, bytes_.data() + position_, n);
+        const auto *raw = reinterpret_cast<const unsigned char *>(bytes_.data() + position_);
         position_ += n;
-        if (swap_) std::reverse(raw, raw + n);
-        switch (s) {
-        case Scalar::Int8: return static_cast<std::int8_t>(raw[0]);
-        case Scalar::UInt8: return raw[0];
-        case Scalar::Int16: return read<std::int16_t>(raw);
-        case Scalar::UInt16: return read<std::uint16_t>(raw);
-        case Scalar::Int32: return read<std::int32_t>(raw);
-        case Scalar::UInt32: return read<std::uint32_t>(raw);
-        case Scalar::Float32: return read<float>(raw);
-        case Scalar::Float64: return read<double>(raw);
-        }
-        return 0.0;
+        return ply::decode(s, raw, swap_);
     }
     std::size_t remaining() const { return bytes_.size() - position_; }
 
 private:
-    template <class T> static double read(const unsigned char *raw) {
-        T value;
-        std::memcpy(&value, raw, sizeof value);
-        return static_cast<double>(value);
-    }
     const std::string &path_;
     std::string_view bytes_;
     bool swap_;
@@ -351,45 +299,12 @@ private:
 };
 
 MeshData read_ply(const std::string &path, const std::string &text, FileInfo *info) {
-    const std::size_t header_end = text.find("end_header");
-    if (text.compare(0, 3, "ply") != 0) fail(path, "line 1", "not a PLY file (no 'ply' magic)");
-    if (header_end == std::string::npos) fail(path, "header", "no end_header line");
-    std::size_t body = text.find('\n', header_end);
-    body = body == std::string::npos ? text.size() : body + 1;
-    Lines header(path, std::string_view(text).substr(0, header_end));
-    std::string format;
-    std::vector<Element> elements;
-    header.next(); // "ply"
-    while (header.next()) {
-        const auto &t = header.tokens();
-        if (t[0] == "format") {
-            header.need(t.size() >= 2, "format without a name");
-            format = std::string(t[1]);
-        } else if (t[0] == "element") {
-            header.need(t.size() == 3, "element needs a name and a count");
-            elements.push_back({std::string(t[1]), header.integer(2, "element count"), {}});
-            header.need(elements.back().count >= 0 && elements.back().count <= kMostElements,
-                        "element count " + std::string(t[2]) + " is out of range");
-        } else if (t[0] == "property") {
-            header.need(!elements.empty(), "property before any element");
-            Property p;
-            if (t.size() == 5 && t[1] == "list") {
-                p.list = true;
-                header.need(scalar_of(t[2], p.count) && scalar_of(t[3], p.value),
-                            "unknown list property type");
-                header.need(p.count != Scalar::Float32 && p.count != Scalar::Float64,
-                            "a list count must be an integer type");
-                p.name = std::string(t[4]);
-            } else {
-                header.need(t.size() == 3 && scalar_of(t[1], p.value), "unknown property type");
-                p.name = std::string(t[2]);
-                p.type_name = std::string(t[1]);
-            }
-            elements.back().properties.push_back(p);
-        } else if (info && (t[0] == "comment" || t[0] == "obj_info")) {
-            info->comments.emplace_back(header.line()); // written back verbatim
-        }
-    }
+    const ply::Header parsed = ply::parse_header(path, text);
+    const std::string &format = parsed.format;
+    const std::vector<Element> &elements = parsed.elements;
+    const std::size_t body = parsed.body;
+    if (info)
+        info->comments.insert(info->comments.end(), parsed.comments.begin(), parsed.comments.end());
     const bool ascii = format == "ascii";
     if (info) info->binary = !ascii;
     if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
@@ -741,20 +656,8 @@ void append_ply_value(std::string &out, Scalar s, double x) {
 // A PLY value of type s, little-endian binary.
 void append_ply_bytes(std::string &out, Scalar s, double x) {
     unsigned char raw[8];
-    auto put = [&](auto value) {
-        std::memcpy(raw, &value, sizeof value);
-        out.append(reinterpret_cast<const char *>(raw), sizeof value); // little-endian hosts
-    };
-    switch (s) {
-    case Scalar::Int8: put(static_cast<std::int8_t>(x)); break;
-    case Scalar::UInt8: put(static_cast<std::uint8_t>(x)); break;
-    case Scalar::Int16: put(static_cast<std::int16_t>(x)); break;
-    case Scalar::UInt16: put(static_cast<std::uint16_t>(x)); break;
-    case Scalar::Int32: put(static_cast<std::int32_t>(x)); break;
-    case Scalar::UInt32: put(static_cast<std::uint32_t>(x)); break;
-    case Scalar::Float32: put(static_cast<float>(x)); break;
-    case Scalar::Float64: put(x); break;
-    }
+    ply::encode(s, x, false, raw); // little-endian hosts
+    out.append(reinterpret_cast<const char *>(raw), scalar_bytes(s));
 }
 
 // PLY: the file's comments, x y z as doubles (as floats for a file that had them in float),
@@ -930,3 +833,116 @@ std::string attributes_left_out(const std::string &extension, const MeshData &da
 }
 
 } // namespace mdn::tools
+
+namespace mdn::tools::ply {
+
+bool scalar_of(std::string_view name, Scalar &out) {
+    static const std::map<std::string_view, Scalar> names = {
+        {"char", Scalar::Int8},      {"int8", Scalar::Int8},       {"uchar", Scalar::UInt8},
+        {"uint8", Scalar::UInt8},    {"short", Scalar::Int16},     {"int16", Scalar::Int16},
+        {"ushort", Scalar::UInt16},  {"uint16", Scalar::UInt16},   {"int", Scalar::Int32},
+        {"int32", Scalar::Int32},    {"uint", Scalar::UInt32},     {"uint32", Scalar::UInt32},
+        {"float", Scalar::Float32},  {"float32", Scalar::Float32}, {"double", Scalar::Float64},
+        {"float64", Scalar::Float64}};
+    const auto found = names.find(name);
+    if (found == names.end()) return false;
+    out = found->second;
+    return true;
+}
+
+std::size_t scalar_bytes(Scalar s) {
+    switch (s) {
+    case Scalar::Int8:
+    case Scalar::UInt8: return 1;
+    case Scalar::Int16:
+    case Scalar::UInt16: return 2;
+    case Scalar::Int32:
+    case Scalar::UInt32:
+    case Scalar::Float32: return 4;
+    case Scalar::Float64: return 8;
+    }
+    return 8;
+}
+
+Header parse_header(const std::string &path, std::string_view text) {
+    const std::size_t header_end = text.find("end_header");
+    if (text.compare(0, 3, "ply") != 0) fail(path, "line 1", "not a PLY file (no 'ply' magic)");
+    if (header_end == std::string::npos) fail(path, "header", "no end_header line");
+    std::size_t body = text.find('\n', header_end);
+    body = body == std::string::npos ? text.size() : body + 1;
+    Lines header(path, std::string_view(text).substr(0, header_end));
+    std::string format;
+    std::vector<Element> elements;
+    std::vector<std::string> comments;
+    header.next(); // "ply"
+    while (header.next()) {
+        const auto &t = header.tokens();
+        if (t[0] == "format") {
+            header.need(t.size() >= 2, "format without a name");
+            format = std::string(t[1]);
+        } else if (t[0] == "element") {
+            header.need(t.size() == 3, "element needs a name and a count");
+            elements.push_back({std::string(t[1]), header.integer(2, "element count"), {}});
+            header.need(elements.back().count >= 0 && elements.back().count <= kMostElements,
+                        "element count " + std::string(t[2]) + " is out of range");
+        } else if (t[0] == "property") {
+            header.need(!elements.empty(), "property before any element");
+            Property p;
+            if (t.size() == 5 && t[1] == "list") {
+                p.list = true;
+                header.need(scalar_of(t[2], p.count) && scalar_of(t[3], p.value),
+                            "unknown list property type");
+                header.need(p.count != Scalar::Float32 && p.count != Scalar::Float64,
+                            "a list count must be an integer type");
+                p.name = std::string(t[4]);
+            } else {
+                header.need(t.size() == 3 && scalar_of(t[1], p.value), "unknown property type");
+                p.name = std::string(t[2]);
+                p.type_name = std::string(t[1]);
+            }
+            elements.back().properties.push_back(p);
+        } else if (t[0] == "comment" || t[0] == "obj_info") {
+            comments.emplace_back(header.line()); // written back verbatim
+        }
+    }
+    return {format, elements, comments, body};
+}
+
+double decode(Scalar s, const unsigned char *bytes, bool swap) {
+    unsigned char raw[8];
+    const std::size_t n = scalar_bytes(s);
+    std::memcpy(raw, bytes, n);
+    if (swap) std::reverse(raw, raw + n);
+    auto read = [&](auto value) {
+        std::memcpy(&value, raw, sizeof value);
+        return static_cast<double>(value);
+    };
+    switch (s) {
+    case Scalar::Int8: return read(std::int8_t{});
+    case Scalar::UInt8: return read(std::uint8_t{});
+    case Scalar::Int16: return read(std::int16_t{});
+    case Scalar::UInt16: return read(std::uint16_t{});
+    case Scalar::Int32: return read(std::int32_t{});
+    case Scalar::UInt32: return read(std::uint32_t{});
+    case Scalar::Float32: return read(float{});
+    case Scalar::Float64: return read(double{});
+    }
+    return 0.0;
+}
+
+void encode(Scalar s, double x, bool swap, unsigned char *raw) {
+    auto put = [&](auto value) { std::memcpy(raw, &value, sizeof value); };
+    switch (s) {
+    case Scalar::Int8: put(static_cast<std::int8_t>(x)); break;
+    case Scalar::UInt8: put(static_cast<std::uint8_t>(x)); break;
+    case Scalar::Int16: put(static_cast<std::int16_t>(x)); break;
+    case Scalar::UInt16: put(static_cast<std::uint16_t>(x)); break;
+    case Scalar::Int32: put(static_cast<std::int32_t>(x)); break;
+    case Scalar::UInt32: put(static_cast<std::uint32_t>(x)); break;
+    case Scalar::Float32: put(static_cast<float>(x)); break;
+    case Scalar::Float64: put(x); break;
+    }
+    if (swap) std::reverse(raw, raw + scalar_bytes(s));
+}
+
+} // namespace mdn::tools::ply
