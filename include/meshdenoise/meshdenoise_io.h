@@ -147,6 +147,41 @@ MDN_IO_API const char *mdn_io_left_out(mdn_io_file *file, const char *path);
 MDN_IO_API mdn_status mdn_io_write(const mdn_io_file *file, const char *path,
                                    mdn_io_encoding encoding);
 
+/* ---- streamed: files larger than a process should hold (tiles through files) ---- */
+
+/** Supplies a streamed rewrite's vertices (mdn_io_rewrite()), in the file's vertex order: up to
+ * capacity of them, positions into xyz (3 doubles each) and unit normals into normals (3 each);
+ * *count receives how many (0: none left). A status other than MDN_OK stops the rewrite, which
+ * returns it. mdn_tiling_results_read() has this form but for the type of its first argument:
+ * a two-line function that passes user as the mdn_tiling_results is the source of a tiled run. */
+typedef mdn_status (*mdn_io_vertex_source)(void *user, double *xyz, double *normals,
+                                           size_t capacity, size_t *count);
+
+/** Streams the mesh file at path (PLY, binary or ASCII, or OFF) into the raw files that
+ * mdn_tiling_plan_files() reads: positions_path (3 doubles per vertex) and triangles_path
+ * (3 uint32 vertex indices per triangle, polygons fanned), in the machine's byte order. Reads the
+ * file once, with memory of bounded size; the checks and messages of mdn_io_read().
+ * *vertex_count and *triangle_count (may be NULL) receive the counts. Errors:
+ * MDN_ERROR_INVALID_ARGUMENT for NULL paths, a format other than PLY or OFF, a file that cannot
+ * be read or a raw file that cannot be written; MDN_ERROR_INVALID_MESH for a malformed file;
+ * MDN_ERROR_OUT_OF_MEMORY. */
+MDN_IO_API mdn_status mdn_io_spill(const char *path, const char *positions_path,
+                                   const char *triangles_path, size_t *vertex_count,
+                                   size_t *triangle_count);
+
+/** Writes out_path as the mesh file at path (PLY or OFF; out_path of the same format) with new
+ * vertex positions from source and, where the file has vertex normals (PLY nx ny nz, OFF's N),
+ * the new normals; everything else byte for byte: every other vertex property and element, the
+ * comments, the faces (blank lines of an ASCII PLY body are dropped). Coordinates keep their
+ * type (a float PLY stays float); text numbers are the shortest decimals that read back the
+ * same. Streams both files with memory of bounded size; out_path is replaced only once
+ * complete. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL paths or source, formats that differ
+ * or are not PLY or OFF, integer coordinates, a source that ends early, files that cannot be
+ * read or written; MDN_ERROR_INVALID_MESH for a malformed file; the source's own status;
+ * MDN_ERROR_OUT_OF_MEMORY. */
+MDN_IO_API mdn_status mdn_io_rewrite(const char *path, const char *out_path,
+                                     mdn_io_vertex_source source, void *user);
+
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 #include <unordered_set>
@@ -53,14 +54,21 @@ public:
     File(const File &) = delete;
     File &operator=(const File &) = delete;
 
-    std::uint64_t size() {
-        if (std::fseek(file_, 0, SEEK_END) != 0) file_error(path_, "read");
-        const long long end = std::ftell(file_);
-        if (end < 0 || std::fseek(file_, 0, SEEK_SET) != 0) file_error(path_, "read");
-        return static_cast<std::uint64_t>(end);
+    std::uint64_t size() const {
+        std::error_code error;
+        const std::uintmax_t bytes = std::filesystem::file_size(path_, error);
+        if (error)
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        "cannot read " + path_ + ": " + error.message());
+        return static_cast<std::uint64_t>(bytes);
     }
     void seek(std::uint64_t offset) {
-        if (std::fseek(file_, static_cast<long>(offset), SEEK_SET) != 0) file_error(path_, "read");
+#if defined(_WIN32)
+        const int failed = _fseeki64(file_, static_cast<__int64>(offset), SEEK_SET);
+#else
+        const int failed = fseeko(file_, static_cast<off_t>(offset), SEEK_SET);
+#endif
+        if (failed != 0) file_error(path_, "read");
     }
     // Reads exactly count items (a short file is an error).
     template <class T> void get(T *data, std::size_t count) {

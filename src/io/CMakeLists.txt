@@ -4,7 +4,7 @@
 # The formats' code without OpenMesh, shared with the tools (src/tools: mdn_tools links it).
 set(mdn_tools_dir ${PROJECT_SOURCE_DIR}/src/tools)
 add_library(mdn_formats STATIC ${mdn_tools_dir}/mesh_data.cpp ${mdn_tools_dir}/mesh_formats.cpp
-                               ${mdn_tools_dir}/mesh_files.cpp)
+                               ${mdn_tools_dir}/mesh_files.cpp ${mdn_tools_dir}/mesh_stream.cpp)
 set_target_properties(mdn_formats PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mdn_formats PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mdn_formats PRIVATE ${MDN_WARNINGS})

@@ -3,6 +3,7 @@
 #include <meshdenoise/meshdenoise_io.h>
 
 #include "tools/mesh_data.hpp"
+#include "tools/mesh_stream.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -57,6 +58,14 @@ template <class Body> mdn_status guarded(Body &&body) noexcept {
 
 void require(bool ok, const char *what) {
     if (!ok) throw Failure(MDN_ERROR_INVALID_ARGUMENT, what);
+}
+
+// Streamed files are PLY or OFF: anything else is the caller's mistake, not a malformed file.
+void require_streamed(const char *path) {
+    const std::string extension = mdn::tools::lower_extension(path);
+    if (extension != "ply" && extension != "off")
+        throw Failure(MDN_ERROR_INVALID_ARGUMENT,
+                      std::string("streamed files are PLY or OFF (by extension): ") + path);
 }
 
 void require_capacity(std::size_t capacity, std::size_t needed, const char *what) {
@@ -226,6 +235,42 @@ mdn_status mdn_io_write(const mdn_io_file *file, const char *path, mdn_io_encodi
         } catch (const std::exception &e) {
             throw Failure(MDN_ERROR_INVALID_ARGUMENT, e.what()); // nothing of the data is wrong
         }
+    });
+}
+
+mdn_status mdn_io_spill(const char *path, const char *positions_path, const char *triangles_path,
+                        size_t *vertex_count, size_t *triangle_count) {
+    return guarded([&] {
+        require(path != nullptr && positions_path != nullptr && triangles_path != nullptr,
+                "NULL argument");
+        require_streamed(path);
+        const mdn::tools::StreamCounts counts =
+            mdn::tools::spill_mesh(path, positions_path, triangles_path);
+        if (vertex_count) *vertex_count = static_cast<size_t>(counts.vertices);
+        if (triangle_count) *triangle_count = static_cast<size_t>(counts.triangles);
+    });
+}
+
+mdn_status mdn_io_rewrite(const char *path, const char *out_path, mdn_io_vertex_source source,
+                          void *user) {
+    return guarded([&] {
+        require(path != nullptr && out_path != nullptr && source != nullptr, "NULL argument");
+        require_streamed(path);
+        require_streamed(out_path);
+        require(mdn::tools::lower_extension(path) == mdn::tools::lower_extension(out_path),
+                "a streamed rewrite keeps the file's format: the extensions differ");
+        mdn::tools::rewrite_vertices(
+            path, out_path, [&](double *xyz, double *normals, std::size_t capacity) {
+                size_t count = 0;
+                const mdn_status status = source(user, xyz, normals, capacity, &count);
+                if (status != MDN_OK)
+                    throw Failure(status, "the vertex source failed (status " +
+                                              std::to_string(static_cast<int>(status)) + ")");
+                if (count > capacity)
+                    throw Failure(MDN_ERROR_INVALID_ARGUMENT,
+                                  "the vertex source gave more vertices than asked for");
+                return static_cast<std::size_t>(count);
+            });
     });
 }
 

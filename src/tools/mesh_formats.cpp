@@ -8,7 +8,7 @@
 // file; STL, which has no shared vertices, merges corners with identical coordinates. No
 // OpenMesh here, so the fuzz targets (tests/fuzz/fuzz_read.cpp) build this file alone.
 #include "tools/mesh_data.hpp"
-#include "tools/ply_format.hpp"
+#include "tools/file_formats.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,11 +21,38 @@
 #include <string_view>
 
 namespace mdn::tools {
-namespace {
 
-[[noreturn]] void fail(const std::string &path, const std::string &where, const std::string &what) {
+void fail(const std::string &path, const std::string &where, const std::string &what) {
     throw std::runtime_error(path + ":" + where + ": " + what);
 }
+
+void split_tokens(std::string_view line, std::vector<std::string_view> &tokens) {
+    tokens.clear();
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
+            ++i;
+        if (i >= line.size() || line[i] == '#') break;
+        std::size_t j = i;
+        while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j])))
+            ++j;
+        tokens.push_back(line.substr(i, j - i));
+        i = j;
+    }
+}
+
+bool parse_real(std::string_view t, double &value) {
+    const char *begin = t.data() + (!t.empty() && t[0] == '+');
+    const auto [end, error] = std::from_chars(begin, t.data() + t.size(), value);
+    return error == std::errc() && end == t.data() + t.size();
+}
+
+bool parse_integer(std::string_view t, long long &value) {
+    const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
+    return error == std::errc() && end == t.data() + t.size();
+}
+
+namespace {
 
 // Whitespace-separated tokens of a text file, line by line; '#' starts a comment.
 class Lines {
@@ -40,18 +67,7 @@ public:
             line_ = line;
             position_ = end + 1;
             ++number_;
-            tokens_.clear();
-            std::size_t i = 0;
-            while (i < line.size()) {
-                while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])))
-                    ++i;
-                if (i >= line.size() || line[i] == '#') break;
-                std::size_t j = i;
-                while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j])))
-                    ++j;
-                tokens_.push_back(line.substr(i, j - i));
-                i = j;
-            }
+            split_tokens(line, tokens_);
             if (!tokens_.empty()) return true;
         }
         return false;
@@ -75,9 +91,7 @@ public:
         if (k >= tokens_.size()) fail(std::string("missing ") + what);
         double value = 0.0;
         const std::string_view t = tokens_[k];
-        const char *begin = t.data() + (!t.empty() && t[0] == '+');
-        const auto [end, error] = std::from_chars(begin, t.data() + t.size(), value);
-        if (error != std::errc() || end != t.data() + t.size())
+        if (!parse_real(t, value))
             fail(std::string(what) + " '" + std::string(t) + "' is not a number");
         if (!std::isfinite(value))
             fail(std::string(what) + " '" + std::string(t) + "' is not finite");
@@ -87,8 +101,7 @@ public:
         if (k >= tokens_.size()) fail(std::string("missing ") + what);
         long long value = 0;
         const std::string_view t = tokens_[k];
-        const auto [end, error] = std::from_chars(t.data(), t.data() + t.size(), value);
-        if (error != std::errc() || end != t.data() + t.size())
+        if (!parse_integer(t, value))
             fail(std::string(what) + " '" + std::string(t) + "' is not an integer");
         return value;
     }
@@ -115,22 +128,6 @@ void keep_extras(FileInfo *info, std::size_t vertex, std::string extras) {
     info->vertex_extras[vertex] = std::move(extras);
 }
 
-// Appends the fan triangulation of a polygon, checking its indices against vertex_count.
-template <class Fail>
-void add_polygon(MeshData &data, const std::vector<long long> &corners, long long vertex_count,
-                 Fail &&failure) {
-    if (corners.size() < 3) failure("a face needs at least 3 corners");
-    for (long long c : corners)
-        if (c < 0 || c >= vertex_count)
-            failure("vertex index " + std::to_string(c) + " is outside 0.." +
-                    std::to_string(vertex_count - 1));
-    for (std::size_t k = 1; k + 1 < corners.size(); ++k)
-        data.triangles.insert(data.triangles.end(), {static_cast<std::uint32_t>(corners[0]),
-                                                     static_cast<std::uint32_t>(corners[k]),
-                                                     static_cast<std::uint32_t>(corners[k + 1])});
-}
-
-constexpr long long kMostElements = 0x7fffffffLL; // the library's limit (int indices)
 
 MeshData read_off(const std::string &path, const std::string &text, FileInfo *info) {
     Lines lines(path, text);
@@ -188,7 +185,7 @@ MeshData read_off(const std::string &path, const std::string &text, FileInfo *in
         for (long long c = 1; c <= k; ++c)
             corners.push_back(lines.integer(static_cast<std::size_t>(c), "vertex index"));
         face_colours = face_colours || lines.tokens().size() > static_cast<std::size_t>(k) + 1;
-        add_polygon(data, corners, nv, [&](const std::string &what) {
+        add_polygon(data.triangles, corners, nv, [&](const std::string &what) {
             lines.fail("face " + std::to_string(f) + ": " + what);
         });
     }
@@ -248,7 +245,7 @@ MeshData read_obj(const std::string &path, const std::string &text, FileInfo *in
                 textures.push_back(vt);
             }
             const std::size_t before = data.triangle_count();
-            add_polygon(data, corners, count, [&](const std::string &what) { lines.fail(what); });
+            add_polygon(data.triangles, corners, count, [&](const std::string &what) { lines.fail(what); });
             if (!info) continue;
             const bool any =
                 std::any_of(textures.begin(), textures.end(), [](long long vt) { return vt >= 0; });
@@ -431,7 +428,7 @@ MeshData read_ply(const std::string &path, const std::string &text, FileInfo *in
                 }
             }
             if (faces)
-                add_polygon(data, corners, vertex_count,
+                add_polygon(data.triangles, corners, vertex_count,
                             [&](const std::string &what) { fail(path, where(), what); });
         }
     }

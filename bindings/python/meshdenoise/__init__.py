@@ -18,7 +18,7 @@ described in meshdenoise._capi (first the environment variable MESHDENOISE_LIBRA
 from ._capi import library_path
 from ._core import (Mesh, ParameterInfo, Params, default_method, denoise, deviation, methods,
                     isa, parameters, presets, version)
-from ._tiled import denoise_tiled
+from ._tiled import denoise_tiled, denoise_tiled_file
 from ._errors import (CancelledError, InternalError, InvalidArgumentError, InvalidMeshError,
                       MeshDenoiseError, NumericalError, OutOfMemoryError, WorkerError)
 
@@ -27,7 +27,7 @@ __version__ = "0.2.0"
 __all__ = [
     "CancelledError", "DEFAULT_METHOD", "InternalError", "InvalidArgumentError",
     "InvalidMeshError", "Mesh", "MeshDenoiseError", "NumericalError", "OutOfMemoryError",
-    "ParameterInfo", "Params", "default_method", "denoise", "denoise_tiled", "deviation", "isa", "library_path", "methods", "parameters", "presets",
+    "ParameterInfo", "Params", "default_method", "denoise", "denoise_tiled", "denoise_tiled_file", "deviation", "isa", "library_path", "methods", "parameters", "presets",
     "version", "WorkerError",
 ]
 

@@ -57,6 +57,7 @@ c_enum = ctypes.c_int
 mesh_p = ctypes.c_void_p  # mdn_mesh *
 params_p = ctypes.c_void_p  # mdn_params *
 tiling_p = ctypes.c_void_p  # mdn_tiling *
+results_p = ctypes.c_void_p  # mdn_tiling_results *
 
 #: typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);
 PROGRESS_FN = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_double, ctypes.c_char_p)
@@ -133,6 +134,16 @@ PROTOTYPES = {
                                      _c_double_p, ctypes.c_size_t]),
     "mdn_denoise_tiled": (c_status, [mesh_p, params_p, ctypes.c_size_t, PROGRESS_FN,
                                      ctypes.c_void_p]),
+    "mdn_tiling_plan_files": (c_status, [ctypes.c_char_p, params_p, ctypes.c_size_t,
+                                         ctypes.c_double, PROGRESS_FN, ctypes.c_void_p,
+                                         _c_size_p]),
+    "mdn_tiling_run_file": (c_status, [ctypes.c_char_p, ctypes.c_size_t, params_p, PROGRESS_FN,
+                                       ctypes.c_void_p]),
+    "mdn_tiling_results_open": (c_status, [ctypes.c_char_p, ctypes.POINTER(results_p)]),
+    "mdn_tiling_results_close": (None, [results_p]),
+    "mdn_tiling_results_vertex_count": (ctypes.c_size_t, [results_p]),
+    "mdn_tiling_results_read": (c_status, [results_p, _c_double_p, _c_double_p, ctypes.c_size_t,
+                                           _c_size_p]),
 }
 
 _lock = threading.Lock()
@@ -247,6 +258,11 @@ def check(status):
 # ---- libmeshdenoise-io (include/meshdenoise/meshdenoise_io.h): the CLI's mesh files --------
 
 io_file_p = ctypes.c_void_p  # mdn_io_file *
+#: typedef mdn_status (*mdn_io_vertex_source)(void *user, double *xyz, double *normals,
+#:                                            size_t capacity, size_t *count);
+VERTEX_SOURCE_FN = ctypes.CFUNCTYPE(c_status, ctypes.c_void_p, ctypes.POINTER(ctypes.c_double),
+                                    ctypes.POINTER(ctypes.c_double), ctypes.c_size_t,
+                                    ctypes.POINTER(ctypes.c_size_t))
 _c_uint32_p = ctypes.POINTER(ctypes.c_uint32)
 
 IO_PROTOTYPES = {
@@ -270,6 +286,10 @@ IO_PROTOTYPES = {
     "mdn_io_comment": (ctypes.c_char_p, [io_file_p, ctypes.c_size_t]),
     "mdn_io_left_out": (ctypes.c_char_p, [io_file_p, ctypes.c_char_p]),
     "mdn_io_write": (c_status, [io_file_p, ctypes.c_char_p, c_enum]),
+    "mdn_io_spill": (c_status, [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, _c_size_p,
+                                _c_size_p]),
+    "mdn_io_rewrite": (c_status, [ctypes.c_char_p, ctypes.c_char_p, VERTEX_SOURCE_FN,
+                                  ctypes.c_void_p]),
 }
 
 _io_lib = None

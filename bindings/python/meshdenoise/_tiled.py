@@ -11,6 +11,7 @@ import ctypes
 import multiprocessing
 import numbers
 import os
+import tempfile
 import time
 
 from . import _capi, _errors
@@ -46,6 +47,17 @@ def _run_tile(task):
             "seconds": time.perf_counter() - start, "peak_rss": _peak_rss_bytes(),
             "pid": os.getpid(), "vertex_count": len(xyz),
             "iterations": task["params"].get("iterations")}
+
+
+def _run_tile_file(task):
+    """A worker's part of denoise_tiled_file: denoises one tile of the plan in the spill folder
+    (which the worker reads and writes). Module level, so it pickles by reference."""
+    start = time.perf_counter()
+    with Params(task["method"], **task["params"]) as settings:
+        _capi.check(_capi.lib().mdn_tiling_run_file(os.fsencode(task["folder"]), task["tile"],
+                                                     settings._live(), _capi.PROGRESS_FN(), None))
+    return {"tile": task["tile"], "seconds": time.perf_counter() - start,
+            "peak_rss": _peak_rss_bytes(), "pid": os.getpid()}
 
 
 def _tile_result(future, tile):
@@ -84,21 +96,28 @@ def _param_values(handle):
     return values
 
 
+def _planned(progress, plan):
+    """Runs plan(progress_function) (a C call that reports progress and returns a status) with
+    progress(fraction, stage) and Ctrl-C as cancel; raises its error or the callback's."""
+    with _CtrlC() as ctrl_c:
+        callback = _Progress(progress, ctrl_c)
+        status = plan(callback.function)
+        message = _capi.last_error() if status != _errors.OK else None
+        callback.function = None
+        callback.reraise()
+        if status != _errors.OK:
+            raise _errors.error_class(status)(message, status)
+
+
 class _Tiling:
     """An mdn_tiling handle: the plan of a mesh's tiles."""
 
     def __init__(self, vertices, triangles, settings, tile_vertices, halo_width, progress):
         handle = _capi.tiling_p()
-        with _CtrlC() as ctrl_c, Mesh(vertices, triangles) as mesh:
-            callback = _Progress(progress, ctrl_c)
-            status = _capi.lib().mdn_tiling_create(mesh._live(), settings._live(), tile_vertices,
-                                                   halo_width, callback.function, None,
-                                                   ctypes.byref(handle))
-            message = _capi.last_error() if status != _errors.OK else None
-            callback.function = None
-            callback.reraise()
-            if status != _errors.OK:
-                raise _errors.error_class(status)(message, status)
+        with Mesh(vertices, triangles) as mesh:
+            _planned(progress, lambda function: _capi.lib().mdn_tiling_create(
+                mesh._live(), settings._live(), tile_vertices, halo_width, function, None,
+                ctypes.byref(handle)))
         self._handle = handle
         self.vertex_count = len(vertices)
 
@@ -163,8 +182,8 @@ class _LocalPool:
         self.pool = concurrent.futures.ProcessPoolExecutor(
             max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"))
 
-    def submit(self, task):
-        return self.pool.submit(_run_tile, task)
+    def submit(self, function, task):
+        return self.pool.submit(function, task)
 
     def wait_one(self, pending):
         done, _ = concurrent.futures.wait(pending, return_when=concurrent.futures.FIRST_COMPLETED)
@@ -188,9 +207,9 @@ class _DaskPool:
         self.client = client
         self.workers = max(1, len(client.scheduler_info().get("workers", {})))
 
-    def submit(self, task):
+    def submit(self, function, task):
         [data] = self.client.scatter([task])
-        return self.client.submit(_run_tile, data, pure=False)
+        return self.client.submit(function, data, pure=False)
 
     def wait_one(self, pending):
         from distributed import wait
@@ -213,6 +232,46 @@ class _DaskPool:
         pass
 
 
+def _run_tiles(client, workers, count, task_of, finish, progress, share, stats):
+    """Runs the tiles 0..count-1 on client's workers (None: local processes), at most two per
+    worker in flight: task_of(tile) gives (function, task); finish(result) takes each result as
+    it arrives and returns its stats entry. progress(fraction, "tiles") after each, past the
+    plan's share; a true answer cancels. The other tiles are cancelled on any failure."""
+    pool = _DaskPool(client) if client is not None else _LocalPool(workers)
+    pending, tasks_left = {}, list(range(count))
+    tasks_left.reverse()
+    done = 0
+    try:
+        while tasks_left or pending:
+            while tasks_left and len(pending) < 2 * pool.workers:
+                tile = tasks_left.pop()
+                function, task = task_of(tile)
+                pending[pool.submit(function, task)] = tile
+            future = pool.wait_one(pending)
+            pending_tile = pending.pop(future)
+            entry = finish(_tile_result(future, pending_tile))
+            if stats is not None:
+                stats.append(entry)
+            done += 1
+            if progress is not None and progress(share + (1 - share) * done / count, "tiles"):
+                raise _errors.CancelledError(
+                    "cancelled by the progress callback after %d of %d tiles" % (done, count),
+                    _errors.ERROR_CANCELLED)
+    except BaseException:
+        pool.cancel(list(pending))
+        raise
+    finally:
+        pool.close()
+
+
+def _check_arguments(stats, tile_vertices, workers):
+    if stats is not None and not callable(getattr(stats, "append", None)):
+        raise TypeError("stats must be a list (it receives one dict per tile); got %r" % (stats,))
+    for name, value in (("tile_vertices", tile_vertices), ("workers", workers)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)):
+            raise TypeError("%s must be an integer; got %r" % (name, value))
+
+
 def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=200000, client=None,
                   progress=None, halo_width=0.0, workers=None, stats=None, **params):
     """Denoises a mesh as overlapping tiles of at most tile_vertices core vertices and returns
@@ -230,11 +289,7 @@ def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=2000
     failed ..."), and nothing is returned; the other tiles are cancelled. params: the method's parameters."""
     if _np is None:
         raise TypeError("denoise_tiled needs numpy")
-    if stats is not None and not callable(getattr(stats, "append", None)):
-        raise TypeError("stats must be a list (it receives one dict per tile); got %r" % (stats,))
-    for name, value in (("tile_vertices", tile_vertices), ("workers", workers)):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)):
-            raise TypeError("%s must be an integer; got %r" % (name, value))
+    _check_arguments(stats, tile_vertices, workers)
     source = _np.asarray(vertices)
     positions = _np.ascontiguousarray(source, dtype=_np.float64)
     faces = _np.asarray(triangles)
@@ -247,33 +302,98 @@ def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=2000
         plan = _Tiling(positions, faces, settings, tile_vertices, halo_width, planning)
     with plan:
         out = positions.copy()
-        pool = _DaskPool(client) if client is not None else _LocalPool(workers)
-        pending, tasks_left = {}, list(range(len(plan)))
-        tasks_left.reverse()
-        done = 0
-        try:
-            while tasks_left or pending:
-                while tasks_left and len(pending) < 2 * pool.workers:
-                    tile = tasks_left.pop()
-                    pending[pool.submit(plan.task(tile, positions, method_name))] = tile
-                future = pool.wait_one(pending)
-                pending_tile = pending.pop(future)
-                result = _tile_result(future, pending_tile)
-                plan.stitch(result["tile"], result["vertices"], out)
-                if stats is not None:
-                    stats.append(dict({k: v for k, v in result.items() if k != "vertices"},
-                                      halo_width=plan.halo_width))
-                done += 1
-                if progress is not None and progress(share + (1 - share) * done / len(plan),
-                                                     "tiles"):
-                    raise _errors.CancelledError(
-                        "cancelled by the progress callback after %d of %d tiles"
-                        % (done, len(plan)), _errors.ERROR_CANCELLED)
-        except BaseException:
-            pool.cancel(list(pending))
-            raise
-        finally:
-            pool.close()
+
+        def stitch(result):
+            plan.stitch(result["tile"], result["vertices"], out)
+            return dict({k: v for k, v in result.items() if k != "vertices"},
+                        halo_width=plan.halo_width)
+
+        _run_tiles(client, workers, len(plan),
+                   lambda tile: (_run_tile, plan.task(tile, positions, method_name)),
+                   stitch, progress, share, stats)
     if source.dtype in (_np.float32, _np.float64):
         return out.astype(source.dtype, copy=False)
     return out
+
+
+#: The spill folder's files (mdn_tiling_plan_files), removed when denoise_tiled_file is done.
+_SPILL_FILES = ("positions", "triangles", "plan")
+_SPILL_PREFIXES = ("tile-", "result-", "vertices-", "faces-", "corner-tiles")
+
+
+def _clear_spill(folder, remove_folder):
+    for name in os.listdir(folder):
+        if name in _SPILL_FILES or name.startswith(_SPILL_PREFIXES) or name.endswith(".partial"):
+            os.remove(os.path.join(folder, name))
+    if remove_folder:
+        os.rmdir(folder)
+
+
+def _stitch_file(folder, source, target):
+    """Streams source to target with the tiles' results (mdn_tiling_results_read as the
+    vertex source of mdn_io_rewrite)."""
+    lib, io = _capi.lib(), _capi.io_lib()
+    reader = _capi.results_p()
+    _capi.check(lib.mdn_tiling_results_open(os.fsencode(folder), ctypes.byref(reader)))
+    failure = []
+
+    def read(user, xyz, normals, capacity, count):
+        status = lib.mdn_tiling_results_read(reader, xyz, normals, capacity, count)
+        if status != _errors.OK:
+            failure.append((status, _capi.last_error()))
+        return status
+
+    try:
+        status = io.mdn_io_rewrite(os.fsencode(source), os.fsencode(target),
+                                   _capi.VERTEX_SOURCE_FN(read), None)
+    finally:
+        lib.mdn_tiling_results_close(reader)
+    if failure:
+        raise _errors.error_class(failure[0][0])(failure[0][1], failure[0][0])
+    _capi.io_check(status)
+
+
+def denoise_tiled_file(source, target, method="gradient-nlm", tile_vertices=200000, client=None,
+                       progress=None, halo_width=0.0, workers=None, stats=None, spill=None,
+                       **params):
+    """Denoises the mesh file source (PLY, binary or ASCII, or OFF) as tiles into target (the
+    same format), never holding the mesh whole: the mesh is streamed into a spill folder, planned
+    there in passes of bounded memory (mdn_tiling_plan_files), each tile is read, denoised and
+    written back there by a worker (mdn_tiling_run_file), and the results are streamed into
+    target around everything else the file held (mdn_io_rewrite: every vertex property, element
+    and comment, the normals recomputed). The result is bit-identical to denoise_tiled on the
+    file's vertices and triangles with the same arguments.
+
+    spill: the folder for the spill (created if missing, its spill files removed afterwards;
+    default a new folder beside target, removed afterwards); with a client, a path every worker
+    can read and write (a shared file system). client, workers, progress, halo_width, stats
+    (tile, seconds, peak_rss, pid per tile) and params as of denoise_tiled; failures too, and
+    target is then as it was."""
+    _check_arguments(stats, tile_vertices, workers)
+    source, target = os.fspath(source), os.fspath(target)
+    folder = spill if spill is not None else tempfile.mkdtemp(
+        prefix=".meshdenoise-tiles-", dir=os.path.dirname(os.path.abspath(target)))
+    if spill is not None:
+        os.makedirs(folder, exist_ok=True)
+    try:
+        vertex_count, triangle_count, count = (ctypes.c_size_t(), ctypes.c_size_t(),
+                                               ctypes.c_size_t())
+        _capi.io_check(_capi.io_lib().mdn_io_spill(
+            os.fsencode(source), os.fsencode(os.path.join(folder, "positions")),
+            os.fsencode(os.path.join(folder, "triangles")), ctypes.byref(vertex_count),
+            ctypes.byref(triangle_count)))
+        share = 1.0 / (1 + -(-vertex_count.value // max(1, tile_vertices)))
+        planning = None if progress is None else (lambda fraction, stage:
+                                                  progress(share * fraction, stage))
+        with Params(method, **params) as settings:
+            method_name = settings.method
+            _planned(planning, lambda function: _capi.lib().mdn_tiling_plan_files(
+                os.fsencode(folder), settings._live(), tile_vertices, halo_width, function, None,
+                ctypes.byref(count)))
+        _run_tiles(client, workers, count.value,
+                   lambda tile: (_run_tile_file, {"folder": folder, "tile": tile,
+                                                  "method": method_name, "params": params}),
+                   lambda result: result, progress, share, stats)
+        _stitch_file(folder, source, target)
+    finally:
+        _clear_spill(folder, spill is None)

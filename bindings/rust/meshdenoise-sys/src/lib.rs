@@ -118,6 +118,13 @@ pub struct mdn_tiling {
     _marker: PhantomData<(*mut u8, PhantomPinned)>,
 }
 
+/// Opaque `mdn_tiling_results`: the results of a plan in a folder, read back in vertex order.
+#[repr(C)]
+pub struct mdn_tiling_results {
+    _data: [u8; 0],
+    _marker: PhantomData<(*mut u8, PhantomPinned)>,
+}
+
 /// `typedef int (*mdn_progress_fn)(void *user, double fraction, const char *stage);`
 /// Must not unwind: catch panics inside.
 pub type mdn_progress_fn = Option<
@@ -485,5 +492,42 @@ extern "C" {
         tile_vertices: usize,
         progress: mdn_progress_fn,
         user: *mut c_void,
+    ) -> mdn_status;
+
+    /// Plans tiles like `mdn_tiling_create()` for a mesh read from the folder's `positions` and
+    /// `triangles` (raw) in passes of bounded memory, writing `plan` and `tile-K` there.
+    pub fn mdn_tiling_plan_files(
+        folder: *const c_char,
+        params: *const mdn_params,
+        tile_vertices: usize,
+        halo_width: c_double,
+        progress: mdn_progress_fn,
+        user: *mut c_void,
+        tile_count: *mut usize,
+    ) -> mdn_status;
+    /// Denoises tile number `tile` of the plan in folder and writes its `result-K`.
+    pub fn mdn_tiling_run_file(
+        folder: *const c_char,
+        tile: usize,
+        params: *const mdn_params,
+        progress: mdn_progress_fn,
+        user: *mut c_void,
+    ) -> mdn_status;
+    /// Opens the results of the plan in folder.
+    pub fn mdn_tiling_results_open(
+        folder: *const c_char,
+        out: *mut *mut mdn_tiling_results,
+    ) -> mdn_status;
+    /// Releases the reader. NULL is a no-op.
+    pub fn mdn_tiling_results_close(results: *mut mdn_tiling_results);
+    /// The mesh's vertex count (0 for NULL).
+    pub fn mdn_tiling_results_vertex_count(results: *const mdn_tiling_results) -> usize;
+    /// Reads the next vertices (positions, and normals when not NULL); *count receives how many.
+    pub fn mdn_tiling_results_read(
+        results: *mut mdn_tiling_results,
+        xyz: *mut c_double,
+        normals: *mut c_double,
+        capacity: usize,
+        count: *mut usize,
     ) -> mdn_status;
 }
