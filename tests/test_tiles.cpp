@@ -1,7 +1,19 @@
 // Tiled denoising (mdn_tiling_*, mdn_denoise_tiled): the plan's invariants, accuracy against
-// the whole-mesh run, the stitch's validation and all-or-nothing failure.
+// the whole-mesh run, the stitch's validation and all-or-nothing failure; tiles through files
+// (mdn_tiling_plan_files, mdn_tiling_run_file, mdn_tiling_results_*): the same tiles and
+// results as in memory, bit for bit, and their errors.
 #include "support.hpp"
 
+#include "api/tiled_files.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <iterator>
+#include <random>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 using test::MeshData;
@@ -255,6 +267,200 @@ void test_cancelled_run_leaves_mesh_unchanged(void **) {
     mdn_mesh_destroy(mesh);
 }
 
+// A fresh folder holding m as the raw files mdn_tiling_plan_files reads.
+std::string spill_folder(const MeshData &m, const char *name) {
+    const std::filesystem::path folder =
+        std::filesystem::temp_directory_path() / (std::string("mdn-test-tiles-") + name);
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+    auto write = [&](const char *file, const void *data, size_t bytes) {
+        std::FILE *f = std::fopen((folder / file).string().c_str(), "wb");
+        assert_non_null(f);
+        assert_int_equal(std::fwrite(data, 1, bytes, f), bytes);
+        assert_int_equal(std::fclose(f), 0);
+    };
+    write("positions", m.xyz.data(), m.xyz.size() * sizeof(double));
+    write("triangles", m.triangles.data(), m.triangles.size() * sizeof(uint32_t));
+    return folder.string();
+}
+
+// Plans, runs every tile and reads the results back; xyz and normals in the mesh's order.
+MeshData run_through_files(const MeshData &m, const std::string &folder, const mdn_params *p,
+                           size_t tile_vertices, std::vector<double> *normals = nullptr) {
+    size_t tiles = 0;
+    if (mdn_tiling_plan_files(folder.c_str(), p, tile_vertices, 0.0, nullptr, nullptr, &tiles) !=
+        MDN_OK)
+        fail_msg("mdn_tiling_plan_files: %s", mdn_last_error());
+    for (size_t k = 0; k < tiles; ++k)
+        if (mdn_tiling_run_file(folder.c_str(), k, p, nullptr, nullptr) != MDN_OK)
+            fail_msg("mdn_tiling_run_file %zu: %s", k, mdn_last_error());
+    mdn_tiling_results *results = nullptr;
+    assert_int_equal(mdn_tiling_results_open(folder.c_str(), &results), MDN_OK);
+    assert_int_equal(mdn_tiling_results_vertex_count(results), m.vertex_count());
+    MeshData out = m;
+    std::vector<double> n(m.xyz.size());
+    // In uneven pieces, so the merge's buffers are crossed mid-stream.
+    size_t done = 0, count = 0;
+    for (size_t piece = 1; done < m.vertex_count(); piece = piece * 3 + 1) {
+        assert_int_equal(mdn_tiling_results_read(results, &out.xyz[3 * done], &n[3 * done],
+                                                 std::min(piece, m.vertex_count() - done), &count),
+                         MDN_OK);
+        assert_true(count > 0);
+        done += count;
+    }
+    assert_int_equal(mdn_tiling_results_read(results, out.xyz.data(), nullptr, 10, &count), MDN_OK);
+    assert_int_equal(count, 0); // the end
+    mdn_tiling_results_close(results);
+    if (normals) *normals = n;
+    return out;
+}
+
+void test_files_match_memory(void **) {
+    const MeshData m = noisy_torus();
+    mdn_mesh *mesh = test::create(m);
+    const std::string folder = spill_folder(m, "match");
+    mdn_params *fixed = test::params(MDN_METHOD_GRADIENT_NLM);
+    assert_int_equal(mdn_params_set_int(fixed, "iterations", 2), MDN_OK);
+    // Adaptive rounds (the calibration run), fixed rounds, and a single tile (the whole run).
+    for (const auto &[p, tile_vertices] : {std::pair<mdn_params *, size_t>{nullptr, 1500},
+                                           {fixed, 1000},
+                                           {nullptr, m.vertex_count()}}) {
+        mdn_tiling *tiling = plan(mesh, p, tile_vertices);
+        const MeshData memory = run_tiles_by_hand(m, tiling);
+        std::vector<double> normals;
+        const MeshData files = run_through_files(m, folder, p, tile_vertices, &normals);
+        assert_true(test::bit_identical(files, memory));
+        assert_false(test::bit_identical(files, m));
+        for (size_t v = 0; v < m.vertex_count(); ++v) {
+            const double length = std::sqrt(normals[3 * v] * normals[3 * v] +
+                                            normals[3 * v + 1] * normals[3 * v + 1] +
+                                            normals[3 * v + 2] * normals[3 * v + 2]);
+            assert_true(std::abs(length - 1.0) < 1e-12);
+        }
+        mdn_tiling_destroy(tiling);
+    }
+    // The planner's scratch is gone; the plan, tiles and results stay.
+    for (const auto &entry : std::filesystem::directory_iterator(folder)) {
+        const std::string name = entry.path().filename().string();
+        assert_true(name == "positions" || name == "triangles" || name == "plan" ||
+                    name.rfind("tile-", 0) == 0 || name.rfind("result-", 0) == 0);
+    }
+    mdn_params_destroy(fixed);
+    mdn_mesh_destroy(mesh);
+    std::filesystem::remove_all(folder);
+}
+
+std::string file_bytes(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The planner's bounded-memory paths (the corner tiles completed in several passes over the
+// triangles, the cores' first vertices found by histograms, among equal codes by index) make
+// the plan its one-pass, sort-in-memory paths make, in reads of any size: the same files, byte
+// for byte.
+void test_files_plan_is_the_same_under_any_limits(void **) {
+    MeshData m = noisy_torus();
+    for (int extra = 0; extra < 2500; ++extra) // vertices no triangle uses: one code, last
+        m.xyz.insert(m.xyz.end(), {0.5 * extra, 1.0, -2.0});
+    const std::string a = spill_folder(m, "limits-a"), b = spill_folder(m, "limits-b");
+    const mdn::ParamSet params(mdn::default_method());
+    mdn::Progress progress(nullptr, nullptr);
+    const size_t tiles = mdn::plan_tile_files(a, params, 1100, 0.0, progress);
+    const size_t small = mdn::plan_tile_files(b, params, 1100, 0.0, progress, {700, 40, 101});
+    assert_true(tiles == 8 && small == tiles);
+    assert_true(file_bytes(a + "/plan") == file_bytes(b + "/plan"));
+    for (size_t k = 0; k < tiles; ++k) {
+        const std::string name = "/tile-" + std::to_string(k);
+        assert_true(file_bytes(a + name).size() > 100);
+        assert_true(file_bytes(a + name) == file_bytes(b + name));
+    }
+    std::filesystem::remove_all(a);
+    std::filesystem::remove_all(b);
+}
+
+void test_files_validation(void **) {
+    const MeshData m = noisy_torus();
+    const std::string folder = spill_folder(m, "validation");
+    size_t tiles = 0;
+    assert_int_equal(mdn_tiling_plan_files(nullptr, nullptr, 100, 0, nullptr, nullptr, &tiles),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(
+        mdn_tiling_plan_files("/nonexistent/folder", nullptr, 100, 0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "/nonexistent/folder/positions"));
+    assert_int_equal(mdn_tiling_plan_files(folder.c_str(), nullptr, 0, 0, nullptr, nullptr, &tiles),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(
+        mdn_tiling_plan_files(folder.c_str(), nullptr, 100, -1.0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_ARGUMENT);
+    mdn_params *taubin = test::params(MDN_METHOD_TAUBIN);
+    assert_int_equal(
+        mdn_tiling_plan_files(folder.c_str(), taubin, 100, 0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "gradient-nlm"));
+    // Bad input files: an index out of range, a non-finite coordinate, a partial record.
+    MeshData bad = m;
+    bad.triangles[7] = static_cast<uint32_t>(m.vertex_count());
+    const std::string out_of_range = spill_folder(bad, "range");
+    assert_int_equal(
+        mdn_tiling_plan_files(out_of_range.c_str(), nullptr, 1500, 0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "triangle 2 has vertex index 6000"));
+    bad = m;
+    bad.xyz[3 * 17 + 1] = NAN;
+    const std::string not_finite = spill_folder(bad, "nan");
+    assert_int_equal(
+        mdn_tiling_plan_files(not_finite.c_str(), nullptr, 1500, 0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "vertex 17: coordinate y is not finite"));
+    bad = m;
+    bad.xyz.pop_back();
+    const std::string partial = spill_folder(bad, "partial");
+    assert_int_equal(
+        mdn_tiling_plan_files(partial.c_str(), nullptr, 1500, 0, nullptr, nullptr, &tiles),
+        MDN_ERROR_INVALID_MESH);
+    assert_true(test::contains(mdn_last_error(), "not a whole number of vertices"));
+    // A cancelled plan writes no plan.
+    double at = 0.3;
+    assert_int_equal(
+        mdn_tiling_plan_files(folder.c_str(), nullptr, 1500, 0, cancel_at, &at, &tiles),
+        MDN_ERROR_CANCELLED);
+    assert_false(std::filesystem::exists(folder + "/plan"));
+    // Runs and results against the plan.
+    assert_int_equal(mdn_tiling_run_file(folder.c_str(), 0, nullptr, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT); // no plan yet
+    assert_int_equal(
+        mdn_tiling_plan_files(folder.c_str(), nullptr, 1500, 0, nullptr, nullptr, &tiles), MDN_OK);
+    assert_true(tiles == 4);
+    assert_int_equal(mdn_tiling_run_file(folder.c_str(), tiles, nullptr, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "not in the plan"));
+    mdn_params *bilateral = test::params(MDN_METHOD_BILATERAL);
+    assert_int_equal(mdn_tiling_run_file(folder.c_str(), 0, bilateral, nullptr, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "the plan is for method gradient-nlm"));
+    mdn_params_destroy(bilateral);
+    at = 0.5;
+    assert_int_equal(mdn_tiling_run_file(folder.c_str(), 1, nullptr, cancel_at, &at),
+                     MDN_ERROR_CANCELLED);
+    assert_false(std::filesystem::exists(folder + "/result-1")); // no partial result
+    for (size_t k = 0; k + 1 < tiles; ++k)
+        assert_int_equal(mdn_tiling_run_file(folder.c_str(), k, nullptr, nullptr, nullptr), MDN_OK);
+    mdn_tiling_results *results = reinterpret_cast<mdn_tiling_results *>(0x1);
+    assert_int_equal(mdn_tiling_results_open(folder.c_str(), &results), MDN_ERROR_INVALID_ARGUMENT);
+    assert_null(results);
+    assert_true(test::contains(mdn_last_error(), "tile 3 has no result"));
+    assert_int_equal(mdn_tiling_results_open(nullptr, &results), MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_results_read(nullptr, nullptr, nullptr, 1, nullptr),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_results_vertex_count(nullptr), 0);
+    mdn_tiling_results_close(nullptr);
+    mdn_params_destroy(taubin);
+    for (const std::string &f : {folder, out_of_range, not_finite, partial})
+        std::filesystem::remove_all(f);
+}
+
 } // namespace
 
 int main() {
@@ -264,6 +470,9 @@ int main() {
         cmocka_unit_test(test_one_tile_is_the_whole_run),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_cancelled_run_leaves_mesh_unchanged),
+        cmocka_unit_test(test_files_match_memory),
+        cmocka_unit_test(test_files_plan_is_the_same_under_any_limits),
+        cmocka_unit_test(test_files_validation),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

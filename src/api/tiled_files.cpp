@@ -23,10 +23,7 @@ namespace {
 
 constexpr char kPlanMagic[8] = {'M', 'D', 'N', 'P', 'L', 'A', 'N', '1'};
 constexpr char kTileMagic[8] = {'M', 'D', 'N', 'T', 'I', 'L', 'E', '1'};
-constexpr std::size_t kChunk = std::size_t{1} << 18;        // items per read of a large file
 constexpr std::size_t kBucketBytes = std::size_t{32} << 20; // all buckets' buffers together
-constexpr std::size_t kMapChunk = std::size_t{1} << 25;     // vertices whose tiles are held at once
-constexpr std::size_t kCollect = std::size_t{1} << 20;      // entries a rank search sorts in memory
 constexpr int kHistogramBits = 12;
 
 std::string in_folder(const std::string &folder, const std::string &name) {
@@ -103,9 +100,12 @@ template <class T> std::vector<T> read_whole(const std::string &path) {
     return items;
 }
 
-// Calls f(items, count, first) for the items [first, end) of a file of T, in chunks.
+// Calls f(items, count, first) for the items [first, end) of a file of T, in chunks of at most
+// chunk items.
 template <class T, class F>
-void for_each_chunk(const std::string &path, std::uint64_t first, std::uint64_t end, F &&f) {
+void for_each_chunk(const std::string &path, std::uint64_t first, std::uint64_t end,
+                    std::size_t chunk_items, F &&f) {
+    const std::uint64_t kChunk = chunk_items;
     File file(path, "rb");
     file.seek(first * sizeof(T));
     std::vector<T> chunk(static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, end - first)));
@@ -219,8 +219,9 @@ PlanHeader read_plan(const std::string &folder, std::vector<double> *length_scal
 
 class Planner {
 public:
-    Planner(const std::string &folder, const ParamSet &params, Progress &progress)
-        : folder_(folder), params_(params), progress_(progress),
+    Planner(const std::string &folder, const ParamSet &params, Progress &progress,
+            const PlanLimits &limits)
+        : folder_(folder), params_(params), progress_(progress), limits_(limits),
           positions_(in_folder(folder, "positions")), triangles_(in_folder(folder, "triangles")) {}
 
     std::size_t run(int tile_vertices, double halo_width);
@@ -255,6 +256,7 @@ private:
     std::string folder_;
     const ParamSet &params_;
     Progress &progress_;
+    PlanLimits limits_;
     std::string positions_, triangles_;
     std::uint64_t n_ = 0, m_ = 0;
     std::vector<std::uint64_t> used_; // a bit per vertex
@@ -289,7 +291,7 @@ void Planner::read_counts() {
 void Planner::mark_used_vertices() {
     used_.assign(static_cast<std::size_t>((n_ + 63) / 64), 0);
     for_each_chunk<std::uint32_t>(
-        triangles_, 0, 3 * m_,
+        triangles_, 0, 3 * m_, 3 * limits_.chunk_records,
         [&](const std::uint32_t *index, std::size_t count, std::uint64_t at) {
             for (std::size_t i = 0; i < count; ++i) {
                 if (index[i] >= n_)
@@ -303,7 +305,7 @@ void Planner::mark_used_vertices() {
 }
 
 void Planner::find_box() {
-    for_each_chunk<double>(positions_, 0, 3 * n_,
+    for_each_chunk<double>(positions_, 0, 3 * n_, 3 * limits_.chunk_records,
                            [&](const double *x, std::size_t count, std::uint64_t at) {
                                for (std::size_t i = 0; i < count; ++i) {
                                    const std::uint64_t v = (at + i) / 3;
@@ -348,7 +350,8 @@ std::vector<Entry> Planner::entries_at_ranks(const std::vector<std::uint64_t> &r
         };
         std::vector<Range> ranges;
         for (const Search &s : searches)
-            if (!s.found) ranges.push_back({s.lo, s.hi, s.inside <= kCollect, 0, true, {}, {}});
+            if (!s.found)
+                ranges.push_back({s.lo, s.hi, s.inside <= limits_.sorted_entries, 0, true, {}, {}});
         if (ranges.empty()) break;
         std::sort(ranges.begin(), ranges.end(),
                   [](const Range &a, const Range &b) { return a.lo < b.lo; });
@@ -366,7 +369,8 @@ std::vector<Entry> Planner::entries_at_ranks(const std::vector<std::uint64_t> &r
             if (!r.collect) r.histogram.assign(static_cast<std::size_t>(bins), 0);
         }
         for_each_chunk<double>(
-            positions_, 0, 3 * n_, [&](const double *x, std::size_t count, std::uint64_t at) {
+            positions_, 0, 3 * n_, 3 * limits_.chunk_records,
+            [&](const double *x, std::size_t count, std::uint64_t at) {
                 for (std::size_t i = 0; i < count; i += 3) {
                     const Entry e = entry(x + i, static_cast<std::uint32_t>((at + i) / 3));
                     auto found = std::upper_bound(
@@ -420,16 +424,16 @@ std::vector<Entry> Planner::entries_at_ranks(const std::vector<std::uint64_t> &r
 
 // Writes vertices-K (each tile's core, by vertex index) and faces-K (every triangle with a
 // corner in tile K's core, with its corners' tiles). The tiles of the vertices are held for
-// kMapChunk vertices at a time; with more, the triangles' corner tiles are completed in passes
+// limits_.map_vertices at a time; with more, the triangles' corner tiles are completed in passes
 // through a scratch file.
 void Planner::bucket_vertices_and_faces() {
     const std::size_t count = thresholds_.size() + 1;
     Buckets<VertexRecord> vertices(folder_, "vertices", count);
     const std::string corner_tiles = in_folder(folder_, "corner-tiles");
-    for (std::uint64_t first = 0; first < n_; first += kMapChunk) {
-        const std::uint64_t end = std::min<std::uint64_t>(n_, first + kMapChunk);
+    for (std::uint64_t first = 0; first < n_; first += limits_.map_vertices) {
+        const std::uint64_t end = std::min<std::uint64_t>(n_, first + limits_.map_vertices);
         std::vector<std::uint32_t> tile(static_cast<std::size_t>(end - first));
-        for_each_chunk<double>(positions_, 3 * first, 3 * end,
+        for_each_chunk<double>(positions_, 3 * first, 3 * end, 3 * limits_.chunk_records,
                                [&](const double *x, std::size_t items, std::uint64_t at) {
                                    for (std::size_t i = 0; i < items; i += 3) {
                                        const auto v = static_cast<std::uint32_t>((at + i) / 3);
@@ -445,9 +449,9 @@ void Planner::bucket_vertices_and_faces() {
         if (!last) out = std::make_unique<File>(corner_tiles + ".next", "wb");
         std::unique_ptr<Buckets<FaceRecord>> faces;
         if (last) faces = std::make_unique<Buckets<FaceRecord>>(folder_, "faces", count);
-        std::vector<std::uint32_t> known(3 * kChunk);
+        std::vector<std::uint32_t> known(3 * limits_.chunk_records);
         for_each_chunk<std::uint32_t>(
-            triangles_, 0, 3 * m_,
+            triangles_, 0, 3 * m_, 3 * limits_.chunk_records,
             [&](const std::uint32_t *corner, std::size_t items, std::uint64_t at) {
                 if (in) in->get(known.data(), items);
                 for (std::size_t i = 0; i < items; ++i) {
@@ -816,7 +820,7 @@ TileData read_tile(const std::string &folder, std::size_t k) {
 } // namespace
 
 std::size_t plan_tile_files(const std::string &folder, const ParamSet &params, int tile_vertices,
-                            double halo_width, Progress &progress) {
+                            double halo_width, Progress &progress, const PlanLimits &limits) {
     if (params.spec().id != MDN_METHOD_GRADIENT_NLM)
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     std::string("tiled denoising supports method gradient-nlm, not ") +
@@ -827,7 +831,9 @@ std::size_t plan_tile_files(const std::string &folder, const ParamSet &params, i
     if (!(halo_width >= 0.0) || !std::isfinite(halo_width))
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     "halo_width must be finite and >= 0, got " + std::to_string(halo_width));
-    return Planner(folder, params, progress).run(tile_vertices, halo_width);
+    if (limits.map_vertices < 1 || limits.sorted_entries < 1 || limits.chunk_records < 1)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, "the planner's limits must be positive");
+    return Planner(folder, params, progress, limits).run(tile_vertices, halo_width);
 }
 
 void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &params,

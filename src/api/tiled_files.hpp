@@ -26,13 +26,23 @@
 
 namespace mdn {
 
+// The planner's memory: the vertices whose tiles it holds at once (more take more passes over the
+// triangles), the entries a search for a core's first vertex sorts at once (more take more
+// passes over the positions) and the records of a read. Smaller ones give the same plan; tests use
+// them to walk every path.
+struct PlanLimits {
+    std::size_t map_vertices = std::size_t{1} << 25;   // 128 MiB of tile numbers
+    std::size_t sorted_entries = std::size_t{1} << 20; // 16 MiB
+    std::size_t chunk_records = std::size_t{1} << 16;  // vertices or triangles read at once
+};
+
 // Plans the tiles of the mesh in folder (positions, triangles) for a run with params, as
 // plan_tiles(mesh, params, {}, tile_vertices, halo_width, progress) would plan them, and writes
 // folder/plan and folder/tile-K. Returns the tile count. Memory: a bit per vertex and buffers
 // of bounded size, plus one tile's neighbourhood at a time (and the calibration run of an
 // adaptive plan).
 std::size_t plan_tile_files(const std::string &folder, const ParamSet &params, int tile_vertices,
-                            double halo_width, Progress &progress);
+                            double halo_width, Progress &progress, const PlanLimits &limits = {});
 
 // Denoises tile number tile of the plan in folder with params (the plan's) and writes
 // folder/result-K (replacing it whole: a run that fails leaves none or the former one).

@@ -368,7 +368,7 @@ def denoise_tiled_file(source, target, method="gradient-nlm", tile_vertices=2000
     default a new folder beside target, removed afterwards); with a client, a path every worker
     can read and write (a shared file system). client, workers, progress, halo_width, stats
     (tile, seconds, peak_rss, pid per tile) and params as of denoise_tiled; failures too, and
-    target is then as it was."""
+    target is then as it was. Returns {"vertices", "triangles", "tiles"}: the counts."""
     _check_arguments(stats, tile_vertices, workers)
     source, target = os.fspath(source), os.fspath(target)
     folder = spill if spill is not None else tempfile.mkdtemp(
@@ -395,5 +395,7 @@ def denoise_tiled_file(source, target, method="gradient-nlm", tile_vertices=2000
                                                   "method": method_name, "params": params}),
                    lambda result: result, progress, share, stats)
         _stitch_file(folder, source, target)
+        return {"vertices": vertex_count.value, "triangles": triangle_count.value,
+                "tiles": count.value}
     finally:
         _clear_spill(folder, spill is None)

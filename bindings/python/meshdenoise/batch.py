@@ -3,6 +3,7 @@
     python3 -m meshdenoise.batch SCANS --out DENOISED [--scheduler tcp://host:8786]
                                  [--workers 2] [--method gradient-nlm] [--preset paper]
                                  [--vertex-weights PROPERTY] [--binary | --ascii]
+                                 [--tile-vertices N]
                                  [--param NAME=VALUE ...] [--NAME VALUE ...]
 
 Every *.off, *.obj, *.ply and *.stl file of SCANS (not recursive) becomes one task that a
@@ -15,6 +16,10 @@ PLY, e.g. confidence: 0 holds a vertex, 1 frees it), and the method's parameters
 --NAME VALUE (either spelling, --stop-ratio or --stop_ratio) or --param NAME=VALUE. Without
 --scheduler a LocalCluster of --workers processes on this machine runs the tasks. A failed
 file is reported with its message and the others finish; the summary table lists every file.
+With --tile-vertices N each file is denoised as tiles of at most N core vertices instead
+(meshdenoise.denoise_tiled_file: PLY or OFF, streamed, never held whole by any process), one
+file after the other, its tiles spread over the workers; the spill goes to a folder beside
+the output (OUT must then be a path every worker can read and write).
 Exit status 0 when every file was denoised, 1 when any failed, 2 for a usage error.
 """
 
@@ -24,7 +29,7 @@ import sys
 import time
 
 from ._core import denoise
-from ._tiled import _peak_rss_bytes
+from ._tiled import _peak_rss_bytes, denoise_tiled_file
 from . import meshio
 
 EXTENSIONS = meshio.EXTENSIONS
@@ -86,15 +91,42 @@ def parse_flags(words):
     return params
 
 
+def denoise_file_tiled(client, source, target, method, params, tile_vertices, preset=None):
+    """One file as tiles on the client's workers (denoise_tiled_file); its figures, peak_rss
+    the largest worker's."""
+    start = time.perf_counter()
+    stats = []
+    if preset is not None:
+        params = dict(params, preset=preset)
+    counts = denoise_tiled_file(source, target, method,
+                                tile_vertices=tile_vertices, client=client, stats=stats, **params)
+    return {"vertices": counts["vertices"], "triangles": counts["triangles"],
+            "seconds": time.perf_counter() - start,
+            "peak_rss": max((s["peak_rss"] for s in stats), default=0), "left_out": ""}
+
+
 def run(client, scans, out, method, params, stream=sys.stdout, weights=None, preset=None,
-        binary=None):
+        binary=None, tile_vertices=None):
     """Submits every scan of the directory and waits for all; returns {file: figures or
     exception}, in file name order, and prints the summary table. weights: the vertex
-    property of each file to take as vertex weights; preset, binary: as denoise_file's."""
+    property of each file to take as vertex weights; preset, binary: as denoise_file's;
+    tile_vertices: each file as tiles of at most that many core vertices, one file at a time
+    (denoise_file_tiled)."""
     from distributed import as_completed
 
     files = sorted(name for name in os.listdir(scans) if name.lower().endswith(EXTENSIONS))
     os.makedirs(out, exist_ok=True)
+    if tile_vertices is not None:
+        results = {}
+        for name in files:
+            try:
+                results[name] = denoise_file_tiled(client, os.path.join(scans, name),
+                                                   os.path.join(out, name), method, params,
+                                                   tile_vertices, preset)
+            except Exception as error:  # noqa: BLE001 - a failed file is reported, the rest go on
+                results[name] = error
+        print_summary(results, stream)
+        return results
     futures = {client.submit(denoise_file, os.path.join(scans, name), os.path.join(out, name),
                              method, params, weights, preset, binary, pure=False,
                              key="denoise-%s-%s" % (name, time.time())):
@@ -152,6 +184,10 @@ def main(argv=None):
                           help="write PLY and STL binary (default: each input's encoding)")
     encoding.add_argument("--ascii", dest="binary", action="store_const", const=False,
                           help="write PLY and STL as text")
+    parser.add_argument("--tile-vertices", "--tile_vertices", dest="tile_vertices", type=int,
+                        default=None, metavar="N",
+                        help="denoise each file as tiles of at most N core vertices, streamed "
+                             "(PLY and OFF; the tiles spread over the workers)")
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                         help="a method parameter, repeatable; or --NAME VALUE as in the CLI")
     args, rest = parser.parse_known_args(argv)
@@ -162,6 +198,14 @@ def main(argv=None):
         parser.error(str(error))
     if args.weights == "":
         parser.error("--vertex-weights needs a vertex property name, got ''")
+    if args.tile_vertices is not None:
+        if args.tile_vertices < 1:
+            parser.error("--tile-vertices needs a positive count, got %d" % args.tile_vertices)
+        if args.weights is not None:
+            parser.error("--tile-vertices cannot take --vertex-weights (tiles through files "
+                         "carry no weights)")
+        if args.binary is not None:
+            parser.error("--tile-vertices keeps each file's encoding: no --binary or --ascii")
     if not os.path.isdir(args.scans):
         parser.error("%s is not a directory" % args.scans)
     from distributed import Client, LocalCluster
@@ -169,12 +213,14 @@ def main(argv=None):
     if args.scheduler:
         with Client(args.scheduler) as client:
             results = run(client, args.scans, args.out, args.method, params,
-                          weights=args.weights, preset=args.preset, binary=args.binary)
+                          weights=args.weights, preset=args.preset, binary=args.binary,
+                          tile_vertices=args.tile_vertices)
     else:
         with LocalCluster(n_workers=args.workers, threads_per_worker=1) as cluster, \
                 Client(cluster) as client:
             results = run(client, args.scans, args.out, args.method, params,
-                          weights=args.weights, preset=args.preset, binary=args.binary)
+                          weights=args.weights, preset=args.preset, binary=args.binary,
+                          tile_vertices=args.tile_vertices)
     return 1 if any(isinstance(r, BaseException) for r in results.values()) else 0
 
 

@@ -1,5 +1,5 @@
-"""Tests of meshdenoise.denoise_tiled (local processes and dask.distributed), meshdenoise.meshio
-and meshdenoise.batch. numpy is required; the dask parts skip, saying so, when
+"""Tests of meshdenoise.denoise_tiled and denoise_tiled_file (local processes and
+dask.distributed), meshdenoise.meshio and meshdenoise.batch. numpy is required; the dask parts skip, saying so, when
 distributed is not importable (Debian: apt-get install python3-distributed).
 
 Run: MESHDENOISE_LIBRARY=/path/to/libmeshdenoise.so.0 PYTHONPATH=bindings/python \
@@ -81,7 +81,7 @@ class LocalTilesTest(unittest.TestCase):
     def test_a_dying_worker_is_a_worker_error_naming_the_tile(self):
         vertices, triangles = noisy_torus()
         with mock.patch.object(meshdenoise._tiled._LocalPool, "submit",
-                               lambda pool, task: pool.pool.submit(os._exit, 1)):
+                               lambda pool, function, task: pool.pool.submit(os._exit, 1)):
             with self.assertRaisesRegex(meshdenoise.WorkerError, r"^tile \d+: its worker failed"):
                 meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=1500, workers=1,
                                           iterations=1)
@@ -141,7 +141,7 @@ class DaskTilesTest(unittest.TestCase):
         vertices, triangles = noisy_torus()
         client = self.client
 
-        def lost(pool, task):
+        def lost(pool, function, task):
             future = client.submit(time.sleep, 30, pure=False)
             client.cancel(future)
             return future
@@ -171,6 +171,176 @@ class DaskTilesTest(unittest.TestCase):
                 self.assertTrue(np.array_equal(faces, triangles))
                 expected = meshdenoise.denoise(vertices, triangles, iterations=1)
                 self.assertLess(np.abs(denoised - expected).max(), 1e-12)
+
+
+    def test_file_tiles_on_dask_and_batch_tile_vertices(self):
+        from meshdenoise import batch, meshio
+        vertices, triangles = noisy_torus()
+        with tempfile.TemporaryDirectory() as scans, tempfile.TemporaryDirectory() as out:
+            meshio.write_mesh(os.path.join(scans, "a.ply"), vertices, triangles, binary=True)
+            meshio.write_mesh(os.path.join(scans, "b.stl"), vertices, triangles)
+            expected = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=2000,
+                                                 workers=1)
+            summary = io.StringIO()
+            results = batch.run(self.client, scans, out, None, {}, summary, tile_vertices=2000)
+            self.assertEqual(results["a.ply"]["vertices"], len(vertices))
+            self.assertIn("b.stl | | | | failed: InvalidArgumentError", summary.getvalue())
+            denoised, faces = meshio.read_mesh(os.path.join(out, "a.ply"))
+            self.assertTrue(np.array_equal(denoised, expected))
+            self.assertEqual(sorted(os.listdir(out)), ["a.ply"])  # no spill left behind
+
+
+def write_binary_ply(path, vertices, triangles, rng):
+    """A binary little-endian PLY with float coordinates, normals, colours, a confidence, a
+    comment and an element after the faces; returns the vertex records written."""
+    n = len(vertices)
+    vertex = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("nx", "<f4"), ("ny", "<f4"),
+                       ("nz", "<f4"), ("red", "u1"), ("green", "u1"), ("blue", "u1"),
+                       ("confidence", "<f4")])
+    records = np.zeros(n, dtype=vertex)
+    for axis, name in enumerate("xyz"):
+        records[name] = vertices[:, axis]
+    records["nz"] = 1.0
+    for name in ("red", "green", "blue"):
+        records[name] = rng.integers(0, 256, n)
+    records["confidence"] = rng.random(n)
+    face = np.dtype([("count", "u1"), ("corners", "<i4", (3,))])
+    faces = np.zeros(len(triangles), dtype=face)
+    faces["count"], faces["corners"] = 3, triangles
+    header = ("ply\nformat binary_little_endian 1.0\ncomment scanner 7\nelement vertex %d\n"
+              "property float x\nproperty float y\nproperty float z\nproperty float nx\n"
+              "property float ny\nproperty float nz\nproperty uchar red\n"
+              "property uchar green\nproperty uchar blue\nproperty float confidence\n"
+              "element face %d\nproperty list uchar int vertex_indices\n"
+              "element camera 1\nproperty double focal\nend_header\n" % (n, len(triangles)))
+    with open(path, "wb") as f:
+        f.write(header.encode())
+        f.write(records.tobytes())
+        f.write(faces.tobytes())
+        f.write(np.array([35.5], dtype="<f8").tobytes())
+    return records, len(header)
+
+
+def vertex_normals(vertices, triangles):
+    """Area-weighted unit vertex normals."""
+    area = np.cross(vertices[triangles[:, 1]] - vertices[triangles[:, 0]],
+                    vertices[triangles[:, 2]] - vertices[triangles[:, 0]])
+    normals = np.zeros_like(vertices)
+    for corner in range(3):
+        np.add.at(normals, triangles[:, corner], area)
+    return normals / np.linalg.norm(normals, axis=1)[:, None]
+
+
+@needs_numpy
+class TiledFileTest(unittest.TestCase):
+    def test_a_200k_file_is_bit_identical_to_tiles_in_memory(self):
+        from meshdenoise import meshio
+        vertices, triangles = noisy_torus(500, 400)
+        with tempfile.TemporaryDirectory() as directory:
+            source, target = (os.path.join(directory, name) for name in ("scan.ply", "out.ply"))
+            meshio.write_mesh(source, vertices, triangles, binary=True)
+            stats = []
+            counts = meshdenoise.denoise_tiled_file(source, target, tile_vertices=60000,
+                                                    workers=2, stats=stats)
+            self.assertEqual(counts, {"vertices": 200000, "triangles": 400000, "tiles": 4})
+            self.assertEqual(sorted(s["tile"] for s in stats), [0, 1, 2, 3])
+            expected = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=60000,
+                                                 workers=2)
+            denoised, faces = meshio.read_mesh(target)
+            self.assertTrue(np.array_equal(faces, triangles))
+            self.assertTrue(np.array_equal(denoised, expected))
+            self.assertGreater(np.abs(denoised - vertices).max(), 0.0)
+            self.assertEqual(sorted(os.listdir(directory)), ["out.ply", "scan.ply"])
+
+    def test_every_property_element_and_comment_is_kept(self):
+        rng = np.random.default_rng(5)
+        vertices, triangles = noisy_torus()
+        with tempfile.TemporaryDirectory() as directory:
+            source, target = (os.path.join(directory, name) for name in ("in.ply", "out.ply"))
+            records, header_bytes = write_binary_ply(source, vertices, triangles, rng)
+            spill = os.path.join(directory, "spill")
+            meshdenoise.denoise_tiled_file(source, target, tile_vertices=2000, workers=1,
+                                           spill=spill)
+            self.assertEqual(os.listdir(spill), [])  # the spill files are removed, not the folder
+            read = np.stack([records[name].astype(np.float64) for name in "xyz"], axis=1)
+            expected = meshdenoise.denoise_tiled(read, triangles, tile_vertices=2000, workers=1)
+            with open(source, "rb") as f:
+                before = f.read()
+            with open(target, "rb") as f:
+                after = f.read()
+            self.assertEqual(len(after), len(before))
+            self.assertEqual(after[:header_bytes], before[:header_bytes])
+            self.assertEqual(after[header_bytes + records.nbytes:],
+                             before[header_bytes + records.nbytes:])  # faces, camera
+            written = np.frombuffer(after[header_bytes:header_bytes + records.nbytes],
+                                    dtype=records.dtype)
+            for name in ("red", "green", "blue", "confidence"):
+                self.assertTrue(np.array_equal(written[name], records[name]), name)
+            result = np.stack([written[name] for name in "xyz"], axis=1)
+            self.assertTrue(np.array_equal(result, expected.astype(np.float32)))
+            normals = np.stack([written[name] for name in ("nx", "ny", "nz")], axis=1)
+            self.assertLess(np.abs(np.linalg.norm(normals, axis=1) - 1).max(), 1e-6)
+            # From each tile's result: the stitched result's own normals but within the tiles'
+            # agreement at the seams.
+            angle = np.degrees(np.arccos(np.clip(
+                np.sum(normals * vertex_normals(expected, triangles), axis=1), -1, 1)))
+            self.assertLess(np.median(angle), 0.01)
+            self.assertLess(angle.max(), 2.0)
+
+    def test_off_text_keeps_its_colours(self):
+        vertices, triangles = noisy_torus(40, 20)
+        with tempfile.TemporaryDirectory() as directory:
+            source, target = (os.path.join(directory, name) for name in ("in.off", "out.off"))
+            with open(source, "w") as f:
+                f.write("COFF\n# a comment\n%d %d 0\n" % (len(vertices), len(triangles)))
+                for i, v in enumerate(vertices):
+                    f.write("%r %r %r  %d 128 7 255\n" % (v[0], v[1], v[2], i % 256))
+                for t in triangles:
+                    f.write("3 %d %d %d\n" % tuple(t))
+            meshdenoise.denoise_tiled_file(source, target, tile_vertices=300, workers=1)
+            expected = meshdenoise.denoise_tiled(vertices, triangles, tile_vertices=300,
+                                                 workers=1)
+            with open(target) as f:
+                lines = f.read().split("\n")
+            self.assertEqual(lines[:3], ["COFF", "# a comment", "%d %d 0" % (len(vertices),
+                                                                             len(triangles))])
+            for i in range(len(vertices)):
+                x, y, z, colour = lines[3 + i].split(" ", 3)
+                self.assertEqual(colour, " %d 128 7 255" % (i % 256))
+                self.assertEqual([float(x), float(y), float(z)], expected[i].tolist())
+            self.assertEqual(lines[3 + len(vertices)], "3 %d %d %d" % tuple(triangles[0]))
+
+    def test_failures_leave_the_target_and_no_spill(self):
+        from meshdenoise import meshio
+        vertices, triangles = noisy_torus(40, 20)
+        with tempfile.TemporaryDirectory() as directory:
+            target = os.path.join(directory, "out.ply")
+            with open(target, "w") as f:
+                f.write("the caller's file")
+            stl = os.path.join(directory, "in.stl")
+            meshio.write_mesh(stl, vertices, triangles)
+            with self.assertRaises(meshdenoise.InvalidArgumentError):
+                meshdenoise.denoise_tiled_file(stl, target, workers=1)
+            source = os.path.join(directory, "in.ply")
+            meshio.write_mesh(source, vertices, triangles, binary=True)
+            with open(source, "rb") as f:
+                data = f.read()
+            truncated = os.path.join(directory, "truncated.ply")
+            with open(truncated, "wb") as f:
+                f.write(data[:-100])
+            with self.assertRaises(meshdenoise.InvalidMeshError) as raised:
+                meshdenoise.denoise_tiled_file(truncated, target, workers=1)
+            self.assertIn("face", str(raised.exception))
+            with self.assertRaises(meshdenoise.InvalidArgumentError):  # another format
+                meshdenoise.denoise_tiled_file(source, os.path.join(directory, "out.off"),
+                                               workers=1)
+            with self.assertRaises(meshdenoise.CancelledError):
+                meshdenoise.denoise_tiled_file(source, target, tile_vertices=300, workers=1,
+                                               progress=lambda fraction, stage: stage == "tiles")
+            with open(target) as f:
+                self.assertEqual(f.read(), "the caller's file")
+            self.assertEqual(sorted(os.listdir(directory)),
+                             ["in.ply", "in.stl", "out.ply", "truncated.ply"])
 
 
 @needs_numpy
