@@ -269,8 +269,12 @@ void test_cancelled_run_leaves_mesh_unchanged(void **) {
 
 // A fresh folder holding m as the raw files mdn_tiling_plan_files reads.
 std::string spill_folder(const MeshData &m, const char *name) {
+    // Unique per process: CTest runs this suite for several instruction sets at once.
+    static const std::string run = std::to_string(
+        std::random_device{}() ^
+        static_cast<unsigned>(std::chrono::steady_clock::now().time_since_epoch().count()));
     const std::filesystem::path folder =
-        std::filesystem::temp_directory_path() / (std::string("mdn-test-tiles-") + name);
+        std::filesystem::temp_directory_path() / ("mdn-test-tiles-" + run + "-" + name);
     std::filesystem::remove_all(folder);
     std::filesystem::create_directories(folder);
     auto write = [&](const char *file, const void *data, size_t bytes) {

@@ -7,8 +7,8 @@
 // the file, line (or element) and problem. Vertex order and indices are kept exactly as in the
 // file; STL, which has no shared vertices, merges corners with identical coordinates. No
 // OpenMesh here, so the fuzz targets (tests/fuzz/fuzz_read.cpp) build this file alone.
-#include "tools/mesh_data.hpp"
 #include "tools/file_formats.hpp"
+#include "tools/mesh_data.hpp"
 
 #include <algorithm>
 #include <array>
@@ -128,7 +128,6 @@ void keep_extras(FileInfo *info, std::size_t vertex, std::string extras) {
     info->vertex_extras[vertex] = std::move(extras);
 }
 
-
 MeshData read_off(const std::string &path, const std::string &text, FileInfo *info) {
     Lines lines(path, text);
     lines.need(lines.next(), "empty file");
@@ -245,7 +244,8 @@ MeshData read_obj(const std::string &path, const std::string &text, FileInfo *in
                 textures.push_back(vt);
             }
             const std::size_t before = data.triangle_count();
-            add_polygon(data.triangles, corners, count, [&](const std::string &what) { lines.fail(what); });
+            add_polygon(data.triangles, corners, count,
+                        [&](const std::string &what) { lines.fail(what); });
             if (!info) continue;
             const bool any =
                 std::any_of(textures.begin(), textures.end(), [](long long vt) { return vt >= 0; });
