@@ -3,6 +3,7 @@
 #include "api/handles.hpp"
 #include "api/tiled.hpp"
 #include "core/locality.hpp"
+#include "core/parallel.hpp"
 #include "core/tiling.hpp"
 #include "geometry/measures.hpp"
 
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <unordered_set>
@@ -249,6 +251,9 @@ private:
         int core_begin = 0, core_end = 0;
     };
     Region region(std::uint32_t k, double halo) const;
+    // work(k) for every tile, some at once; done(k, work(k)) on the calling thread, in order.
+    template <class Work, class Done>
+    void for_each_tile(std::uint32_t count, Work &&work, Done &&done) const;
     Region region_of(std::vector<VertexRecord> vertices, const std::vector<FaceRecord> &faces,
                      std::uint32_t k) const;
     void write_tile(std::size_t k, const Region &region, const Tile &tile) const;
@@ -634,23 +639,24 @@ Planner::Region Planner::region(std::uint32_t k, double halo) const {
                 for (const VertexRecord &r : lookup.load(t))
                     if (near.count(cell_of(r.xyz, kHere))) kept.push_back(r);
         std::sort(kept.begin(), kept.end(), by_index);
-        auto is_kept = [&](std::uint32_t v) {
-            return std::binary_search(kept.begin(), kept.end(), VertexRecord{{0, 0, 0}, v, 0},
-                                      by_index);
-        };
+        // A bit per vertex of the mesh, as the used vertices': the test runs for every corner
+        // of every triangle read.
+        std::vector<std::uint64_t> kept_bits(used_.size(), 0);
+        for (const VertexRecord &r : kept)
+            kept_bits[r.original >> 6] |= std::uint64_t{1} << (r.original & 63);
+        auto is_kept = [&](std::uint32_t v) { return (kept_bits[v >> 6] >> (v & 63)) & 1; };
         std::vector<FaceRecord> faces;
         for (std::uint32_t t : tiles) {
             const std::vector<FaceRecord> file =
                 t == k ? core_faces : read_whole<FaceRecord>(tile_file(folder_, "faces", t));
             for (const FaceRecord &f : file) {
+                if (!is_kept(f.corner[0]) && !is_kept(f.corner[1]) && !is_kept(f.corner[2]))
+                    continue;
                 // Each triangle once: from the file of its first corner's tile among those read.
                 std::uint32_t owner = ~std::uint32_t{0};
-                bool touches = false;
-                for (int c = 0; c < 3; ++c) {
-                    if (read(f.tile[c])) owner = std::min(owner, f.tile[c]);
-                    touches = touches || is_kept(f.corner[c]);
-                }
-                if (touches && owner == t) faces.push_back(f);
+                for (int c = 0; c < 3; ++c)
+                    if (f.tile[c] < owner && read(f.tile[c])) owner = f.tile[c];
+                if (owner == t) faces.push_back(f);
             }
         }
         // The kept vertices' neighbours outside them: in a cell near the core, their tile must
@@ -675,22 +681,45 @@ Planner::Region Planner::region(std::uint32_t k, double halo) const {
     }
 }
 
+template <class Work, class Done>
+void Planner::for_each_tile(std::uint32_t count, Work &&work, Done &&done) const {
+    // Two tiles at a time where two processors are free: the calling thread's, which reports,
+    // and one beside it (more would hold more neighbourhoods at once).
+    const std::uint32_t lanes = std::min(2, resolve_threads(0));
+    for (std::uint32_t k = 0; k < count; k += lanes) {
+        std::future<decltype(work(k))> beside;
+        if (lanes > 1 && k + 1 < count) beside = std::async(std::launch::async, work, k + 1);
+        done(k, work(k));
+        if (beside.valid()) done(k + 1, beside.get());
+    }
+}
+
 double Planner::whole_mean_edge() {
     // mean_edge_length's sum: each vertex's edges to later vertices, summed in blocks of
     // kSumBlock vertices of the internal order, the blocks' sums in order.
     Eigen::Vector2d total(0.0, 0.0), block(0.0, 0.0);
     std::int64_t index = 0;
-    for (std::uint32_t k = 0; k + 1 < cores_.size(); ++k) {
-        const Region r = region(k, -1.0);
-        for (int v = r.core_begin; v < r.core_end; ++v, ++index) {
-            if (index % kSumBlock == 0 && index > 0) {
-                total += block;
-                block = Eigen::Vector2d(0.0, 0.0);
+    const auto count = static_cast<std::uint32_t>(cores_.size() - 1);
+    for_each_tile(
+        count,
+        [&](std::uint32_t k) {
+            const Region r = region(k, -1.0);
+            std::vector<Eigen::Vector2d> terms;
+            for (int v = r.core_begin; v < r.core_end; ++v)
+                terms.push_back(edges_to_later(r.mesh, r.mesh.positions, v));
+            return terms;
+        },
+        [&](std::uint32_t k, const std::vector<Eigen::Vector2d> &terms) {
+            for (const Eigen::Vector2d &term : terms) {
+                if (index % kSumBlock == 0 && index > 0) {
+                    total += block;
+                    block = Eigen::Vector2d(0.0, 0.0);
+                }
+                block += term;
+                ++index;
             }
-            block += edges_to_later(r.mesh, r.mesh.positions, v);
-        }
-        progress_.report(0.2 + 0.2 * (k + 1) / static_cast<double>(cores_.size() - 1), "plan");
-    }
+            progress_.report(0.2 + 0.2 * (k + 1) / count, "plan");
+        });
     total += block;
     return total[1] > 0.0 ? total[0] / total[1] : 0.0;
 }
@@ -756,20 +785,21 @@ std::size_t Planner::run(int tile_vertices, double halo_width) {
         plan.halo_width = halo_width > 0.0 ? halo_width : halo_width_for(params_);
     }
     const double halo = plan.halo_width * mean_edge;
-    for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(count); ++k) {
-        const Region r = region(k, count > 1 ? halo : -1.0);
-        const Tile tile =
-            TileBuilder(r.mesh).build(r.core_begin, r.core_end, count > 1 ? halo : 0.0);
-        if (count > 1) {
-            TileFacts tile_facts_k = tile_facts(r.mesh, tile, params_, {}, mean_edge, n, cores_[k]);
-            plan.length_scale.push_back(tile_facts_k.length_scale);
-            facts.add(std::move(tile_facts_k));
-        } else {
-            plan.length_scale.push_back(1.0);
-        }
-        write_tile(k, r, tile);
-        progress_.report(0.4 + 0.6 * (k + 1) / count, "plan");
-    }
+    for_each_tile(
+        static_cast<std::uint32_t>(count),
+        [&](std::uint32_t k) {
+            const Region r = region(k, count > 1 ? halo : -1.0);
+            const Tile tile =
+                TileBuilder(r.mesh).build(r.core_begin, r.core_end, count > 1 ? halo : 0.0);
+            write_tile(k, r, tile);
+            return count > 1 ? tile_facts(r.mesh, tile, params_, {}, mean_edge, n, cores_[k])
+                             : TileFacts{1.0, {}, {}};
+        },
+        [&](std::uint32_t k, TileFacts &&tile) {
+            plan.length_scale.push_back(tile.length_scale);
+            facts.add(std::move(tile));
+            progress_.report(0.4 + 0.6 * (k + 1) / count, "plan");
+        });
     if (count > 1) facts.finish(plan);
     for (std::uint32_t k = 0; k < static_cast<std::uint32_t>(count); ++k) {
         std::remove(tile_file(folder_, "vertices", k).c_str());
