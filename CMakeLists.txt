@@ -268,6 +268,15 @@ if(MDN_BUILD_FUZZER)
     target_compile_definitions(fuzz_read_${format} PRIVATE MDN_FUZZ_FORMAT="${format}")
     target_link_options(fuzz_read_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
   endforeach()
+  # The streamed reader against the whole-file one, for the formats it streams.
+  foreach(format off ply)
+    add_executable(fuzz_stream_${format} tests/fuzz/fuzz_stream.cpp src/tools/mesh_formats.cpp
+                                         src/tools/mesh_data.cpp src/tools/mesh_stream.cpp
+                                         src/tools/mesh_files.cpp)
+    target_include_directories(fuzz_stream_${format} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    target_compile_definitions(fuzz_stream_${format} PRIVATE MDN_FUZZ_FORMAT="${format}")
+    target_link_options(fuzz_stream_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
 endif()
 
 # ---- tests --------------------------------------------------------------------------------------

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in
 # build-fuzz/ and runs each from its committed seed corpus: the C API (fuzz_denoise) for
-# FUZZ_SECONDS (default 60), each file reader (fuzz_read_off/obj/ply/stl) for
-# FUZZ_READER_SECONDS (default 15).
+# FUZZ_SECONDS (default 60), each file reader (fuzz_read_off/obj/ply/stl) and the streamed
+# reader against the whole-file one (fuzz_stream_off/ply) for FUZZ_READER_SECONDS (default 15).
 # A crash leaves its input in build-fuzz/crashes/; turn it into a regression test.
 set -euo pipefail
 # On the kernels' baseline variant (src/kernels): the vector variants get the normal build's
@@ -15,7 +15,9 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=R
     -DMDN_BUILD_TOOLS=OFF -DMDN_BUILD_TESTS=OFF -DMDN_BUILD_FUZZER=ON \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" >/dev/null
 readers=(off obj ply stl)
-cmake --build "$root/build-fuzz" -j"$(nproc)" --target fuzz_denoise "${readers[@]/#/fuzz_read_}"
+streamed=(off ply)
+cmake --build "$root/build-fuzz" -j"$(nproc)" --target fuzz_denoise "${readers[@]/#/fuzz_read_}" \
+    "${streamed[@]/#/fuzz_stream_}"
 run() { # target, corpus directory, seconds, max input length
   local work=$root/build-fuzz/corpus-$1
   mkdir -p "$work" "$root/build-fuzz/crashes"
@@ -37,4 +39,7 @@ run() { # target, corpus directory, seconds, max input length
 run fuzz_denoise "$root/tests/fuzz/corpus" "$seconds" 2048
 for format in "${readers[@]}"; do
   run "fuzz_read_$format" "$root/tests/fuzz/corpus_$format" "${FUZZ_READER_SECONDS:-15}" 4096
+done
+for format in "${streamed[@]}"; do
+  run "fuzz_stream_$format" "$root/tests/fuzz/corpus_$format" "${FUZZ_READER_SECONDS:-15}" 4096
 done

@@ -2,7 +2,8 @@
  * public header and the shared library. A PLY with comments, float coordinates and vertex
  * properties of several types goes through read, new positions and write, and comes back with
  * all of it; the plain formats round-trip exactly; bad files, paths and arguments give their
- * status and a message, and leave the target file as it was. */
+ * status and a message, and leave the target file as it was. The streamed calls (mdn_io_spill,
+ * mdn_io_rewrite) give the same vertices and triangles and keep everything else. */
 #include <meshdenoise/meshdenoise_io.h>
 
 #include <setjmp.h>
@@ -21,9 +22,12 @@
 
 static char work[256];
 
+/* A path in the work folder; the last four stay valid (one call may take three). */
 static const char *in_work(const char *name) {
-    static char path[512];
-    snprintf(path, sizeof path, "%s/%s", work, name);
+    static char paths[4][512];
+    static int next = 0;
+    char *path = paths[next++ % 4];
+    snprintf(path, sizeof paths[0], "%s/%s", work, name);
     return path;
 }
 
@@ -196,11 +200,116 @@ static void test_bad_files_and_arguments(void **state) {
     assert_null(mdn_io_format(NULL));
 }
 
+/* A vertex source: the next vertices of a table of count, each coordinate doubled, the normal
+ * (0, 0, 1); status, when not MDN_OK, is returned instead. */
+struct Source {
+    const double *xyz;
+    size_t count, next;
+    mdn_status status;
+};
+
+static mdn_status next_vertices(void *user, double *xyz, double *normals, size_t capacity,
+                                size_t *count) {
+    struct Source *source = user;
+    if (source->status != MDN_OK) return source->status;
+    size_t k = 0;
+    for (; k < capacity && source->next < source->count; ++k, ++source->next)
+        for (int c = 0; c < 3; ++c) {
+            xyz[3 * k + c] = 2.0 * source->xyz[3 * source->next + c];
+            normals[3 * k + c] = c == 2 ? 1.0 : 0.0;
+        }
+    *count = k;
+    return MDN_OK;
+}
+
+static void test_streamed_spill_and_rewrite(void **state) {
+    (void)state;
+    write_text("tetra.ply", kTetrahedron);
+    size_t vertices = 0, triangles = 0;
+    assert_int_equal(mdn_io_spill(in_work("tetra.ply"), in_work("positions"), in_work("triangles"),
+                                  &vertices, &triangles),
+                     MDN_OK);
+    assert_int_equal(vertices, 4);
+    assert_int_equal(triangles, 4);
+    mdn_io_file *file = NULL;
+    assert_int_equal(mdn_io_read(in_work("tetra.ply"), &file), MDN_OK);
+    double whole[12], spilled[12] = {0};
+    uint32_t faces[12], spilled_faces[12] = {0};
+    assert_int_equal(mdn_io_get_vertices(file, whole, 4), MDN_OK);
+    assert_int_equal(mdn_io_get_triangles(file, faces, 4), MDN_OK);
+    mdn_io_destroy(file);
+    FILE *f = fopen(in_work("positions"), "rb");
+    assert_int_equal(fread(spilled, sizeof(double), 13, f), 12); /* 12 and no more */
+    fclose(f);
+    f = fopen(in_work("triangles"), "rb");
+    assert_int_equal(fread(spilled_faces, sizeof(uint32_t), 13, f), 12);
+    fclose(f);
+    assert_memory_equal(spilled, whole, sizeof whole);
+    assert_memory_equal(spilled_faces, faces, sizeof faces);
+
+    struct Source source = {whole, 4, 0, MDN_OK};
+    assert_int_equal(
+        mdn_io_rewrite(in_work("tetra.ply"), in_work("out.ply"), next_vertices, &source), MDN_OK);
+    char *out = read_text(in_work("out.ply"));
+    const char *body = strstr(out, "end_header\n") + strlen("end_header\n");
+    assert_memory_equal(out, kTetrahedron, (size_t)(body - out)); /* the header as it was */
+    assert_string_equal(body, "0 0 0 255 0.25 7\n2 0 0 1 0.5 65535\n0 2 0 2 0.75 0\n"
+                              "0 0 2 3 1 12\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+    free(out);
+
+    /* A source of fewer or more vertices, or one that fails: an error, the target as it was. */
+    write_text("kept.ply", "kept");
+    source = (struct Source){whole, 3, 0, MDN_OK};
+    assert_int_equal(
+        mdn_io_rewrite(in_work("tetra.ply"), in_work("kept.ply"), next_vertices, &source),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(mdn_io_last_error(), "end after 3 of its 4 vertices"));
+    const double five[15] = {0};
+    source = (struct Source){five, 5, 0, MDN_OK};
+    assert_int_equal(
+        mdn_io_rewrite(in_work("tetra.ply"), in_work("kept.ply"), next_vertices, &source),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_non_null(strstr(mdn_io_last_error(), "more than its 4 vertices"));
+    source = (struct Source){whole, 4, 0, MDN_ERROR_CANCELLED};
+    assert_int_equal(
+        mdn_io_rewrite(in_work("tetra.ply"), in_work("kept.ply"), next_vertices, &source),
+        MDN_ERROR_CANCELLED);
+    char *kept = read_text(in_work("kept.ply"));
+    assert_string_equal(kept, "kept");
+    free(kept);
+    assert_int_equal(
+        mdn_io_rewrite(in_work("tetra.ply"), in_work("out.off"), next_vertices, &source),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_rewrite(NULL, in_work("out.ply"), next_vertices, &source),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_rewrite(in_work("tetra.ply"), in_work("out.ply"), NULL, &source),
+                     MDN_ERROR_INVALID_ARGUMENT);
+
+    /* OFF: polygons fanned as the whole-file reader fans them; bad files and formats. */
+    write_text("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    assert_int_equal(mdn_io_spill(in_work("quad.off"), in_work("positions"), in_work("triangles"),
+                                  &vertices, &triangles),
+                     MDN_OK);
+    assert_int_equal(triangles, 2);
+    write_text("bad.off", "OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n");
+    assert_int_equal(
+        mdn_io_spill(in_work("bad.off"), in_work("positions"), in_work("triangles"), NULL, NULL),
+        MDN_ERROR_INVALID_MESH);
+    assert_non_null(strstr(mdn_io_last_error(), "line 4"));
+    write_text("mesh.stl", "solid x\nendsolid x\n");
+    assert_int_equal(
+        mdn_io_spill(in_work("mesh.stl"), in_work("positions"), in_work("triangles"), NULL, NULL),
+        MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_io_spill(NULL, in_work("positions"), in_work("triangles"), NULL, NULL),
+                     MDN_ERROR_INVALID_ARGUMENT);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ply_keeps_properties_comments_and_types),
         cmocka_unit_test(test_created_meshes_round_trip_exactly),
         cmocka_unit_test(test_bad_files_and_arguments),
+        cmocka_unit_test(test_streamed_spill_and_rewrite),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -354,9 +354,11 @@ void test_files_match_memory(void **) {
     std::filesystem::remove_all(folder);
 }
 
+// A plan's or tile's file without the plan's id (bytes 8 to 16: random per plan).
 std::string file_bytes(const std::string &path) {
     std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    return bytes.size() >= 16 ? bytes.erase(8, 8) : bytes;
 }
 
 // The planner's bounded-memory paths (the corner tiles completed in several passes over the
@@ -455,6 +457,12 @@ void test_files_validation(void **) {
     assert_int_equal(mdn_tiling_results_open(folder.c_str(), &results), MDN_ERROR_INVALID_ARGUMENT);
     assert_null(results);
     assert_true(test::contains(mdn_last_error(), "tile 3 has no result"));
+    // A new plan in the same folder refuses the former plan's results.
+    assert_int_equal(
+        mdn_tiling_plan_files(folder.c_str(), nullptr, 1500, 0, nullptr, nullptr, &tiles), MDN_OK);
+    assert_int_equal(mdn_tiling_run_file(folder.c_str(), 3, nullptr, nullptr, nullptr), MDN_OK);
+    assert_int_equal(mdn_tiling_results_open(folder.c_str(), &results), MDN_ERROR_INVALID_ARGUMENT);
+    assert_true(test::contains(mdn_last_error(), "result-0 is not a result of the plan"));
     assert_int_equal(mdn_tiling_results_open(nullptr, &results), MDN_ERROR_INVALID_ARGUMENT);
     assert_int_equal(mdn_tiling_results_read(nullptr, nullptr, nullptr, 1, nullptr),
                      MDN_ERROR_INVALID_ARGUMENT);

@@ -477,12 +477,13 @@ MDN_API mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, s
  * (mdn_io_spill() writes them from a mesh file); the plan adds `plan` and `tile-K` (and scratch
  * it removes). The tiles are the ones mdn_tiling_create(mesh, params, tile_vertices,
  * halo_width, ...) makes of the same mesh without vertex weights, in the same order, with the
- * same parameters, so every tile's result is bit-identical. The planner's memory is a bit per
- * vertex, buffers of bounded size and one tile's neighbourhood (an adaptive plan also runs the
- * middle tile, as mdn_tiling_create() does). *tile_count (may be NULL) receives the number of
- * tiles. Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, files that cannot be read or
- * written, and as of mdn_tiling_create(); MDN_ERROR_INVALID_MESH for input files of a partial
- * record, no vertices or triangles, an index out of range or a non-finite coordinate;
+ * same parameters, so every tile's result is bit-identical. The planner's memory is two bits
+ * per vertex, buffers of bounded size and two tiles' neighbourhoods (an adaptive plan also runs
+ * the middle tile, as mdn_tiling_create() does). A plan replaces the folder's former one (its
+ * tiles and results are then refused); a failed plan leaves none. *tile_count (may be NULL)
+ * receives the number of tiles. Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, files that
+ * cannot be read or written, and as of mdn_tiling_create(); MDN_ERROR_INVALID_MESH for input files
+ * of a partial record, no vertices or triangles, an index out of range or a non-finite coordinate;
  * MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. */
 MDN_API mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *params,
                                          size_t tile_vertices, double halo_width,
@@ -492,9 +493,10 @@ MDN_API mdn_status mdn_tiling_plan_files(const char *folder, const mdn_params *p
  * plan's: NULL is the default method's defaults) and writes its core's result to
  * `result-K` in the folder (written whole, then renamed: a failed run leaves no partial file).
  * Any process may run any tile, in any order, many at once. progress as of mdn_denoise().
- * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, a tile not in the plan, params of
- * another method, files that cannot be read or written; a tile's failure as "tile K: " and its
- * message; MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. */
+ * Errors: MDN_ERROR_INVALID_ARGUMENT for a NULL folder, a tile not in the plan, a tile file of
+ * another plan (every file of a plan carries its id) or not whole, params of another method,
+ * files that cannot be read or written; a tile's failure as "tile K: " and its message;
+ * MDN_ERROR_CANCELLED; MDN_ERROR_OUT_OF_MEMORY. */
 MDN_API mdn_status mdn_tiling_run_file(const char *folder, size_t tile, const mdn_params *params,
                                        mdn_progress_fn progress, void *user);
 
@@ -503,8 +505,8 @@ MDN_API mdn_status mdn_tiling_run_file(const char *folder, size_t tile, const md
 typedef struct mdn_tiling_results mdn_tiling_results;
 
 /** Opens the results of the plan in folder. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL
- * arguments, a folder without a plan, or a tile without a result; MDN_ERROR_OUT_OF_MEMORY. On
- * failure *out is NULL. */
+ * arguments, a folder without a plan, a tile without a result or with a result of another plan;
+ * MDN_ERROR_OUT_OF_MEMORY. On failure *out is NULL. */
 MDN_API mdn_status mdn_tiling_results_open(const char *folder, mdn_tiling_results **out);
 
 /** Releases the reader. NULL is a no-op. */

@@ -176,9 +176,9 @@ MDN_IO_API mdn_status mdn_io_spill(const char *path, const char *positions_path,
  * type (a float PLY stays float); text numbers are the shortest decimals that read back the
  * same. Streams both files with memory of bounded size; out_path is replaced only once
  * complete. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL paths or source, formats that differ
- * or are not PLY or OFF, integer coordinates, a source that ends early, files that cannot be
- * read or written; MDN_ERROR_INVALID_MESH for a malformed file; the source's own status;
- * MDN_ERROR_OUT_OF_MEMORY. */
+ * or are not PLY or OFF, integer coordinates, a source of fewer or more vertices than the file,
+ * files that cannot be read or written; MDN_ERROR_INVALID_MESH for a malformed file; the
+ * source's own status; MDN_ERROR_OUT_OF_MEMORY. */
 MDN_IO_API mdn_status mdn_io_rewrite(const char *path, const char *out_path,
                                      mdn_io_vertex_source source, void *user);
 

@@ -9,12 +9,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <future>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <unordered_set>
 #include <utility>
 
@@ -25,6 +27,7 @@ namespace {
 
 constexpr char kPlanMagic[8] = {'M', 'D', 'N', 'P', 'L', 'A', 'N', '1'};
 constexpr char kTileMagic[8] = {'M', 'D', 'N', 'T', 'I', 'L', 'E', '1'};
+constexpr char kResultMagic[8] = {'M', 'D', 'N', 'R', 'S', 'L', 'T', '1'};
 constexpr std::size_t kBucketBytes = std::size_t{32} << 20; // all buckets' buffers together
 constexpr int kHistogramBits = 12;
 
@@ -120,6 +123,14 @@ void for_each_chunk(const std::string &path, std::uint64_t first, std::uint64_t 
     }
 }
 
+// from renamed over to (std::filesystem's rename replaces an existing file on Windows too).
+void replace_file(const std::string &from, const std::string &to) {
+    std::error_code error;
+    std::filesystem::rename(from, to, error);
+    if (error)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, "cannot write " + to + ": " + error.message());
+}
+
 // Written to a temporary name and renamed, so a reader never sees a partial file.
 template <class Write> void write_whole(const std::string &path, Write &&write) {
     const std::string partial = path + ".partial";
@@ -128,7 +139,7 @@ template <class Write> void write_whole(const std::string &path, Write &&write) 
         write(file);
         file.close();
     }
-    if (std::rename(partial.c_str(), path.c_str()) != 0) file_error(path, "write");
+    replace_file(partial, path);
 }
 
 // Records appended to one file per tile, buffered (each buffer flushed by reopening its file,
@@ -166,8 +177,11 @@ private:
     std::size_t room_;
 };
 
+// Every file of a plan carries the plan's id (random), so a tile or result of an earlier plan in
+// the same folder is refused instead of read into this one.
 struct PlanHeader {
     char magic[8];
+    std::uint64_t id;
     char method[24];
     std::uint64_t vertex_count, triangle_count, tile_count;
     std::int64_t rounds, domain_steps;
@@ -176,7 +190,12 @@ struct PlanHeader {
 
 struct TileHeader {
     char magic[8];
-    std::uint64_t vertex_count, core, rim, triangle_count;
+    std::uint64_t plan, vertex_count, core, rim, triangle_count;
+};
+
+struct ResultHeader {
+    char magic[8];
+    std::uint64_t plan, count;
 };
 
 // A vertex of a tile's core as the planner sorts it: by position, then index.
@@ -210,6 +229,8 @@ PlanHeader read_plan(const std::string &folder, std::vector<double> *length_scal
     file.get(&header, 1);
     if (std::memcmp(header.magic, kPlanMagic, sizeof kPlanMagic) != 0)
         throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a tile plan");
+    if (file.size() != sizeof header + header.tile_count * sizeof(double))
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a whole tile plan");
     if (length_scale) {
         length_scale->resize(static_cast<std::size_t>(header.tile_count));
         file.get(length_scale->data(), length_scale->size());
@@ -267,6 +288,7 @@ private:
     std::vector<std::uint64_t> used_; // a bit per vertex
     Vec3 lo_ = Vec3::Constant(INFINITY), hi_ = Vec3::Constant(-INFINITY);
     MortonCode morton_{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
+    std::uint64_t id_ = 0;          // the plan's
     std::vector<int> cores_;        // tile_cores: each core's first internal index, then n
     std::vector<Entry> thresholds_; // each core's first vertex but the first core's
 };
@@ -479,8 +501,7 @@ void Planner::bucket_vertices_and_faces() {
         if (out) {
             out->close();
             out.reset();
-            if (std::rename((corner_tiles + ".next").c_str(), corner_tiles.c_str()) != 0)
-                file_error(corner_tiles, "write");
+            replace_file(corner_tiles + ".next", corner_tiles);
         }
         if (faces) faces->flush();
         progress_.report(0.1 + 0.1 * static_cast<double>(end) / static_cast<double>(n_), "plan");
@@ -728,6 +749,7 @@ void Planner::write_tile(std::size_t k, const Region &region, const Tile &tile) 
     write_whole(tile_file(folder_, "tile", k), [&](File &file) {
         TileHeader header{};
         std::memcpy(header.magic, kTileMagic, sizeof kTileMagic);
+        header.plan = id_;
         header.vertex_count = tile.vertices.size();
         header.core = static_cast<std::uint64_t>(tile.core);
         header.rim = static_cast<std::uint64_t>(tile.rim);
@@ -754,6 +776,10 @@ void Planner::write_tile(std::size_t k, const Region &region, const Tile &tile) 
 std::size_t Planner::run(int tile_vertices, double halo_width) {
     const gradient_nlm::Options &options =
         std::any_cast<const gradient_nlm::Options &>(params_.options());
+    // A plan that fails leaves no plan: the tiles of an earlier one would not match.
+    std::remove(in_folder(folder_, "plan").c_str());
+    id_ = (static_cast<std::uint64_t>(std::random_device{}()) << 32 ^ std::random_device{}()) ^
+          static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
     read_counts();
     mark_used_vertices();
     find_box();
@@ -808,6 +834,7 @@ std::size_t Planner::run(int tile_vertices, double halo_width) {
     write_whole(in_folder(folder_, "plan"), [&](File &file) {
         PlanHeader header{};
         std::memcpy(header.magic, kPlanMagic, sizeof kPlanMagic);
+        header.id = id_;
         std::strncpy(header.method, params_.spec().name, sizeof header.method - 1);
         header.vertex_count = n_;
         header.triangle_count = m_;
@@ -838,6 +865,11 @@ TileData read_tile(const std::string &folder, std::size_t k) {
     if (std::memcmp(tile.header.magic, kTileMagic, sizeof kTileMagic) != 0)
         throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a tile");
     const auto n = static_cast<std::size_t>(tile.header.vertex_count);
+    const std::uint64_t m = tile.header.triangle_count;
+    if (n > file.size() || m > file.size() ||
+        file.size() != sizeof tile.header + n * (sizeof(std::uint32_t) + 3 * sizeof(double)) +
+                           m * 3 * sizeof(std::uint32_t))
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a whole tile");
     tile.original.resize(n);
     tile.xyz.resize(3 * n);
     tile.triangles.resize(3 * static_cast<std::size_t>(tile.header.triangle_count));
@@ -882,6 +914,9 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
     plan.halo_width = header.halo_width;
     plan.noise_level = header.noise_level;
     TileData tile = read_tile(folder, k);
+    if (tile.header.plan != header.id)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                    tile_file(folder, "tile", k) + " is not of the plan in " + folder);
     const std::size_t n = tile.original.size();
     const std::size_t core = static_cast<std::size_t>(tile.header.core);
     std::vector<double> weights(n, 1.0);
@@ -914,8 +949,14 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
     }
     std::sort(records.begin(), records.end(),
               [](const ResultRecord &a, const ResultRecord &b) { return a.original < b.original; });
-    write_whole(tile_file(folder, "result", k),
-                [&](File &file) { file.put(records.data(), records.size()); });
+    write_whole(tile_file(folder, "result", k), [&](File &file) {
+        ResultHeader result{};
+        std::memcpy(result.magic, kResultMagic, sizeof kResultMagic);
+        result.plan = header.id;
+        result.count = records.size();
+        file.put(result);
+        file.put(records.data(), records.size());
+    });
 }
 
 struct TileResults::Stream {
@@ -942,7 +983,16 @@ TileResults::TileResults(const std::string &folder) : folder_(folder) {
                                                         " has no result (" + s.path + ": " +
                                                         std::strerror(errno) + "): run it first");
         std::fclose(probe);
-        s.size = File(s.path, "rb").size() / sizeof(ResultRecord);
+        File file(s.path, "rb");
+        ResultHeader result{};
+        file.get(&result, 1);
+        if (std::memcmp(result.magic, kResultMagic, sizeof kResultMagic) != 0 ||
+            result.plan != header.id ||
+            file.size() != sizeof result + result.count * sizeof(ResultRecord))
+            throw Error(MDN_ERROR_INVALID_ARGUMENT, s.path + " is not a result of the plan in " +
+                                                        folder + ": run tile " + std::to_string(k) +
+                                                        " again");
+        s.size = result.count;
         s.buffer.reserve(room);
         refill(s);
         if (s.at < s.buffer.size()) heap_.push_back(static_cast<std::uint32_t>(k));
@@ -963,7 +1013,7 @@ void TileResults::refill(Stream &s) {
     s.at = 0;
     if (count == 0) return;
     File file(s.path, "rb");
-    file.seek(s.offset * sizeof(ResultRecord));
+    file.seek(sizeof(ResultHeader) + s.offset * sizeof(ResultRecord));
     file.get(s.buffer.data(), count);
     s.offset += count;
 }

@@ -237,6 +237,17 @@ private:
     std::vector<T> batch_;
 };
 
+// The new positions must be as many as the file's vertices: none left over, none to come.
+// (Failures of the caller's positions, not of the file: "cannot ...", an argument's error.)
+void require_exhausted(const Input &in, const VertexSource &next, std::size_t left,
+                       long long vertices) {
+    double xyz[3], normal[3];
+    if (left > 0 || next(xyz, normal, 1) > 0)
+        throw std::runtime_error("cannot rewrite " + in.path() +
+                                 ": the new positions hold more than its " +
+                                 std::to_string(vertices) + " vertices");
+}
+
 // ---- OFF ----
 
 struct OffHeader {
@@ -330,8 +341,9 @@ void rewrite_off(Input &in, Output &out, const VertexSource &next) {
             have = next(xyz.data(), normals.data(), kVertexBatch);
             at = 0;
             if (have == 0)
-                throw std::runtime_error("the new positions end after " + std::to_string(v) +
-                                         " of " + std::to_string(h.vertices) + " vertices");
+                throw std::runtime_error("cannot rewrite " + in.path() +
+                                         ": the new positions end after " + std::to_string(v) +
+                                         " of its " + std::to_string(h.vertices) + " vertices");
         }
         std::copy_n(&xyz[3 * at], 3, values.begin());
         std::copy_n(&normals[3 * at], 3, values.begin() + 3);
@@ -344,6 +356,7 @@ void rewrite_off(Input &in, Output &out, const VertexSource &next) {
         }
     }
     out.put(text);
+    require_exhausted(in, next, have - at, h.vertices);
     in.copy_rest([&](const char *data, std::size_t n) { out.put(data, n); });
 }
 
@@ -508,9 +521,10 @@ VertexLayout vertex_layout(const std::string &path, const ply::Element &e, bool 
         for (int k : layout.xyz) {
             const ply::Property &p = e.properties[static_cast<std::size_t>(k)];
             if (p.value != ply::Scalar::Float32 && p.value != ply::Scalar::Float64)
-                fail(path, "header",
-                     "coordinate " + p.name + " is of type " + p.type_name +
-                         ", which cannot hold new positions (only float and double can)");
+                throw std::runtime_error("cannot rewrite " + path + ": coordinate " + p.name +
+                                         " is of type " + p.type_name +
+                                         ", which cannot hold new positions (float and double "
+                                         "can)");
         }
     return layout;
 }
@@ -600,8 +614,9 @@ void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
                 have = next(xyz.data(), normals.data(), kVertexBatch);
                 at = 0;
                 if (have == 0)
-                    throw std::runtime_error("the new positions end after " + std::to_string(i) +
-                                             " of " + std::to_string(e.count) + " vertices");
+                    throw std::runtime_error("cannot rewrite " + in.path() +
+                                             ": the new positions end after " + std::to_string(i) +
+                                             " of its " + std::to_string(e.count) + " vertices");
             }
             std::copy_n(&xyz[3 * at], 3, values.begin());
             std::copy_n(&normals[3 * at], 3, values.begin() + 3);
@@ -610,6 +625,7 @@ void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
             if (text.size() >= kBuffer) flush();
         }
         flush();
+        require_exhausted(in, next, have - at, e.count);
         // What follows the vertices is copied as it is.
         in.copy_rest([&](const char *data, std::size_t n) { out.put(data, n); });
         return;
