@@ -221,7 +221,8 @@ void test_progress_cannot_change_its_mesh(void **) {
                         s.xyz.size() * sizeof(double));
 }
 
-// Tiling: every tile run as a Mesh of its own and stitched equals Mesh::denoise_tiled().
+// Tiling: every tile run as a Mesh of its own, stitched and finished equals
+// Mesh::denoise_tiled().
 void test_tiling_by_hand(void **) {
     const Shape s = torus(40, 20);
     meshdenoise::Params params(meshdenoise::Method::GradientNlm);
@@ -243,6 +244,7 @@ void test_tiling_by_hand(void **) {
         piece.denoise(tile.params);
         tiling.stitch(k, piece.vertices().data(), tile.vertices.size(), xyz.data(), s.vertices());
     }
+    tiling.finish(xyz.data(), s.vertices());
     mesh.denoise_tiled(params, 300);
     assert_memory_equal(mesh.vertices().data(), xyz.data(), xyz.size() * sizeof(double));
     bool refused = false;

@@ -105,6 +105,7 @@ MeshData run_tiles_by_hand(const MeshData &m, const mdn_tiling *tiling) {
         mdn_params_destroy(p);
         mdn_mesh_destroy(piece);
     }
+    assert_int_equal(mdn_tiling_finish(tiling, out.xyz.data(), out.vertex_count()), MDN_OK);
     return out;
 }
 
@@ -264,6 +265,60 @@ void test_cancelled_run_leaves_mesh_unchanged(void **) {
     assert_int_equal(mdn_tiling_create(mesh, nullptr, 1500, 0, cancel_at, &at, &tiling),
                      MDN_ERROR_CANCELLED);
     assert_null(tiling);
+    mdn_mesh_destroy(mesh);
+}
+
+// A closed mesh keeps its volume tiled as whole: mdn_tiling_finish moves the stitched result by
+// one common offset so that its volume is the input's, as the whole-mesh run's is.
+void test_finish_restores_the_volume(void **) {
+    const MeshData m = noisy_torus();
+    mdn_mesh *mesh = test::create(m);
+    mdn_tiling *tiling = plan(mesh, nullptr, 1500);
+    MeshData stitched = m;
+    for (size_t k = 0; k < mdn_tiling_count(tiling); ++k) {
+        const TileData d = tile_data(tiling, k);
+        std::vector<double> xyz;
+        for (uint32_t v : d.vertices)
+            xyz.insert(xyz.end(), &m.xyz[3 * v], &m.xyz[3 * v] + 3);
+        mdn_mesh *piece = nullptr;
+        assert_int_equal(mdn_mesh_create(xyz.data(), d.vertices.size(), d.triangles.data(),
+                                         d.triangles.size() / 3, &piece),
+                         MDN_OK);
+        assert_int_equal(mdn_mesh_set_vertex_weights(piece, d.weights.data(), d.weights.size()),
+                         MDN_OK);
+        mdn_params *p = nullptr;
+        assert_int_equal(mdn_tiling_tile_params(tiling, k, &p), MDN_OK);
+        assert_int_equal(mdn_denoise(piece, p, nullptr, nullptr), MDN_OK);
+        assert_int_equal(mdn_mesh_get_vertices(piece, xyz.data(), d.vertices.size()), MDN_OK);
+        if (k + 1 == mdn_tiling_count(tiling)) { // not all stitched yet
+            MeshData before = stitched;
+            assert_int_equal(mdn_tiling_finish(tiling, stitched.xyz.data(), m.vertex_count()),
+                             MDN_ERROR_INVALID_ARGUMENT);
+            assert_true(test::contains(mdn_last_error(), "is not stitched"));
+            assert_true(test::bit_identical(before, stitched));
+        }
+        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), d.vertices.size(),
+                                           stitched.xyz.data(), m.vertex_count()),
+                         MDN_OK);
+        mdn_params_destroy(p);
+        mdn_mesh_destroy(piece);
+    }
+    MeshData finished = stitched;
+    assert_int_equal(mdn_tiling_finish(tiling, finished.xyz.data(), m.vertex_count() + 1),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_finish(nullptr, finished.xyz.data(), m.vertex_count()),
+                     MDN_ERROR_INVALID_ARGUMENT);
+    assert_int_equal(mdn_tiling_finish(tiling, finished.xyz.data(), m.vertex_count()), MDN_OK);
+    const double input = mdn::tools::signed_volume(m);
+    const double whole = mdn::tools::signed_volume(test::denoise(m, nullptr));
+    const double before = mdn::tools::signed_volume(stitched);
+    const double after = mdn::tools::signed_volume(finished);
+    print_message("volume: input %.9f, whole run %.9f, tiles %.9f, finished %.9f\n", input, whole,
+                  before, after);
+    assert_true(std::abs(after - input) < 1e-6 * std::abs(input));
+    assert_true(std::abs(after - input) < 0.1 * std::abs(before - input));
+    assert_true(std::abs(after - whole) < 1e-6 * std::abs(input));
+    mdn_tiling_destroy(tiling);
     mdn_mesh_destroy(mesh);
 }
 
@@ -482,6 +537,7 @@ int main() {
         cmocka_unit_test(test_one_tile_is_the_whole_run),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_cancelled_run_leaves_mesh_unchanged),
+        cmocka_unit_test(test_finish_restores_the_volume),
         cmocka_unit_test(test_files_match_memory),
         cmocka_unit_test(test_files_plan_is_the_same_under_any_limits),
         cmocka_unit_test(test_files_validation),

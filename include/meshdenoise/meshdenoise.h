@@ -451,16 +451,28 @@ MDN_API mdn_status mdn_tiling_tile_params(const mdn_tiling *tiling, size_t tile,
  * tile_vertex_count vertices (3 packed doubles each, in the tile's order, as
  * mdn_mesh_get_vertices() returns them for a mesh created from the tile's vertices); xyz holds
  * the mesh's vertex_count vertices, of which the tile's core vertices are overwritten and
- * nothing else. Stitching every tile gives the tiled result. Errors:
- * MDN_ERROR_INVALID_ARGUMENT for NULL, a bad tile, tile_vertex_count other than the tile's,
- * vertex_count other than the mesh's, or a non-finite coordinate (xyz is then untouched). */
+ * nothing else. The plan keeps the tile's share of the volume correction (mdn_tiling_finish();
+ * distinct tiles may be stitched from different threads at once). Stitching every tile, then
+ * mdn_tiling_finish(), gives the tiled result. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL, a
+ * bad tile, tile_vertex_count other than the tile's, vertex_count other than the mesh's, or a
+ * non-finite coordinate (xyz is then untouched). */
 MDN_API mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, const double *tile_xyz,
                                      size_t tile_vertex_count, double *xyz, size_t vertex_count);
 
+/** Completes the stitched result xyz (the mesh's vertex_count vertices) once every tile is
+ * stitched: where a whole-mesh run would restore the input's volume (a closed mesh,
+ * preserve_volume), tiles, being open, cannot; the plan sums the tiles' volume changes and
+ * free areas over the triangles each owns and moves every free core vertex (weight not 0) by
+ * one common offset along its normal (from its tile's result), so the stitched mesh gets the
+ * input's volume back. Otherwise nothing changes. Errors: MDN_ERROR_INVALID_ARGUMENT for NULL,
+ * vertex_count other than the mesh's, or a tile not stitched yet (xyz is then untouched). */
+MDN_API mdn_status mdn_tiling_finish(const mdn_tiling *tiling, double *xyz, size_t vertex_count);
+
 /** Denoises mesh as tiles of at most tile_vertices core vertices, one after the other in this
  * thread, so the memory a denoise needs is one tile's (plus the plan); the result is what
- * stitching all tiles of mdn_tiling_create(mesh, params, tile_vertices, 0, ...) gives. progress
- * sees the plan, then each tile's run as one k-th of the call (stage as of mdn_denoise). All or
+ * stitching all tiles of mdn_tiling_create(mesh, params, tile_vertices, 0, ...), then
+ * mdn_tiling_finish(), gives. progress sees the plan, then each tile's run as one k-th of the
+ * call (stage as of mdn_denoise). All or
  * nothing like mdn_denoise(): on any failure, cancellation included, the vertices are as they
  * were; a tile's failure is reported as "tile K: " and its message. Errors as of
  * mdn_tiling_create() and mdn_denoise(). */

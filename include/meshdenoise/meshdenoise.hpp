@@ -316,7 +316,7 @@ struct Tile {
 
 /// A plan of overlapping tiles (an mdn_tiling handle): denoise each tile anywhere, as a Mesh of
 /// its vertices, triangles, weights and params, and stitch the cores back into the whole mesh's
-/// positions; all tiles stitched equal Mesh::denoise_tiled().
+/// positions; all tiles stitched, then finish(), equal Mesh::denoise_tiled().
 class Tiling : public detail::Handle<mdn_tiling, mdn_tiling_destroy> {
 public:
     /// Plans the tiles of mesh for params (mdn_tiling_create()); halo_width in mean edges, 0 =
@@ -357,6 +357,12 @@ public:
                 std::size_t vertex_count) const {
         detail::check(
             mdn_tiling_stitch(handle_, k, tile_xyz, tile_vertex_count, xyz, vertex_count));
+    }
+
+    /// Completes xyz once every tile is stitched: the whole mesh's volume correction
+    /// (mdn_tiling_finish()).
+    void finish(double *xyz, std::size_t vertex_count) const {
+        detail::check(mdn_tiling_finish(handle_, xyz, vertex_count));
     }
 };
 

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <new>
 
 using mdn::Error;
@@ -486,6 +487,56 @@ struct TileProgress {
     }
 };
 
+// The tile's outcome (tile_outcome) from its result, tile_xyz in tile order.
+mdn::TileOutcome outcome_of(const mdn_tiling &tiling, const mdn::Tile &tile,
+                            const double *tile_xyz) {
+    const auto n = static_cast<Eigen::Index>(tile.vertices.size());
+    mdn::Points input(n, 3), result(n, 3);
+    std::vector<double> weights;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const int v = tile.vertices[static_cast<std::size_t>(i)];
+        input.row(i) = tiling.input.row(v);
+        for (int k = 0; k < 3; ++k)
+            result(i, k) = tile_xyz[3 * i + k];
+        if (!tiling.weights.empty()) weights.push_back(tiling.weights[static_cast<std::size_t>(v)]);
+    }
+    mdn::Triangles triangles(tile.triangles.begin(), tile.triangles.end());
+    return mdn::tile_outcome(triangles, tile.core, input, result, weights);
+}
+
+// The whole mesh's volume correction on the stitched xyz (rows in the caller's order, or the
+// internal one): every free core vertex moved by the common offset along its tile's normal.
+void correct_volume(const mdn_tiling &tiling, double *xyz, bool caller_order) {
+    auto row_of = [&](int v) {
+        return static_cast<std::size_t>(caller_order ? tiling.original_vertex[v] : v);
+    };
+    auto at = [&](const mdn::Tile &tile, int i) {
+        const double *p = xyz + 3 * row_of(tile.vertices[static_cast<std::size_t>(i)]);
+        return mdn::Vec3(p[0], p[1], p[2]);
+    };
+    std::vector<mdn::TileVolume> volumes;
+    for (std::size_t k = 0; k < tiling.plan.tiles.size(); ++k) {
+        const mdn::Tile &tile = tiling.plan.tiles[k];
+        mdn::TileVolume volume = tiling.outcomes[k].volume;
+        for (const mdn::Triangle &t : tile.triangles)
+            if (t[0] < tile.core)
+                volume.result += mdn::volume6(at(tile, t[0]), at(tile, t[1]), at(tile, t[2]));
+        volumes.push_back(volume);
+    }
+    const double offset = mdn::volume_offset(volumes);
+    for (std::size_t k = 0; k < tiling.plan.tiles.size(); ++k) {
+        const mdn::Tile &tile = tiling.plan.tiles[k];
+        for (int i = 0; i < tile.core; ++i) {
+            const int v = tile.vertices[static_cast<std::size_t>(i)];
+            if (!tiling.weights.empty() && tiling.weights[static_cast<std::size_t>(v)] == 0.0)
+                continue;
+            const std::size_t row = row_of(v);
+            for (int c = 0; c < 3; ++c)
+                xyz[3 * row + c] += offset * tiling.outcomes[k].normals[i][c];
+        }
+    }
+}
+
 // Writes a tile's core (rows in tile order) into positions (rows in internal order).
 void stitch_core(const mdn_tiling &tiling, const mdn::Tile &tile, const double *tile_xyz,
                  double *xyz, bool caller_order) {
@@ -515,7 +566,14 @@ mdn_status mdn_tiling_create(const mdn_mesh *mesh, const mdn_params *params, siz
         std::vector<double> weights = internal_weights(*mesh);
         const int most = static_cast<int>(std::min<std::size_t>(tile_vertices, INT32_MAX));
         mdn::TilePlan plan = mdn::plan_tiles(mesh->mesh, set, weights, most, halo_width, tracker);
-        *out = new mdn_tiling{set, std::move(plan), mesh->original_vertex, std::move(weights)};
+        auto tiling = std::make_unique<mdn_tiling>(mdn_tiling{
+            set, std::move(plan), mesh->original_vertex, std::move(weights), {}, {}, {}});
+        if (tiling->plan.correct_volume) {
+            tiling->input = mesh->mesh.positions;
+            tiling->outcomes.resize(tiling->plan.tiles.size());
+            tiling->stitched.assign(tiling->plan.tiles.size(), 0);
+        }
+        *out = tiling.release();
     });
 }
 
@@ -600,7 +658,29 @@ mdn_status mdn_tiling_stitch(const mdn_tiling *tiling, size_t tile, const double
                 throw Error(MDN_ERROR_INVALID_ARGUMENT,
                             "coordinate " + std::to_string(i % 3) + " of tile vertex " +
                                 std::to_string(i / 3) + " is not finite");
+        if (tiling->plan.correct_volume) {
+            tiling->outcomes[tile] = outcome_of(*tiling, t, tile_xyz);
+            tiling->stitched[tile] = 1;
+        }
         stitch_core(*tiling, t, tile_xyz, xyz, true);
+    });
+}
+
+mdn_status mdn_tiling_finish(const mdn_tiling *tiling, double *xyz, size_t vertex_count) {
+    return guarded([&] {
+        require_not_null(tiling, "tiling");
+        require_not_null(xyz, "xyz");
+        if (vertex_count != tiling->original_vertex.size())
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        "the mesh has " + std::to_string(tiling->original_vertex.size()) +
+                            " vertices; got " + std::to_string(vertex_count));
+        if (!tiling->plan.correct_volume) return;
+        const auto missing = std::find(tiling->stitched.begin(), tiling->stitched.end(), 0);
+        if (missing != tiling->stitched.end())
+            throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                        "tile " + std::to_string(missing - tiling->stitched.begin()) +
+                            " is not stitched: finish after every tile");
+        correct_volume(*tiling, xyz, true);
     });
 }
 
@@ -620,7 +700,11 @@ mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t ti
             mdn::Progress tracker(progress ? TileProgress::forward : nullptr, &share);
             plan = mdn::plan_tiles(mesh->mesh, set, weights, most, 0.0, tracker);
         }
-        const mdn_tiling tiling{set, std::move(plan), mesh->original_vertex, weights};
+        mdn_tiling tiling{set, std::move(plan), mesh->original_vertex, weights, {}, {}, {}};
+        if (tiling.plan.correct_volume) {
+            tiling.input = mesh->mesh.positions;
+            tiling.outcomes.resize(tiling.plan.tiles.size());
+        }
         mdn::Points result = mesh->mesh.positions; // internal order; the mesh is kept until the end
         std::vector<double> tile_xyz;
         std::vector<std::uint32_t> triangles;
@@ -642,8 +726,11 @@ mdn_status mdn_denoise_tiled(mdn_mesh *mesh, const mdn_params *params, size_t ti
             } catch (const Error &e) {
                 throw Error(e.status(), "tile " + std::to_string(k) + ": " + e.what());
             }
+            if (tiling.plan.correct_volume)
+                tiling.outcomes[k] = outcome_of(tiling, tile, tile_xyz.data());
             stitch_core(tiling, tile, tile_xyz.data(), result.data(), false);
         }
+        if (tiling.plan.correct_volume) correct_volume(tiling, result.data(), false);
         mesh->mesh.positions.swap(result); // the only write: all or nothing
     });
 }

@@ -29,12 +29,17 @@ struct mdn_params {
 };
 
 // A tile plan of a mesh, and what its accessors need of the mesh: the caller's index of each
-// internal vertex and the weights (internal order, empty = none).
+// internal vertex, the weights (internal order, empty = none) and, for the volume correction,
+// the input positions (internal order) and each stitched tile's outcome (written by
+// mdn_tiling_stitch, each tile into its own slot).
 struct mdn_tiling {
     mdn::ParamSet params;
     mdn::TilePlan plan;
     std::vector<int> original_vertex;
     std::vector<double> weights;
+    mdn::Points input;
+    mutable std::vector<mdn::TileOutcome> outcomes;
+    mutable std::vector<std::uint8_t> stitched;
 };
 
 // A reader of tiles' results (api/tiled_files.hpp).

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <string>
 
 namespace mdn {
@@ -71,7 +72,7 @@ TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const ParamSet &params,
                      int core_first) {
     const gradient_nlm::Options &options = options_of(params);
     const Mesh piece = tile_mesh(tile, mesh.positions);
-    TileFacts facts{mean_edge / mean_edge_length(piece, piece.positions), {}, {}};
+    TileFacts facts{mean_edge / mean_edge_length(piece, piece.positions), {}, {}, true};
     if (options.domain_until_unfolded) {
         VertexMask fixed = fixed_vertices(piece.topology, options.fix_boundary);
         const std::vector<double> w = tile_weights(tile, weights);
@@ -84,6 +85,10 @@ TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const ParamSet &params,
         facts.folded =
             gradient_nlm::domain_fold_checks(piece, piece.positions, fixed, options, counted);
     }
+    for (int i = 0; i < tile.core; ++i)
+        if (mesh.topology.vertex_flags[static_cast<std::size_t>(tile.vertices[i])] &
+            (kVertexBoundary | kVertexNonManifold))
+            facts.closed = false;
     if (PlanFacts::wants_noise(options, mean_edge)) {
         // The whole mesh's samples that fall in the core, measured on the tile (core first).
         std::vector<int> sampled =
@@ -104,9 +109,12 @@ void PlanFacts::add(TileFacts &&facts) {
         folded_[step] |= facts.folded[step];
     noise_samples_.insert(noise_samples_.end(), facts.noise_samples.begin(),
                           facts.noise_samples.end());
+    closed_ = closed_ && facts.closed;
 }
 
 void PlanFacts::finish(TilePlan &plan) const {
+    // A deviation limit wins: the tiles hold their vertices to it, an offset afterwards would not.
+    plan.correct_volume = options_.preserve_volume && closed_ && !(options_.max_deviation > 0.0);
     if (wants_noise(options_, mean_edge_))
         plan.noise_level = noise_sigma_of_samples(noise_samples_) / mean_edge_;
     plan.domain_steps = options_.domain_smoothing;
@@ -187,6 +195,43 @@ std::vector<double> tile_weights(const Tile &tile, const std::vector<double> &we
     for (std::size_t i = result.size() - static_cast<std::size_t>(tile.rim); i < result.size(); ++i)
         result[i] = 0.0;
     return result;
+}
+
+TileOutcome tile_outcome(const Triangles &triangles, int core, const Points &input,
+                         const Points &result, const std::vector<double> &weights) {
+    Tile whole;
+    whole.vertices.resize(static_cast<std::size_t>(result.rows()));
+    std::iota(whole.vertices.begin(), whole.vertices.end(), 0);
+    whole.triangles.assign(triangles.begin(), triangles.end());
+    const Mesh mesh = tile_mesh(whole, result);
+    TileOutcome outcome;
+    outcome.normals.resize(static_cast<std::size_t>(core));
+    for (int v = 0; v < core; ++v) {
+        // Twice the vertex's fan of area vectors: along its normal, and a move of the vertex by
+        // d along it changes the volume by d |fan| / 6.
+        const Vec3 fan = fan_area_vector(mesh, result, v);
+        const double norm = fan.norm();
+        outcome.normals[static_cast<std::size_t>(v)] = norm > 0.0 ? Vec3(fan / norm) : Vec3::Zero();
+        if (weights.empty() || weights[static_cast<std::size_t>(v)] != 0.0)
+            outcome.volume.rate += norm / 6.0;
+    }
+    for (const Triangle &t : triangles)
+        if (t[0] < core) // else another tile's
+            outcome.volume.input +=
+                volume6(point(input, t[0]), point(input, t[1]), point(input, t[2]));
+    return outcome;
+}
+
+double volume_offset(const std::vector<TileVolume> &volumes) {
+    TileVolume total;
+    for (const TileVolume &v : volumes) {
+        total.input += v.input;
+        total.result += v.result;
+        total.rate += v.rate;
+    }
+    if (!(total.rate > 0.0)) return 0.0;
+    const double offset = (total.input - total.result) / 6.0 / total.rate;
+    return std::isfinite(offset) ? offset : 0.0;
 }
 
 } // namespace mdn

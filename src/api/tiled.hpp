@@ -27,7 +27,41 @@ struct TilePlan {
     // The whole mesh's noise in its mean edges, for the fusion's model in every tile (0 = each
     // measures its own: a single tile, or a noise_level given).
     double noise_level = 0.0;
+    // Whether the stitched result gets the whole mesh's volume correction (volume_offset): a
+    // whole-mesh run of a closed mesh with preserve_volume restores its input volume after the
+    // last solve; tiles, open, cannot.
+    bool correct_volume = false;
 };
+
+// A tile's part in the whole mesh's volume correction: the signed volumes (x 6) of the input
+// and of the stitched result over the triangles it owns (first corner in its core: each
+// triangle is one tile's; the result's from the stitched positions, its halo corners' from the
+// tiles that own them), and the rate at which moving its free core vertices along their
+// normals changes the volume (a sixth of each one's fan of area vectors: a Newton step, where
+// restore_volume takes the free area); and its core's unit normals of its result
+// (area-weighted, from the tile's own result: the correction's directions, and the normals a
+// file's result gets).
+struct TileVolume {
+    double input = 0.0, result = 0.0, rate = 0.0;
+};
+
+// Six times the signed volume of the tetrahedron of a triangle and the origin.
+inline double volume6(const Vec3 &a, const Vec3 &b, const Vec3 &c) { return a.dot(b.cross(c)); }
+struct TileOutcome {
+    TileVolume volume;
+    Vec3Array normals;
+};
+
+// The outcome but the volume of the stitched result (which needs the other tiles' cores):
+// triangles in tile-local indices (core vertices first); input and result: the tile's vertices'
+// positions in tile order; weights: the caller's weights in tile order (0 = fixed), empty = none.
+TileOutcome tile_outcome(const Triangles &triangles, int core, const Points &input,
+                         const Points &result, const std::vector<double> &weights);
+
+// The common offset along the normals that gives the stitched result the input's volume:
+// (sum of inputs - sum of results) / 6 / sum of rates, over the tiles in order; 0 when no
+// vertex is free.
+double volume_offset(const std::vector<TileVolume> &volumes);
 
 // The halo a run with params needs, in mean edge lengths: what the first round reads (its
 // search window, search_radius, whose faces' gradients and frame normals reach two more edges;
@@ -55,6 +89,7 @@ struct TileFacts {
     double length_scale;               // the whole mesh's mean edge over the tile's
     std::vector<std::uint8_t> folded;  // gradient_nlm::domain_fold_checks of its core faces
     std::vector<double> noise_samples; // the whole mesh's noise samples in the core
+    bool closed = true;                // no core vertex on a boundary or non-manifold edge
 };
 
 // tile's facts; whole_vertex_count: the whole mesh's vertices; core_first: the whole mesh's
@@ -65,13 +100,14 @@ TileFacts tile_facts(const Mesh &mesh, const Tile &tile, const ParamSet &params,
                      const std::vector<double> &weights, double mean_edge, int whole_vertex_count,
                      int core_first);
 
-// The tiles' facts folded into what every tile shares: the domain smoothing's steps and the
-// whole mesh's noise level.
+// The tiles' facts folded into what every tile shares: the domain smoothing's steps, the
+// whole mesh's noise level and whether the stitched result gets the volume correction.
 class PlanFacts {
 public:
     PlanFacts(const ParamSet &params, double mean_edge);
     void add(TileFacts &&facts);
-    void finish(TilePlan &plan) const; // sets plan.domain_steps and plan.noise_level
+    // sets plan.domain_steps, plan.noise_level and plan.correct_volume
+    void finish(TilePlan &plan) const;
     static bool wants_noise(const gradient_nlm::Options &options, double mean_edge);
 
 private:
@@ -79,6 +115,7 @@ private:
     double mean_edge_;
     std::vector<std::uint8_t> folded_;
     std::vector<double> noise_samples_;
+    bool closed_ = true;
 };
 
 // The rounds the adaptive rule chooses on one tile of mesh (a calibration run).

@@ -184,7 +184,7 @@ struct PlanHeader {
     std::uint64_t id;
     char method[24];
     std::uint64_t vertex_count, triangle_count, tile_count;
-    std::int64_t rounds, domain_steps;
+    std::int64_t rounds, domain_steps, correct_volume;
     double halo_width, noise_level, mean_edge;
 };
 
@@ -196,12 +196,13 @@ struct TileHeader {
 struct ResultHeader {
     char magic[8];
     std::uint64_t plan, count;
+    TileVolume volume; // the tile's part in the volume correction
 };
 
-// A vertex of a tile's core as the planner sorts it: by position, then index.
+// A vertex of a tile's core, and that tile.
 struct VertexRecord {
     double xyz[3];
-    std::uint32_t original, padding;
+    std::uint32_t original, tile;
 };
 // A triangle with its corners' tiles.
 struct FaceRecord {
@@ -268,7 +269,7 @@ private:
     // A region of the mesh around tile k's core, in the whole mesh's vertex and triangle order.
     struct Region {
         Mesh mesh;
-        std::vector<std::uint32_t> original; // per region vertex
+        std::vector<std::uint32_t> original, tile; // per region vertex: its index, its tile
         int core_begin = 0, core_end = 0;
     };
     Region region(std::uint32_t k, double halo) const;
@@ -466,7 +467,7 @@ void Planner::bucket_vertices_and_faces() {
                                        const auto v = static_cast<std::uint32_t>((at + i) / 3);
                                        const std::uint32_t t = tile_of(entry(x + i, v));
                                        tile[v - first] = t;
-                                       vertices.add(t, {{x[i], x[i + 1], x[i + 2]}, v, 0});
+                                       vertices.add(t, {{x[i], x[i + 1], x[i + 2]}, v, t});
                                    }
                                });
         const bool last = end == n_;
@@ -549,11 +550,13 @@ Planner::Region Planner::region_of(std::vector<VertexRecord> vertices,
     const int n = static_cast<int>(order.size());
     region.mesh.positions.resize(n, 3);
     region.original.resize(order.size());
+    region.tile.resize(order.size());
     for (int i = 0; i < n; ++i) {
         const VertexRecord &r = vertices[order[static_cast<std::size_t>(i)].second];
         for (int c = 0; c < 3; ++c)
             region.mesh.positions(i, c) = r.xyz[c];
         region.original[static_cast<std::size_t>(i)] = r.original;
+        region.tile[static_cast<std::size_t>(i)] = r.tile;
     }
     // Region index by vertex index.
     std::vector<std::pair<std::uint32_t, int>> index(order.size());
@@ -755,14 +758,16 @@ void Planner::write_tile(std::size_t k, const Region &region, const Tile &tile) 
         header.rim = static_cast<std::uint64_t>(tile.rim);
         header.triangle_count = tile.triangles.size();
         file.put(header);
-        std::vector<std::uint32_t> original(tile.vertices.size());
+        std::vector<std::uint32_t> original(tile.vertices.size()), owner(tile.vertices.size());
         std::vector<double> xyz(3 * tile.vertices.size());
         for (std::size_t i = 0; i < tile.vertices.size(); ++i) {
             original[i] = region.original[static_cast<std::size_t>(tile.vertices[i])];
+            owner[i] = region.tile[static_cast<std::size_t>(tile.vertices[i])];
             for (int c = 0; c < 3; ++c)
                 xyz[3 * i + c] = region.mesh.positions(tile.vertices[i], c);
         }
         file.put(original.data(), original.size());
+        file.put(owner.data(), owner.size());
         file.put(xyz.data(), xyz.size());
         std::vector<std::uint32_t> triangles;
         triangles.reserve(3 * tile.triangles.size());
@@ -841,6 +846,7 @@ std::size_t Planner::run(int tile_vertices, double halo_width) {
         header.tile_count = static_cast<std::uint64_t>(count);
         header.rounds = plan.rounds;
         header.domain_steps = plan.domain_steps;
+        header.correct_volume = plan.correct_volume ? 1 : 0;
         header.halo_width = plan.halo_width;
         header.noise_level = plan.noise_level;
         header.mean_edge = mean_edge;
@@ -852,7 +858,7 @@ std::size_t Planner::run(int tile_vertices, double halo_width) {
 
 struct TileData {
     TileHeader header{};
-    std::vector<std::uint32_t> original;
+    std::vector<std::uint32_t> original, owner; // per vertex: its index, the tile of its core
     std::vector<double> xyz;
     std::vector<std::uint32_t> triangles;
 };
@@ -867,13 +873,15 @@ TileData read_tile(const std::string &folder, std::size_t k) {
     const auto n = static_cast<std::size_t>(tile.header.vertex_count);
     const std::uint64_t m = tile.header.triangle_count;
     if (n > file.size() || m > file.size() ||
-        file.size() != sizeof tile.header + n * (sizeof(std::uint32_t) + 3 * sizeof(double)) +
+        file.size() != sizeof tile.header + n * (2 * sizeof(std::uint32_t) + 3 * sizeof(double)) +
                            m * 3 * sizeof(std::uint32_t))
         throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a whole tile");
     tile.original.resize(n);
+    tile.owner.resize(n);
     tile.xyz.resize(3 * n);
     tile.triangles.resize(3 * static_cast<std::size_t>(tile.header.triangle_count));
     file.get(tile.original.data(), n);
+    file.get(tile.owner.data(), n);
     file.get(tile.xyz.data(), tile.xyz.size());
     file.get(tile.triangles.data(), tile.triangles.size());
     return tile;
@@ -921,25 +929,25 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
     const std::size_t core = static_cast<std::size_t>(tile.header.core);
     std::vector<double> weights(n, 1.0);
     std::fill(weights.end() - static_cast<std::ptrdiff_t>(tile.header.rim), weights.end(), 0.0);
+    Points input(static_cast<Eigen::Index>(n), 3);
+    std::copy(tile.xyz.begin(), tile.xyz.end(), input.data());
     try {
         denoise_tile(tile.xyz, tile.triangles, std::move(weights), tile_params(plan, params, k),
                      progress);
     } catch (const Error &e) {
         throw Error(e.status(), "tile " + std::to_string(k) + ": " + e.what());
     }
-    // The core's normals, from the tile's result (the whole tile holds every core vertex's faces).
-    Tile whole;
-    whole.vertices.resize(n);
-    std::iota(whole.vertices.begin(), whole.vertices.end(), 0);
-    whole.triangles.resize(tile.triangles.size() / 3);
-    for (std::size_t f = 0; f < whole.triangles.size(); ++f)
+    // The core's normals and the tile's part in the volume correction, from its result (the
+    // tile holds every core vertex's triangles).
+    Points denoised(static_cast<Eigen::Index>(n), 3);
+    std::copy(tile.xyz.begin(), tile.xyz.end(), denoised.data());
+    Triangles triangles(tile.triangles.size() / 3);
+    for (std::size_t f = 0; f < triangles.size(); ++f)
         for (int c = 0; c < 3; ++c)
-            whole.triangles[f][c] = static_cast<int>(tile.triangles[3 * f + c]);
-    Points positions(static_cast<Eigen::Index>(n), 3);
-    std::copy(tile.xyz.begin(), tile.xyz.end(), positions.data());
-    const Mesh mesh = tile_mesh(whole, positions);
-    Vec3Array normals;
-    vertex_normals(mesh, mesh.positions, 1, normals);
+            triangles[f][c] = static_cast<int>(tile.triangles[3 * f + c]);
+    const TileOutcome outcome =
+        tile_outcome(triangles, static_cast<int>(core), input, denoised, {});
+    const Vec3Array &normals = outcome.normals;
     std::vector<ResultRecord> records(core);
     for (std::size_t i = 0; i < core; ++i) {
         records[i] = {{tile.xyz[3 * i], tile.xyz[3 * i + 1], tile.xyz[3 * i + 2]},
@@ -954,6 +962,7 @@ void run_tile_file(const std::string &folder, std::size_t k, const ParamSet &par
         std::memcpy(result.magic, kResultMagic, sizeof kResultMagic);
         result.plan = header.id;
         result.count = records.size();
+        result.volume = outcome.volume;
         file.put(result);
         file.put(records.data(), records.size());
     });
@@ -971,6 +980,7 @@ TileResults::TileResults(const std::string &folder) : folder_(folder) {
     vertex_count_ = static_cast<std::size_t>(header.vertex_count);
     const auto count = static_cast<std::size_t>(header.tile_count);
     streams_.resize(count);
+    std::vector<TileVolume> volumes;
     const std::size_t room = std::max<std::size_t>(16, kBucketBytes / sizeof(ResultRecord) /
                                                            std::max<std::size_t>(1, count));
     for (std::size_t k = 0; k < count; ++k) {
@@ -993,6 +1003,7 @@ TileResults::TileResults(const std::string &folder) : folder_(folder) {
                                                         folder + ": run tile " + std::to_string(k) +
                                                         " again");
         s.size = result.count;
+        volumes.push_back(result.volume);
         s.buffer.reserve(room);
         refill(s);
         if (s.at < s.buffer.size()) heap_.push_back(static_cast<std::uint32_t>(k));
@@ -1002,6 +1013,47 @@ TileResults::TileResults(const std::string &folder) : folder_(folder) {
                streams_[b].buffer[streams_[b].at].original;
     };
     std::make_heap(heap_.begin(), heap_.end(), later);
+    if (header.correct_volume) {
+        stitched_volumes(folder, volumes);
+        offset_ = volume_offset(volumes);
+    }
+}
+
+// The stitched result's volume over each tile's triangles (correct_volume's in api.cpp): the
+// triangles' corners at their own tiles' results, read from those tiles' result files (a few
+// held at a time; a tile's triangles reach its neighbours only).
+void TileResults::stitched_volumes(const std::string &folder, std::vector<TileVolume> &volumes) {
+    std::vector<std::pair<std::uint32_t, std::vector<ResultRecord>>> held;
+    auto results_of = [&](std::uint32_t tile) -> const std::vector<ResultRecord> & {
+        for (const auto &entry : held)
+            if (entry.first == tile) return entry.second;
+        if (held.size() >= 8) held.erase(held.begin());
+        File file(tile_file(folder, "result", tile), "rb");
+        ResultHeader header{};
+        file.get(&header, 1);
+        std::vector<ResultRecord> records(static_cast<std::size_t>(header.count));
+        file.get(records.data(), records.size());
+        held.emplace_back(tile, std::move(records));
+        return held.back().second;
+    };
+    for (std::size_t k = 0; k < volumes.size(); ++k) {
+        const TileData tile = read_tile(folder, k);
+        auto at = [&](std::uint32_t i) {
+            const std::vector<ResultRecord> &records = results_of(tile.owner[i]);
+            const auto found = std::lower_bound(
+                records.begin(), records.end(), tile.original[i],
+                [](const ResultRecord &r, std::uint32_t v) { return r.original < v; });
+            if (found == records.end() || found->original != tile.original[i])
+                throw Error(MDN_ERROR_INVALID_ARGUMENT,
+                            "the tiles' results in " + folder + " hold no vertex " +
+                                std::to_string(tile.original[i]) + ": they are not this plan's");
+            return Vec3(found->xyz[0], found->xyz[1], found->xyz[2]);
+        };
+        for (std::size_t f = 0; 3 * f < tile.triangles.size(); ++f) {
+            const std::uint32_t *t = &tile.triangles[3 * f];
+            if (t[0] < tile.header.core) volumes[k].result += volume6(at(t[0]), at(t[1]), at(t[2]));
+        }
+    }
 }
 
 TileResults::~TileResults() = default;
@@ -1034,7 +1086,7 @@ std::size_t TileResults::read(double *xyz, double *normals, std::size_t count) {
         Stream &s = streams_[heap_.back()];
         const ResultRecord &r = s.buffer[s.at];
         for (int c = 0; c < 3; ++c) {
-            xyz[3 * done + c] = r.xyz[c];
+            xyz[3 * done + c] = r.xyz[c] + offset_ * r.normal[c]; // as correct_volume (api.cpp)
             if (normals) normals[3 * done + c] = r.normal[c];
         }
         if (++s.at == s.buffer.size()) refill(s);

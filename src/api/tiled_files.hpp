@@ -17,6 +17,7 @@
 #pragma once
 
 #include "api/params.hpp"
+#include "api/tiled.hpp"
 #include "core/progress.hpp"
 
 #include <cstdint>
@@ -45,12 +46,14 @@ std::size_t plan_tile_files(const std::string &folder, const ParamSet &params, i
                             double halo_width, Progress &progress, const PlanLimits &limits = {});
 
 // Denoises tile number tile of the plan in folder with params (the plan's) and writes
-// folder/result-K (replacing it whole: a run that fails leaves none or the former one).
+// folder/result-K (replacing it whole: a run that fails leaves none or the former one): the
+// core's positions and normals, and the tile's part in the volume correction.
 void run_tile_file(const std::string &folder, std::size_t tile, const ParamSet &params,
                    Progress &progress);
 
 // The tiles' results in the mesh's vertex order, read in pieces of any size: a merge of the
-// tiles' cores (each sorted by vertex index), with buffers of bounded size.
+// tiles' cores (each sorted by vertex index), with buffers of bounded size; the volume
+// correction (mdn_tiling_finish's) applied.
 class TileResults {
 public:
     explicit TileResults(const std::string &folder);
@@ -65,8 +68,10 @@ public:
 private:
     struct Stream;
     void refill(Stream &stream);
+    static void stitched_volumes(const std::string &folder, std::vector<TileVolume> &volumes);
     std::string folder_;
     std::size_t vertex_count_ = 0, next_ = 0;
+    double offset_ = 0.0; // the volume correction's (volume_offset), 0 without one
     std::vector<Stream> streams_;
     std::vector<std::uint32_t> heap_; // streams by their next vertex
 };

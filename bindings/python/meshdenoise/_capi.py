@@ -132,6 +132,7 @@ PROTOTYPES = {
     "mdn_tiling_tile_params": (c_status, [tiling_p, ctypes.c_size_t, ctypes.POINTER(params_p)]),
     "mdn_tiling_stitch": (c_status, [tiling_p, ctypes.c_size_t, _c_double_p, ctypes.c_size_t,
                                      _c_double_p, ctypes.c_size_t]),
+    "mdn_tiling_finish": (c_status, [tiling_p, _c_double_p, ctypes.c_size_t]),
     "mdn_denoise_tiled": (c_status, [mesh_p, params_p, ctypes.c_size_t, PROGRESS_FN,
                                      ctypes.c_void_p]),
     "mdn_tiling_plan_files": (c_status, [ctypes.c_char_p, params_p, ctypes.c_size_t,

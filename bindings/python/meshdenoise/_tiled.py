@@ -167,6 +167,11 @@ class _Tiling:
                 "vertices": _np.ascontiguousarray(vertices[indices], dtype=_np.float64),
                 "triangles": triangles, "weights": weights}
 
+    def finish(self, out):
+        """The volume correction, once every tile is stitched (mdn_tiling_finish)."""
+        _capi.check(_capi.lib().mdn_tiling_finish(
+            self._handle, out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), len(out)))
+
     def stitch(self, tile, tile_vertices, out):
         tile_vertices = _np.ascontiguousarray(tile_vertices, dtype=_np.float64)
         _capi.check(_capi.lib().mdn_tiling_stitch(
@@ -311,6 +316,7 @@ def denoise_tiled(vertices, triangles, method="gradient-nlm", tile_vertices=2000
         _run_tiles(client, workers, len(plan),
                    lambda tile: (_run_tile, plan.task(tile, positions, method_name)),
                    stitch, progress, share, stats)
+        plan.finish(out)
     if source.dtype in (_np.float32, _np.float64):
         return out.astype(source.dtype, copy=False)
     return out

@@ -479,6 +479,13 @@ extern "C" {
         xyz: *mut c_double,
         vertex_count: usize,
     ) -> mdn_status;
+    /// Completes the stitched result once every tile is stitched: the whole mesh's volume
+    /// correction (a common offset along the normals), where a whole-mesh run makes one.
+    pub fn mdn_tiling_finish(
+        tiling: *const mdn_tiling,
+        xyz: *mut c_double,
+        vertex_count: usize,
+    ) -> mdn_status;
     /// Denoises mesh as tiles of at most tile_vertices core vertices, one after the other in this
     /// thread, so the memory a denoise needs is one tile's (plus the plan); the result is what
     /// stitching all tiles of `mdn_tiling_create`(mesh, params, tile_vertices, 0, ...) gives.

@@ -901,7 +901,7 @@ pub struct Tile {
 }
 
 /// A plan of overlapping tiles (`mdn_tiling`): denoise each [`Tile`] anywhere as a [`Mesh`] of
-/// its own and [`Tiling::stitch`] its core back; all tiles stitched equal
+/// its own and [`Tiling::stitch`] its core back; all tiles stitched, then [`Tiling::finish`], equal
 /// [`Mesh::denoise_tiled`].
 pub struct Tiling {
     raw: NonNull<sys::mdn_tiling>,
@@ -1008,6 +1008,16 @@ impl Tiling {
                 xyz.as_mut_ptr() as *mut f64,
                 xyz.len(),
             )
+        })
+    }
+
+    /// Completes `xyz` once every tile is stitched: the whole mesh's volume correction
+    /// (`mdn_tiling_finish`).
+    pub fn finish(&self, xyz: &mut [[f64; 3]]) -> Result<(), Error> {
+        // SAFETY: live handle; the slice holds its length in packed triples, which the library
+        // checks against the mesh's vertex count.
+        check(unsafe {
+            sys::mdn_tiling_finish(self.raw.as_ptr(), xyz.as_mut_ptr() as *mut f64, xyz.len())
         })
     }
 }

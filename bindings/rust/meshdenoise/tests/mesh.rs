@@ -444,6 +444,7 @@ fn tiles_by_hand_equal_denoise_tiled() {
         piece.denoise(&tile.params, None).unwrap();
         tiling.stitch(k, &piece.vertices(), &mut xyz).unwrap();
     }
+    tiling.finish(&mut xyz).unwrap();
     assert_eq!(tiling.tile(tiling.len()).unwrap_err().status, Status::InvalidArgument);
     mesh.denoise_tiled(&params, noisy.len() / 3, None).unwrap();
     assert_eq!(bits(&mesh.vertices()), bits(&xyz));
