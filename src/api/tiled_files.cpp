@@ -884,6 +884,10 @@ TileData read_tile(const std::string &folder, std::size_t k) {
     file.get(tile.owner.data(), n);
     file.get(tile.xyz.data(), tile.xyz.size());
     file.get(tile.triangles.data(), tile.triangles.size());
+    const bool indices_in_range = std::all_of(tile.triangles.begin(), tile.triangles.end(),
+                                              [&](std::uint32_t v) { return v < n; });
+    if (tile.header.core > n || tile.header.rim > n - tile.header.core || !indices_in_range)
+        throw Error(MDN_ERROR_INVALID_ARGUMENT, path + " is not a tile of this library");
     return tile;
 }
 
