@@ -375,9 +375,9 @@ PlyFile read_ply_header(Input &in) {
         if (!in.line(line) || f.header_text.size() > kMostHeader)
             fail(in.path(), "header", "no end_header line");
         f.header_text.append(line).push_back('\n');
-        std::vector<std::string_view> tokens;
-        split_tokens(line, tokens);
-        if (!tokens.empty() && tokens[0] == "end_header") break;
+        // Where the whole-file reader ends it too: at the first "end_header", the body on the
+        // next line (a header of more than kMostHeader bytes is refused here, not there).
+        if (line.find("end_header") != std::string_view::npos) break;
     }
     f.header = ply::parse_header(in.path(), f.header_text);
     f.ascii = f.header.format == "ascii";
@@ -413,6 +413,15 @@ public:
                 token += static_cast<std::size_t>(items);
             }
             if (token > lines_.tokens().size()) fail("the line ends before the element does", i);
+            // Every value must read as its type, as the whole-file reader demands.
+            for (std::size_t k = 0; k < element_.properties.size(); ++k) {
+                if (!element_.properties[k].list) {
+                    value(k);
+                    continue;
+                }
+                for (long long j = 0, n = list_size(k); j < n; ++j)
+                    value(k, j);
+            }
             return;
         }
         bytes_.clear();
