@@ -285,6 +285,21 @@ static void test_streamed_spill_and_rewrite(void **state) {
     assert_int_equal(mdn_io_rewrite(in_work("tetra.ply"), in_work("out.ply"), NULL, &source),
                      MDN_ERROR_INVALID_ARGUMENT);
 
+    /* Properties in any order: z y x, a normal; each replaced where it stands. */
+    write_text("zyx.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float z\n"
+                          "property uchar red\nproperty float y\nproperty float nx\n"
+                          "property float x\nelement face 1\n"
+                          "property list uchar int vertex_indices\nend_header\n"
+                          "1 7 2 0 3\n4 8 5 0 6\n7 9 8 0 9\n3 0 1 2\n");
+    const double zyx[9] = {3, 2, 1, 6, 5, 4, 9, 8, 7};
+    source = (struct Source){zyx, 3, 0, MDN_OK};
+    assert_int_equal(
+        mdn_io_rewrite(in_work("zyx.ply"), in_work("zyx-out.ply"), next_vertices, &source), MDN_OK);
+    out = read_text(in_work("zyx-out.ply"));
+    body = strstr(out, "end_header\n") + strlen("end_header\n");
+    assert_string_equal(body, "2 7 4 0 6\n8 8 10 0 12\n14 9 16 0 18\n3 0 1 2\n");
+    free(out);
+
     /* OFF: polygons fanned as the whole-file reader fans them; bad files and formats. */
     write_text("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
     assert_int_equal(mdn_io_spill(in_work("quad.off"), in_work("positions"), in_work("triangles"),

@@ -509,23 +509,35 @@ private:
     std::vector<std::size_t> token_of_;
 };
 
-// The vertex element's x, y, z (and nx, ny, nz, if all there) property indices.
+// The vertex element's properties the new positions replace, as the whole-file reader and
+// writer take them: x, y and z (the last of each name), and where the file has normals (a
+// property nx) every nx, ny and nz; as (property, source) in property order, the source 0-2 a
+// coordinate of the position, 3-5 of the normal.
 struct VertexLayout {
-    std::vector<int> xyz, normal;
+    int xyz[3] = {-1, -1, -1};
+    std::vector<std::pair<int, int>> replaced;
 };
 
 VertexLayout vertex_layout(const std::string &path, const ply::Element &e, bool rewriting) {
     VertexLayout layout;
-    for (const char *name : {"x", "y", "z"})
-        for (std::size_t k = 0; k < e.properties.size(); ++k)
-            if (!e.properties[k].list && e.properties[k].name == name)
-                layout.xyz.push_back(static_cast<int>(k));
-    if (layout.xyz.size() != 3) fail(path, "header", "element vertex has no x, y and z");
-    for (const char *name : {"nx", "ny", "nz"})
-        for (std::size_t k = 0; k < e.properties.size(); ++k)
-            if (!e.properties[k].list && e.properties[k].name == name)
-                layout.normal.push_back(static_cast<int>(k));
-    if (layout.normal.size() != 3) layout.normal.clear();
+    bool normals = false;
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const ply::Property &p = e.properties[k];
+        if (!p.list && p.name.size() == 1 && p.name[0] >= 'x' && p.name[0] <= 'z')
+            layout.xyz[p.name[0] - 'x'] = static_cast<int>(k);
+        normals = normals || (!p.list && p.name == "nx");
+    }
+    if (layout.xyz[0] < 0 || layout.xyz[1] < 0 || layout.xyz[2] < 0)
+        fail(path, "header", "element vertex has no x, y and z");
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const ply::Property &p = e.properties[k];
+        for (int c = 0; c < 3; ++c)
+            if (static_cast<int>(k) == layout.xyz[c])
+                layout.replaced.emplace_back(static_cast<int>(k), c);
+        if (normals && !p.list && p.name.size() == 2 && p.name[0] == 'n' && p.name[1] >= 'x' &&
+            p.name[1] <= 'z')
+            layout.replaced.emplace_back(static_cast<int>(k), 3 + (p.name[1] - 'x'));
+    }
     if (rewriting)
         for (int k : layout.xyz) {
             const ply::Property &p = e.properties[static_cast<std::size_t>(k)];
@@ -613,8 +625,10 @@ void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
             continue;
         }
         const VertexLayout layout = vertex_layout(in.path(), e, true);
-        std::vector<int> which = layout.xyz;
-        which.insert(which.end(), layout.normal.begin(), layout.normal.end());
+        std::vector<int> which;
+        for (const auto &[property, source] : layout.replaced)
+            which.push_back(property);
+        values.resize(which.size());
         Records records(in, file, e);
         std::size_t have = 0, at = 0;
         for (long long i = 0; i < e.count; ++i) {
@@ -627,8 +641,10 @@ void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
                                              ": the new positions end after " + std::to_string(i) +
                                              " of its " + std::to_string(e.count) + " vertices");
             }
-            std::copy_n(&xyz[3 * at], 3, values.begin());
-            std::copy_n(&normals[3 * at], 3, values.begin() + 3);
+            for (std::size_t r = 0; r < layout.replaced.size(); ++r) {
+                const int source = layout.replaced[r].second;
+                values[r] = source < 3 ? xyz[3 * at + source] : normals[3 * at + source - 3];
+            }
             ++at;
             records.write(text, which, values.data());
             if (text.size() >= kBuffer) flush();
