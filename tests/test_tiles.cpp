@@ -81,29 +81,35 @@ TileData tile_data(const mdn_tiling *tiling, size_t tile) {
     return d;
 }
 
-// Runs every tile the way a remote worker would (only public calls) and stitches the cores.
+// Runs tile k of m the way a remote worker would (only public calls): its result, in tile order.
+std::vector<double> run_tile_by_hand(const MeshData &m, const mdn_tiling *tiling, size_t k) {
+    const TileData d = tile_data(tiling, k);
+    std::vector<double> xyz;
+    for (uint32_t v : d.vertices)
+        xyz.insert(xyz.end(), &m.xyz[3 * v], &m.xyz[3 * v] + 3);
+    mdn_mesh *piece = nullptr;
+    assert_int_equal(mdn_mesh_create(xyz.data(), d.vertices.size(), d.triangles.data(),
+                                     d.triangles.size() / 3, &piece),
+                     MDN_OK);
+    assert_int_equal(mdn_mesh_set_vertex_weights(piece, d.weights.data(), d.weights.size()),
+                     MDN_OK);
+    mdn_params *p = nullptr;
+    assert_int_equal(mdn_tiling_tile_params(tiling, k, &p), MDN_OK);
+    assert_int_equal(mdn_denoise(piece, p, nullptr, nullptr), MDN_OK);
+    assert_int_equal(mdn_mesh_get_vertices(piece, xyz.data(), d.vertices.size()), MDN_OK);
+    mdn_params_destroy(p);
+    mdn_mesh_destroy(piece);
+    return xyz;
+}
+
+// Runs every tile by hand, stitches the cores and finishes.
 MeshData run_tiles_by_hand(const MeshData &m, const mdn_tiling *tiling) {
     MeshData out = m;
     for (size_t k = 0; k < mdn_tiling_count(tiling); ++k) {
-        const TileData d = tile_data(tiling, k);
-        std::vector<double> xyz;
-        for (uint32_t v : d.vertices)
-            xyz.insert(xyz.end(), &m.xyz[3 * v], &m.xyz[3 * v] + 3);
-        mdn_mesh *piece = nullptr;
-        assert_int_equal(mdn_mesh_create(xyz.data(), d.vertices.size(), d.triangles.data(),
-                                         d.triangles.size() / 3, &piece),
-                         MDN_OK);
-        assert_int_equal(mdn_mesh_set_vertex_weights(piece, d.weights.data(), d.weights.size()),
-                         MDN_OK);
-        mdn_params *p = nullptr;
-        assert_int_equal(mdn_tiling_tile_params(tiling, k, &p), MDN_OK);
-        assert_int_equal(mdn_denoise(piece, p, nullptr, nullptr), MDN_OK);
-        assert_int_equal(mdn_mesh_get_vertices(piece, xyz.data(), d.vertices.size()), MDN_OK);
-        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), d.vertices.size(), out.xyz.data(),
+        const std::vector<double> xyz = run_tile_by_hand(m, tiling, k);
+        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), xyz.size() / 3, out.xyz.data(),
                                            out.vertex_count()),
                          MDN_OK);
-        mdn_params_destroy(p);
-        mdn_mesh_destroy(piece);
     }
     assert_int_equal(mdn_tiling_finish(tiling, out.xyz.data(), out.vertex_count()), MDN_OK);
     return out;
@@ -276,20 +282,7 @@ void test_finish_restores_the_volume(void **) {
     mdn_tiling *tiling = plan(mesh, nullptr, 1500);
     MeshData stitched = m;
     for (size_t k = 0; k < mdn_tiling_count(tiling); ++k) {
-        const TileData d = tile_data(tiling, k);
-        std::vector<double> xyz;
-        for (uint32_t v : d.vertices)
-            xyz.insert(xyz.end(), &m.xyz[3 * v], &m.xyz[3 * v] + 3);
-        mdn_mesh *piece = nullptr;
-        assert_int_equal(mdn_mesh_create(xyz.data(), d.vertices.size(), d.triangles.data(),
-                                         d.triangles.size() / 3, &piece),
-                         MDN_OK);
-        assert_int_equal(mdn_mesh_set_vertex_weights(piece, d.weights.data(), d.weights.size()),
-                         MDN_OK);
-        mdn_params *p = nullptr;
-        assert_int_equal(mdn_tiling_tile_params(tiling, k, &p), MDN_OK);
-        assert_int_equal(mdn_denoise(piece, p, nullptr, nullptr), MDN_OK);
-        assert_int_equal(mdn_mesh_get_vertices(piece, xyz.data(), d.vertices.size()), MDN_OK);
+        const std::vector<double> xyz = run_tile_by_hand(m, tiling, k);
         if (k + 1 == mdn_tiling_count(tiling)) { // not all stitched yet
             MeshData before = stitched;
             assert_int_equal(mdn_tiling_finish(tiling, stitched.xyz.data(), m.vertex_count()),
@@ -297,11 +290,9 @@ void test_finish_restores_the_volume(void **) {
             assert_true(test::contains(mdn_last_error(), "is not stitched"));
             assert_true(test::bit_identical(before, stitched));
         }
-        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), d.vertices.size(),
+        assert_int_equal(mdn_tiling_stitch(tiling, k, xyz.data(), xyz.size() / 3,
                                            stitched.xyz.data(), m.vertex_count()),
                          MDN_OK);
-        mdn_params_destroy(p);
-        mdn_mesh_destroy(piece);
     }
     MeshData finished = stitched;
     assert_int_equal(mdn_tiling_finish(tiling, finished.xyz.data(), m.vertex_count() + 1),

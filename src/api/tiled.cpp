@@ -131,8 +131,8 @@ double halo_width_for(const ParamSet &params) {
     return std::max(first_round + o.domain_smoothing, kSolveMargin);
 }
 
-TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
-                    int tile_vertices, double halo_width, Progress &progress) {
+const gradient_nlm::Options &tiled_options(const ParamSet &params, int tile_vertices,
+                                           double halo_width) {
     const gradient_nlm::Options &options = options_of(params);
     if (tile_vertices < 1)
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
@@ -140,6 +140,12 @@ TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<
     if (!(halo_width >= 0.0) || !std::isfinite(halo_width))
         throw Error(MDN_ERROR_INVALID_ARGUMENT,
                     "halo_width must be finite and >= 0, got " + std::to_string(halo_width));
+    return options;
+}
+
+TilePlan plan_tiles(const Mesh &mesh, const ParamSet &params, const std::vector<double> &weights,
+                    int tile_vertices, double halo_width, Progress &progress) {
+    const gradient_nlm::Options &options = tiled_options(params, tile_vertices, halo_width);
     TilePlan plan;
     const std::vector<int> cores = tile_cores(mesh, tile_vertices);
     const std::size_t count = cores.size() - 1;

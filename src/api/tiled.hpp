@@ -73,6 +73,11 @@ double volume_offset(const std::vector<TileVolume> &volumes);
 // difference that remains has other causes, docs/scale.md "Tiles").
 double halo_width_for(const ParamSet &params);
 
+// The options of a tiled run with params, once the arguments every plan takes are checked:
+// gradient-nlm only, tile_vertices >= 1, halo_width finite and >= 0 (MDN_ERROR_INVALID_ARGUMENT).
+const gradient_nlm::Options &tiled_options(const ParamSet &params, int tile_vertices,
+                                           double halo_width);
+
 // Plans the tiles of mesh (gradient-nlm only: MDN_ERROR_INVALID_ARGUMENT otherwise) with at
 // most tile_vertices core vertices each. halo_width: in mean edge lengths, 0 = halo_width_for.
 // weights: the caller's vertex weights in internal order, or empty. An adaptive run

@@ -780,7 +780,7 @@ void Planner::write_tile(std::size_t k, const Region &region, const Tile &tile) 
 
 std::size_t Planner::run(int tile_vertices, double halo_width) {
     const gradient_nlm::Options &options =
-        std::any_cast<const gradient_nlm::Options &>(params_.options());
+        std::any_cast<const gradient_nlm::Options &>(params_.options()); // tiled_options checked
     // A plan that fails leaves no plan: the tiles of an earlier one would not match.
     std::remove(in_folder(folder_, "plan").c_str());
     id_ = (static_cast<std::uint64_t>(std::random_device{}()) << 32 ^ std::random_device{}()) ^
@@ -895,16 +895,7 @@ TileData read_tile(const std::string &folder, std::size_t k) {
 
 std::size_t plan_tile_files(const std::string &folder, const ParamSet &params, int tile_vertices,
                             double halo_width, Progress &progress, const PlanLimits &limits) {
-    if (params.spec().id != MDN_METHOD_GRADIENT_NLM)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    std::string("tiled denoising supports method gradient-nlm, not ") +
-                        params.spec().name);
-    if (tile_vertices < 1)
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    "tile_vertices must be at least 1, got " + std::to_string(tile_vertices));
-    if (!(halo_width >= 0.0) || !std::isfinite(halo_width))
-        throw Error(MDN_ERROR_INVALID_ARGUMENT,
-                    "halo_width must be finite and >= 0, got " + std::to_string(halo_width));
+    tiled_options(params, tile_vertices, halo_width);
     if (limits.map_vertices < 1 || limits.sorted_entries < 1 || limits.chunk_records < 1)
         throw Error(MDN_ERROR_INVALID_ARGUMENT, "the planner's limits must be positive");
     return Planner(folder, params, progress, limits).run(tile_vertices, halo_width);

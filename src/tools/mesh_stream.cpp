@@ -237,16 +237,43 @@ private:
     std::vector<T> batch_;
 };
 
-// The new positions must be as many as the file's vertices: none left over, none to come.
-// (Failures of the caller's positions, not of the file: "cannot ...", an argument's error.)
-void require_exhausted(const Input &in, const VertexSource &next, std::size_t left,
-                       long long vertices) {
-    double xyz[3], normal[3];
-    if (left > 0 || next(xyz, normal, 1) > 0)
-        throw std::runtime_error("cannot rewrite " + in.path() +
-                                 ": the new positions hold more than its " +
-                                 std::to_string(vertices) + " vertices");
-}
+// The caller's new positions and normals, a batch at a time, one vertex of the file after the
+// other; as many as the file's vertices, none left over. (Failures of the caller's positions,
+// not of the file: "cannot ...", an argument's error.)
+class PositionFeed {
+public:
+    PositionFeed(const Input &in, const VertexSource &next, long long vertices)
+        : in_(in), next_(next), vertices_(vertices), xyz_(3 * kVertexBatch),
+          normals_(3 * kVertexBatch) {}
+    // Moves to vertex v's position (3) and normal (3).
+    void advance(long long v) {
+        if (at_ == have_) {
+            have_ = next_(xyz_.data(), normals_.data(), kVertexBatch);
+            at_ = 0;
+            if (have_ == 0)
+                throw std::runtime_error("cannot rewrite " + in_.path() +
+                                         ": the new positions end after " + std::to_string(v) +
+                                         " of its " + std::to_string(vertices_) + " vertices");
+        }
+        current_ = at_++;
+    }
+    const double *position() const { return &xyz_[3 * current_]; }
+    const double *normal() const { return &normals_[3 * current_]; }
+    void finish() {
+        double xyz[3], normal[3];
+        if (at_ < have_ || next_(xyz, normal, 1) > 0)
+            throw std::runtime_error("cannot rewrite " + in_.path() +
+                                     ": the new positions hold more than its " +
+                                     std::to_string(vertices_) + " vertices");
+    }
+
+private:
+    const Input &in_;
+    const VertexSource &next_;
+    long long vertices_;
+    std::vector<double> xyz_, normals_;
+    std::size_t have_ = 0, at_ = 0, current_ = 0;
+};
 
 // ---- OFF ----
 
@@ -325,8 +352,8 @@ void rewrite_off(Input &in, Output &out, const VertexSource &next) {
     TextLines lines(in);
     const OffHeader h = read_off_header(in, lines);
     out.put(h.text);
-    std::vector<double> xyz(3 * kVertexBatch), normals(3 * kVertexBatch), values(6);
-    std::size_t have = 0, at = 0;
+    PositionFeed feed(in, next, h.vertices);
+    std::vector<double> values(6);
     std::vector<int> which = {0, 1, 2};
     if (h.normals) which = {0, 1, 2, 3, 4, 5};
     std::string text, skipped;
@@ -337,17 +364,9 @@ void rewrite_off(Input &in, Output &out, const VertexSource &next) {
                        std::to_string(h.vertices) + " vertices");
         text += skipped;
         lines.need(lines.tokens().size() >= which.size(), "missing coordinate");
-        if (at == have) {
-            have = next(xyz.data(), normals.data(), kVertexBatch);
-            at = 0;
-            if (have == 0)
-                throw std::runtime_error("cannot rewrite " + in.path() +
-                                         ": the new positions end after " + std::to_string(v) +
-                                         " of its " + std::to_string(h.vertices) + " vertices");
-        }
-        std::copy_n(&xyz[3 * at], 3, values.begin());
-        std::copy_n(&normals[3 * at], 3, values.begin() + 3);
-        ++at;
+        feed.advance(v);
+        std::copy_n(feed.position(), 3, values.begin());
+        std::copy_n(feed.normal(), 3, values.begin() + 3);
         replace_tokens(text, lines.line(), lines.tokens(), which, values.data(),
                        [](std::string &o, std::size_t, double x) { append_shortest(o, x, false); });
         if (text.size() >= kBuffer) {
@@ -356,7 +375,7 @@ void rewrite_off(Input &in, Output &out, const VertexSource &next) {
         }
     }
     out.put(text);
-    require_exhausted(in, next, have - at, h.vertices);
+    feed.finish();
     in.copy_rest([&](const char *data, std::size_t n) { out.put(data, n); });
 }
 
@@ -607,7 +626,7 @@ StreamCounts spill_ply(Input &in, RawOut<double> &positions, RawOut<std::uint32_
 void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
     const PlyFile file = read_ply_header(in);
     out.put(file.header_text);
-    std::vector<double> xyz(3 * kVertexBatch), normals(3 * kVertexBatch), values(6);
+    std::vector<double> values;
     std::string text;
     auto flush = [&] {
         out.put(text);
@@ -630,27 +649,19 @@ void rewrite_ply(Input &in, Output &out, const VertexSource &next) {
             which.push_back(property);
         values.resize(which.size());
         Records records(in, file, e);
-        std::size_t have = 0, at = 0;
+        PositionFeed feed(in, next, e.count);
         for (long long i = 0; i < e.count; ++i) {
             records.read(i);
-            if (at == have) {
-                have = next(xyz.data(), normals.data(), kVertexBatch);
-                at = 0;
-                if (have == 0)
-                    throw std::runtime_error("cannot rewrite " + in.path() +
-                                             ": the new positions end after " + std::to_string(i) +
-                                             " of its " + std::to_string(e.count) + " vertices");
-            }
+            feed.advance(i);
             for (std::size_t r = 0; r < layout.replaced.size(); ++r) {
                 const int source = layout.replaced[r].second;
-                values[r] = source < 3 ? xyz[3 * at + source] : normals[3 * at + source - 3];
+                values[r] = source < 3 ? feed.position()[source] : feed.normal()[source - 3];
             }
-            ++at;
             records.write(text, which, values.data());
             if (text.size() >= kBuffer) flush();
         }
         flush();
-        require_exhausted(in, next, have - at, e.count);
+        feed.finish();
         // What follows the vertices is copied as it is.
         in.copy_rest([&](const char *data, std::size_t n) { out.put(data, n); });
         return;
