@@ -38,6 +38,25 @@ void add_polygon(std::vector<std::uint32_t> &triangles, const std::vector<long l
                                            static_cast<std::uint32_t>(corners[k + 1])});
 }
 
+// Reads face f of an OFF file from the current line of lines (a reader's lines: tokens(),
+// integer(), fail()), "k i j l ...", and appends its polygon fanned into triangles; returns k.
+template <class Lines>
+long long read_off_face(const Lines &lines, long long f, long long vertex_count,
+                        std::vector<long long> &corners, std::vector<std::uint32_t> &triangles) {
+    const long long k = lines.integer(0, "corner count");
+    if (k < 3 || k >= static_cast<long long>(lines.tokens().size()))
+        lines.fail("face " + std::to_string(f) + " declares " + std::to_string(k) +
+                   " corners but its line holds " + std::to_string(lines.tokens().size() - 1) +
+                   " values");
+    corners.clear();
+    for (long long c = 1; c <= k; ++c)
+        corners.push_back(lines.integer(static_cast<std::size_t>(c), "vertex index"));
+    add_polygon(triangles, corners, vertex_count, [&](const std::string &what) {
+        lines.fail("face " + std::to_string(f) + ": " + what);
+    });
+    return k;
+}
+
 } // namespace mdn::tools
 
 namespace mdn::tools::ply {

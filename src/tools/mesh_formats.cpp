@@ -175,18 +175,8 @@ MeshData read_off(const std::string &path, const std::string &text, FileInfo *in
         if (!lines.next())
             lines.fail("the file ends after " + std::to_string(f) + " of " + std::to_string(nf) +
                        " faces");
-        const long long k = lines.integer(0, "corner count");
-        if (k < 3 || k >= static_cast<long long>(lines.tokens().size()))
-            lines.fail("face " + std::to_string(f) + " declares " + std::to_string(k) +
-                       " corners but its line holds " + std::to_string(lines.tokens().size() - 1) +
-                       " values");
-        corners.clear();
-        for (long long c = 1; c <= k; ++c)
-            corners.push_back(lines.integer(static_cast<std::size_t>(c), "vertex index"));
+        const long long k = read_off_face(lines, f, nv, corners, data.triangles);
         face_colours = face_colours || lines.tokens().size() > static_cast<std::size_t>(k) + 1;
-        add_polygon(data.triangles, corners, nv, [&](const std::string &what) {
-            lines.fail("face " + std::to_string(f) + ": " + what);
-        });
     }
     if (info && face_colours) info->dropped.push_back("face colours");
     return data;

@@ -330,18 +330,8 @@ StreamCounts spill_off(Input &in, RawOut<double> &positions, RawOut<std::uint32_
         if (!lines.next())
             lines.fail("the file ends after " + std::to_string(f) + " of " +
                        std::to_string(h.faces) + " faces");
-        const long long k = lines.integer(0, "corner count");
-        if (k < 3 || k >= static_cast<long long>(lines.tokens().size()))
-            lines.fail("face " + std::to_string(f) + " declares " + std::to_string(k) +
-                       " corners but its line holds " + std::to_string(lines.tokens().size() - 1) +
-                       " values");
-        corners.clear();
-        for (long long c = 1; c <= k; ++c)
-            corners.push_back(lines.integer(static_cast<std::size_t>(c), "vertex index"));
         const std::size_t before = triangles.batch().size();
-        add_polygon(triangles.batch(), corners, h.vertices, [&](const std::string &what) {
-            lines.fail("face " + std::to_string(f) + ": " + what);
-        });
+        read_off_face(lines, f, h.vertices, corners, triangles.batch());
         counts.triangles += (triangles.batch().size() - before) / 3;
         triangles.flush_if_full();
     }
