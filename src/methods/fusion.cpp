@@ -70,14 +70,17 @@ void frame_normals(const Mesh &mesh, const Points &p, int threads, Vec3Array &ou
 
 // One neighbourhood average of per-face rows of width columns (source and target distinct):
 // each vertex the mean of its faces' rows, then each face the mean of its corners'.
-void average_over_neighbourhood(const Mesh &mesh, const std::vector<float> &source, int width,
-                                int threads, std::vector<float> &vertex_scratch,
-                                std::vector<float> &target) {
+// (Every array is filled by the parallel loops: a serial zero fill of them took a fifth of the
+// fusion's features at 3.3M faces.)
+void average_over_neighbourhood(const Mesh &mesh, const FillVector<float> &source, int width,
+                                int threads, FillVector<float> &vertex_scratch,
+                                FillVector<float> &target) {
     const Adjacency &vf = mesh.topology.vertex_faces;
     const std::size_t w = static_cast<std::size_t>(width);
-    vertex_scratch.assign(static_cast<std::size_t>(mesh.vertex_count()) * w, 0.0f);
+    vertex_scratch.resize(static_cast<std::size_t>(mesh.vertex_count()) * w);
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
         float *row = &vertex_scratch[static_cast<std::size_t>(v) * w];
+        std::fill_n(row, w, 0.0f);
         const int count = vf.size(v);
         if (count == 0) return;
         for (int s = vf.begin(v); s < vf.end(v); ++s) {
@@ -275,12 +278,12 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
     const auto averaged = [&](int passes) {
         report(kLocalShare + (1.0 - kLocalShare) * passes / (kWideSmoothing + 0.5));
     };
-    std::vector<float> scratch, next;
+    FillVector<float> scratch, next;
     average_over_neighbourhood(mesh, out.local, kLocalFeatures, threads, scratch, out.near);
     averaged(1);
-    out.wide = out.near;
     for (int pass = 1; pass < kWideSmoothing; ++pass) {
-        average_over_neighbourhood(mesh, out.wide, kLocalFeatures, threads, scratch, next);
+        average_over_neighbourhood(mesh, pass == 1 ? out.near : out.wide, kLocalFeatures, threads,
+                                   scratch, next);
         out.wide.swap(next);
         averaged(pass + 1);
     }
@@ -377,6 +380,13 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
         // The adapted filter's mesh is the domain, its barycenters the targets and its
         // positions the start: the fused normals decide the shape, the filter's positions
         // anchor it (the smoothers' positions drift along the surface and shrink it unevenly).
+        // Memory at scale: what made the field is not needed by the solve, which is the
+        // run's peak (at 3.3M faces the candidates' normals and weights, the field and the
+        // domain's gradients are about 1.2 GB).
+        CandidateNormals().swap(normals);
+        std::vector<double>().swap(weights);
+        for (int k = 0; k < kCandidateCount; ++k)
+            if (k != kAdapted) Points().swap(candidates.positions[k]);
         const Points &adapted = candidates.positions[kAdapted];
         progress.enter(fused, fused + (1.0 - fused) * kAssembledAt);
         progress.report(0.0, "assemble");
@@ -389,6 +399,10 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
         poisson.set_domain(domain);
         Points divergence_field;
         divergence(mesh, domain, field, threads, divergence_field);
+        Mat3Array().swap(field);
+        Mat3Array().swap(domain.gradients);
+        Vec3Array().swap(domain.normals);
+        FillVector<double>().swap(domain.areas);
         progress.enter(fused + (1.0 - fused) * kAssembledAt, 1.0);
         progress.report(0.0, "solve");
         poisson.solve(divergence_field, domain.barycenters, adapted, out,

@@ -51,8 +51,8 @@ constexpr int kFeatureCount = 3 * kLocalFeatures + 3;
 // The features of every face, kept as their parts (a face's row is gathered when the model
 // reads it: at scan size the rows themselves would be the run's largest array).
 struct FaceFeatures {
-    std::vector<float> local, near, wide; // kLocalFeatures a face each
-    std::vector<std::uint8_t> boundary;   // rings to an open boundary, at most 10
+    FillVector<float> local, near, wide; // kLocalFeatures a face each
+    std::vector<std::uint8_t> boundary;  // rings to an open boundary, at most 10
     float noise = 0.0f, rounds = 0.0f;
 
     int face_count() const { return static_cast<int>(boundary.size()); }

@@ -315,7 +315,6 @@ private:
         const bool smoothed_domain =
             s_.domain_smoothing > 0 && (it == 0 || later_domain_smoothed(g));
         if (smoothed_domain) Mat3Array().swap(g.gradients);
-        if (it > 0 && !s_.reuse_domain) kept_domain_.reset();
 
         // The operators' mesh: a smoothed copy in the first iteration, the first iteration's
         // mesh for all with reuse_domain, else this iteration's mesh.
@@ -351,6 +350,9 @@ private:
             parallel_for(threads_, m,
                          [&](int t) { filtered_[t] = position_gradient_matrix(gradient_[t]); });
         divergence(mesh_, domain, filtered_, threads_, divergence_);
+        // The solve needs the domain no longer (only the barycenters of g): a smoothed one
+        // (425 MB at 3.3M faces) would otherwise be the first round's share of the run's peak.
+        if (!s_.reuse_domain) kept_domain_.reset();
         poisson_.solve(divergence_, g.barycenters, current, next_,
                        [&](double fraction) { progress_.report(fraction, "solve"); });
         current.swap(next_);
