@@ -1,6 +1,7 @@
 // The kernels' instruction-set variants (src/kernels/kernels.hpp): the choice at start (the
 // environment variable MDN_ISA; CTest runs this suite once per variant), each variant's
-// kernels against plain reference loops, every method's results per variant bit-identical
+// kernels against plain reference loops (the filter's window, the solver's passes, the
+// umbrella step, the fusion model's layer), every method's results per variant bit-identical
 // across thread counts, and the variants' results equal to the baseline's to 3 significant
 // digits (normal error, distance to the clean shape, volume) on generated shapes.
 #include "support.hpp"
@@ -221,6 +222,39 @@ void test_solver_and_smoothing_kernels_match_reference(void **) {
     }
 }
 
+// The fusion model's layer against plain loops: output counts that fill the kernel's groups of
+// four and leave one, two and three over, with and without the ReLU.
+void test_dense_layer_matches_reference(void **) {
+    VariantScope scope;
+    const int inputs = 7, count = 2 * mdn::kernels::kDenseLanes;
+    std::vector<double> in(static_cast<std::size_t>(inputs) * count);
+    for (std::size_t i = 0; i < in.size(); ++i)
+        in[i] = std::sin(0.7 * static_cast<double>(i)) * 2.0;
+    for (Isa isa : available_variants()) {
+        assert_true(mdn::kernels::use_isa(isa));
+        for (int outputs : {1, 2, 3, 4, 5, 6, 7, 8}) {
+            std::vector<double> weights(static_cast<std::size_t>(outputs) * inputs), bias(outputs);
+            for (std::size_t i = 0; i < weights.size(); ++i)
+                weights[i] = std::cos(1.3 * static_cast<double>(i)) - 0.2;
+            for (int o = 0; o < outputs; ++o)
+                bias[o] = 0.1 * o - 0.3;
+            for (bool relu : {false, true}) {
+                std::vector<double> out(static_cast<std::size_t>(outputs) * count, -99.0);
+                mdn::kernels::kernels().dense_layer(weights.data(), bias.data(), inputs, outputs,
+                                                    count, in.data(), relu, out.data());
+                for (int o = 0; o < outputs; ++o)
+                    for (int f = 0; f < count; ++f) {
+                        double expected = bias[o];
+                        for (int i = 0; i < inputs; ++i)
+                            expected += weights[o * inputs + i] * in[i * count + f];
+                        if (relu) expected = std::max(expected, 0.0);
+                        assert_true(std::abs(out[o * count + f] - expected) < 1e-12);
+                    }
+            }
+        }
+    }
+}
+
 MeshData run(const MeshData &data, mdn_method method, int threads) {
     mdn_params *p = test::params(method);
     assert_int_equal(mdn_params_set_int(p, "threads", threads), MDN_OK);
@@ -298,6 +332,7 @@ int main(void) {
         cmocka_unit_test(test_use_isa_refuses_unavailable),
         cmocka_unit_test(test_window_kernels_match_reference),
         cmocka_unit_test(test_solver_and_smoothing_kernels_match_reference),
+        cmocka_unit_test(test_dense_layer_matches_reference),
         cmocka_unit_test(test_variants_agree),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -50,6 +50,8 @@ struct CsrMatrix {
     const double *values;
 };
 
+constexpr int kDenseLanes = 16; // faces dense_layer computes at a time
+
 struct Kernels {
     // The filter's exponents of the window's range term, |n_t - n_f|^2 x inverse_range2.
     void (*window_exponents)(const Window &w, double inverse_range2, double *exponents);
@@ -81,6 +83,12 @@ struct Kernels {
     void (*umbrella_step)(const int *offsets, const int *items, const double *weights,
                           const unsigned char *fixed, const double *positions, double step,
                           int first, int last, double *out);
+    // One layer of the fusion's perceptron (methods/fusion_model.cpp) over a block of faces:
+    // out(o, f) = bias[o] + sum_i weights[o * inputs + i] in(i, f), summed in order of i, then
+    // max(0, .) when relu; in and out hold one row of `stride` faces per unit, stride a
+    // multiple of kDenseLanes (every lane is computed: pad with zeros).
+    void (*dense_layer)(const double *weights, const double *bias, int inputs, int outputs,
+                        int stride, const double *in, bool relu, double *out);
 };
 
 // The variant in use (chosen once, on first use; thread-safe).

@@ -229,10 +229,52 @@ void umbrella_step(const int *offsets, const int *items, const double *weights,
     }
 }
 
+// Four outputs by 16 faces at a time (accumulators that stay in registers), so each input
+// value loaded feeds four multiply-adds; every face's sum runs over the inputs in order (the
+// vector lanes are faces).
+void dense_layer(const double *weights, const double *bias, int inputs, int outputs, int stride,
+                 const double *in, bool relu, double *out) {
+    constexpr int kLanes = kDenseLanes;
+    for (int o = 0; o < outputs; o += 4) {
+        const int rows = outputs - o < 4 ? outputs - o : 4;
+        const double *w[4];
+        double *y[4], b[4];
+        for (int j = 0; j < 4; ++j) { // a short group repeats its last row (written twice)
+            const int row = o + (j < rows ? j : rows - 1);
+            w[j] = weights + static_cast<Index>(row) * inputs;
+            y[j] = out + static_cast<Index>(row) * stride;
+            b[j] = bias[row];
+        }
+        const double *__restrict w0 = w[0], *__restrict w1 = w[1], *__restrict w2 = w[2],
+                                 *__restrict w3 = w[3];
+        for (int f = 0; f < stride; f += kLanes) {
+            double a0[kLanes], a1[kLanes], a2[kLanes], a3[kLanes];
+#pragma omp simd
+            for (int l = 0; l < kLanes; ++l)
+                a0[l] = b[0], a1[l] = b[1], a2[l] = b[2], a3[l] = b[3];
+            for (int i = 0; i < inputs; ++i) {
+                const double *__restrict x = in + static_cast<Index>(i) * stride + f;
+                const double c0 = w0[i], c1 = w1[i], c2 = w2[i], c3 = w3[i];
+#pragma omp simd
+                for (int l = 0; l < kLanes; ++l)
+                    a0[l] += c0 * x[l], a1[l] += c1 * x[l], a2[l] += c2 * x[l], a3[l] += c3 * x[l];
+            }
+#pragma omp simd
+            for (int l = 0; l < kLanes; ++l) {
+                const bool keep = !relu;
+                y[0][f + l] = keep || a0[l] > 0.0 ? a0[l] : 0.0;
+                y[1][f + l] = keep || a1[l] > 0.0 ? a1[l] : 0.0;
+                y[2][f + l] = keep || a2[l] > 0.0 ? a2[l] : 0.0;
+                y[3][f + l] = keep || a3[l] > 0.0 ? a3[l] : 0.0;
+            }
+        }
+    }
+}
+
 } // namespace
 
 extern const Kernels table;
-const Kernels table = {window_exponents, window_moments, cg_start,     cg_product,
-                       cg_update,        cg_direction,   umbrella_step};
+const Kernels table = {window_exponents, window_moments, cg_start,      cg_product,
+                       cg_update,        cg_direction,   umbrella_step, dense_layer};
 
 } // namespace mdn::kernels::MDN_KERNEL_VARIANT

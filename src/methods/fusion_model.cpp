@@ -1,9 +1,10 @@
 #include "methods/fusion_model.hpp"
 
-#include <Eigen/Core>
+#include "kernels/kernels.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace mdn::fusion_model {
 
@@ -17,23 +18,31 @@ void softmax(const double *logits, int count, double *weights) {
 }
 
 void evaluate(const Model &model, const float *features, int count, double *weights) {
-    using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    Matrix units(count, model.inputs);
+    const kernels::Kernels &kernel = kernels::kernels();
+    int widest = model.inputs;
+    for (int l = 0; l < model.layer_count; ++l)
+        widest = std::max(widest, model.layers[l].outputs);
+    // A row of the block's faces per unit (the kernel's vector lanes are faces), padded.
+    const int stride =
+        (count + kernels::kDenseLanes - 1) / kernels::kDenseLanes * kernels::kDenseLanes;
+    std::vector<double> units(static_cast<std::size_t>(widest) * stride, 0.0), next(units.size());
     for (int f = 0; f < count; ++f)
         for (int i = 0; i < model.inputs; ++i)
-            units(f, i) = (static_cast<double>(features[f * model.inputs + i]) - model.mean[i]) *
-                          model.scale[i];
+            units[static_cast<std::size_t>(i) * stride + f] =
+                (static_cast<double>(features[f * model.inputs + i]) - model.mean[i]) *
+                model.scale[i];
     for (int l = 0; l < model.layer_count; ++l) {
         const Layer &layer = model.layers[l];
-        const Eigen::Map<const Matrix> w(layer.weights, layer.outputs, layer.inputs);
-        const Eigen::Map<const Eigen::RowVectorXd> bias(layer.bias, layer.outputs);
-        Matrix next = units * w.transpose();
-        next.rowwise() += bias;
-        if (l + 1 < model.layer_count) next = next.cwiseMax(0.0);
+        kernel.dense_layer(layer.weights, layer.bias, layer.inputs, layer.outputs, stride,
+                           units.data(), l + 1 < model.layer_count, next.data());
         units.swap(next);
     }
-    for (int f = 0; f < count; ++f)
-        softmax(units.row(f).data(), model.outputs, weights + f * model.outputs);
+    std::vector<double> logits(static_cast<std::size_t>(model.outputs));
+    for (int f = 0; f < count; ++f) {
+        for (int k = 0; k < model.outputs; ++k)
+            logits[k] = units[static_cast<std::size_t>(k) * stride + f];
+        softmax(logits.data(), model.outputs, weights + f * model.outputs);
+    }
 }
 
 } // namespace mdn::fusion_model
