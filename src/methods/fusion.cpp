@@ -68,8 +68,9 @@ void frame_normals(const Mesh &mesh, const Points &p, int threads, Vec3Array &ou
         [](int) { return Vec3(Vec3::Zero()); }, out);
 }
 
-// One neighbourhood average of per-face rows of width columns (source and target distinct):
-// each vertex the mean of its faces' rows, then each face the mean of its corners'.
+// One neighbourhood average of per-face rows of width columns: each vertex the mean of its
+// faces' rows, then each face the mean of its corners' (from the vertex means only, so target
+// may be source: the passes after the first average in place).
 // (Every array is filled by the parallel loops: a serial zero fill of them took a fifth of the
 // fusion's features at 3.3M faces.)
 void average_over_neighbourhood(const Mesh &mesh, const FillVector<float> &source, int width,
@@ -171,6 +172,7 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     adapted.trust_radius = 0.0;
     gradient_nlm::RunRecord record;
     record.keep_first_round = true;
+    record.keep_system = true;
     adapted.record = &record;
     const TailCosts costs = tail_costs(mesh.triangle_count());
     adapted.following_cost = costs.total();
@@ -179,6 +181,7 @@ void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fi
     const double filtered = progress.fraction();
     const double smoothed = filtered + (1.0 - filtered) * costs.smooth / costs.total();
     out.positions[kFirstRound].swap(record.first_round);
+    out.system = std::move(record.system);
     out.rounds = record.rounds;
     if (options.record) options.record->rounds = record.rounds;
     out.mean_edge = mean_edge_length(mesh, input, threads);
@@ -278,13 +281,12 @@ void face_features(const Mesh &mesh, const Candidates &candidates, const Candida
     const auto averaged = [&](int passes) {
         report(kLocalShare + (1.0 - kLocalShare) * passes / (kWideSmoothing + 0.5));
     };
-    FillVector<float> scratch, next;
+    FillVector<float> scratch;
     average_over_neighbourhood(mesh, out.local, kLocalFeatures, threads, scratch, out.near);
     averaged(1);
     for (int pass = 1; pass < kWideSmoothing; ++pass) {
         average_over_neighbourhood(mesh, pass == 1 ? out.near : out.wide, kLocalFeatures, threads,
-                                   scratch, next);
-        out.wide.swap(next);
+                                   scratch, out.wide);
         averaged(pass + 1);
     }
     const std::vector<int> rings = boundary_rings(mesh);
@@ -390,9 +392,11 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
         const Points &adapted = candidates.positions[kAdapted];
         progress.enter(fused, fused + (1.0 - fused) * kAssembledAt);
         progress.report(0.0, "assemble");
-        PoissonReconstruction poisson(mesh, fixed, input, options.barycenter_weight,
-                                      options.formulation,
-                                      {options.solver, options.solver_tolerance, threads});
+        if (!candidates.system)
+            candidates.system = std::make_unique<PoissonReconstruction>(
+                mesh, fixed, input, options.barycenter_weight, options.formulation,
+                SolverSettings{options.solver, options.solver_tolerance, threads});
+        PoissonReconstruction &poisson = *candidates.system;
         if (poisson.factorises()) progress.report(0.0, "factorise");
         FaceGradients domain;
         compute_face_gradients(mesh, adapted, threads, domain);

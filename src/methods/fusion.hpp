@@ -32,6 +32,9 @@ struct Candidates {
     double mean_edge = 0.0; // the input's mean edge length
     double noise = 0.0;     // the input's measured noise, in mean edges
     int rounds = 0;         // the rounds the adapted filter made
+    // The adapted filter's Poisson system (gradient_nlm::RunRecord::keep_system): the fused
+    // solve's mesh, fixed vertices and settings are the filter's.
+    std::unique_ptr<PoissonReconstruction> system;
 };
 
 // Runs every candidate on input (normalised coordinates; fixed as for any method, and the

@@ -177,9 +177,9 @@ public:
                 const Options &options, Progress &progress)
         : mesh_(mesh), input_(input), s_(options), threads_(resolve_threads(options.threads)),
           progress_(progress), fixed_(fixed), rim_(with_open_boundary(mesh.topology, fixed)),
-          boundary_(mesh, fixed),
-          poisson_(mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
-                   {s_.solver, s_.solver_tolerance, threads_}),
+          boundary_(mesh, fixed), poisson_(std::make_unique<PoissonReconstruction>(
+                                      mesh, fixed_, input, s_.barycenter_weight, s_.formulation,
+                                      SolverSettings{s_.solver, s_.solver_tolerance, threads_})),
           patches_(s_.patch_samples, s_.patch_sigma,
                    s_.patch_similarity ? mesh.triangle_count() : 0) {
         for (int i = 0; i < threads_; ++i)
@@ -241,6 +241,10 @@ public:
         if (s_.record) {
             s_.record->rounds = it;
             s_.record->input_noise = input_noise;
+            if (s_.record->keep_system) {
+                poisson_->release_buffers();
+                s_.record->system = std::move(poisson_);
+            }
         }
         out.swap(current);
     }
@@ -326,8 +330,8 @@ private:
         const FaceGradients &domain = kept_domain_ ? *kept_domain_ : g;
         part(0.0, kAssembledAt);
         if (it == 0 || !s_.reuse_domain) {
-            progress_.report(0.0, poisson_.factorises() ? "factorise" : "assemble");
-            poisson_.set_domain(domain);
+            progress_.report(0.0, poisson_->factorises() ? "factorise" : "assemble");
+            poisson_->set_domain(domain);
         }
 
         // The filter writes every face; without a search window the field goes to the solve as
@@ -353,8 +357,8 @@ private:
         // The solve needs the domain no longer (only the barycenters of g): a smoothed one
         // (425 MB at 3.3M faces) would otherwise be the first round's share of the run's peak.
         if (!s_.reuse_domain) kept_domain_.reset();
-        poisson_.solve(divergence_, g.barycenters, current, next_,
-                       [&](double fraction) { progress_.report(fraction, "solve"); });
+        poisson_->solve(divergence_, g.barycenters, current, next_,
+                        [&](double fraction) { progress_.report(fraction, "solve"); });
         current.swap(next_);
         progress_.report(1.0, "solve");
     }
@@ -455,8 +459,8 @@ private:
     double round_noise_ = 0.0;   // the noise measured on the mesh entering this round
     VertexMask rim_;             // fixed_ plus the open boundary, which the domain smoothing holds
     BoundarySlide boundary_;     // the free open-boundary vertices
-    PoissonReconstruction poisson_;
-    std::optional<FaceGradients> kept_domain_; // a domain that is not the current mesh's
+    std::unique_ptr<PoissonReconstruction> poisson_; // handed to the caller by keep_system
+    std::optional<FaceGradients> kept_domain_;       // a domain that is not the current mesh's
     std::vector<Scratch> scratch_;
     Vec3Array gradient_; // G per face as its vector (face_gradients.hpp)
     Mat3Array filtered_;

@@ -8,6 +8,8 @@
 #include "core/progress.hpp"
 #include "solve/poisson_reconstruction.hpp"
 
+#include <memory>
+
 namespace mdn::gradient_nlm {
 
 // Lengths are in mean edge lengths of the mesh entering each iteration; each "0 = the paper"
@@ -31,6 +33,11 @@ struct RunRecord {
     double input_noise = 0; // the input's measured noise (normalised units; 0 = not measured)
     bool keep_first_round = false;
     Points first_round; // with keep_first_round: the positions after the first round
+    // With keep_system: the run's Poisson system (its patterns; solve's arrays released), for
+    // a caller solving again on the same mesh with the same fixed vertices and settings (the
+    // fusion: its assembly is then one set_domain).
+    bool keep_system = false;
+    std::unique_ptr<PoissonReconstruction> system;
 };
 
 struct Options {

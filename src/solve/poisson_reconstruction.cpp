@@ -227,4 +227,12 @@ void PoissonReconstruction::solve(const Points &divergence, const Vec3Array &tar
     parallel_for(threads_, unknowns, [&](int j) { out.row(free_vertex_[j]) = x.row(j); });
 }
 
+void PoissonReconstruction::release_buffers() {
+    Points().swap(vertex_residual_);
+    Points().swap(face_residual_);
+    Eigen::MatrixXd().swap(rhs_);
+    Eigen::MatrixXd().swap(unknowns_);
+    solver_.release_buffers();
+}
+
 } // namespace mdn

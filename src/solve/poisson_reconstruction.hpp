@@ -56,6 +56,9 @@ public:
     // The right-hand side's arrays are kept for the next solve (fresh ones cost page faults).
     void solve(const Points &divergence, const Vec3Array &targets, const Points &anchor,
                Points &out, const SpdSolver::IterationReport &report = {});
+    // Frees the arrays solve() keeps (they are made again by the next), keeping the patterns:
+    // for a system held while other work needs the memory.
+    void release_buffers();
 
 private:
     // Appends the free rows u of column j (free index) of the normal matrix, unsorted, once each;

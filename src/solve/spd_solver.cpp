@@ -58,6 +58,11 @@ void SpdSolver::solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const Iterat
     X = cholesky_.solve(B);
 }
 
+void SpdSolver::release_buffers() {
+    for (Eigen::MatrixXd *buffer : {&residual_, &direction_, &product_, &partial_sums_})
+        Eigen::MatrixXd().swap(*buffer);
+}
+
 bool SpdSolver::conjugate_gradient(const Eigen::MatrixXd &B, Eigen::MatrixXd &X,
                                    const IterationReport &report, int most) {
     const Eigen::Index n = B.rows(), k = B.cols(), blocks = (n + kBlock - 1) / kBlock;

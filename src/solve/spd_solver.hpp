@@ -59,6 +59,8 @@ public:
     // and cancellation: it may throw, which abandons the solve). The iterations' vectors are
     // kept for the next solve: at scan size fresh ones cost their page faults every round.
     void solve(const Eigen::MatrixXd &B, Eigen::MatrixXd &X, const IterationReport &report = {});
+    // Frees the conjugate gradients' vectors (made again by the next solve).
+    void release_buffers();
 
 private:
     // False when the residuals have not reached the tolerance in most iterations.
