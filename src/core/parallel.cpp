@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -77,6 +78,32 @@ void execute(Job &job, int index) noexcept {
 
 } // namespace
 
+// One pause of a waiting loop: tells the core (and a hypervisor) that this thread spins.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+}
+
+// Spins until ready() or about kSpinTime has passed; whether ready() held. A job and the next
+// one are often microseconds apart (a small mesh's loops, the solver's passes), and waking a
+// thread blocked on a condition variable takes tens of microseconds on a VM (futex, scheduler):
+// on the Fandisk most of a run's time between loops. Spinning first keeps the threads ready
+// without keeping a core busy once the work stops.
+template <class Ready> bool spin_until(Ready &&ready) {
+    constexpr auto kSpinTime = std::chrono::microseconds(200);
+    const auto until = std::chrono::steady_clock::now() + kSpinTime;
+    for (;;) {
+        for (int i = 0; i < 64; ++i) {
+            if (ready()) return true;
+            cpu_relax();
+        }
+        if (std::chrono::steady_clock::now() >= until) return ready();
+    }
+}
+
 class ThreadTeam {
 public:
     // Starts threads - 1 workers; one that cannot start (std::system_error, bad_alloc) ends the
@@ -94,7 +121,7 @@ public:
         {
             std::lock_guard<std::mutex> lock(mutex_);
             stop_ = true;
-            ++generation_;
+            generation_.fetch_add(1, std::memory_order_release);
         }
         wake_.notify_all();
         for (std::thread &worker : workers_)
@@ -104,28 +131,42 @@ public:
     int size() const { return static_cast<int>(workers_.size()) + 1; }
 
     void run(Job &job) {
+        bool sleepers = false;
         {
             std::lock_guard<std::mutex> lock(mutex_);
             job_ = &job;
-            pending_ = job.participants - 1;
-            ++generation_;
+            pending_.store(job.participants - 1, std::memory_order_relaxed);
+            generation_.fetch_add(1, std::memory_order_release);
+            sleepers = sleeping_workers_ > 0;
         }
-        wake_.notify_all();
+        if (sleepers) wake_.notify_all();
         execute(job, 0);
-        std::unique_lock<std::mutex> lock(mutex_);
-        done_.wait(lock, [this] { return pending_ == 0; });
+        const auto finished = [this] { return pending_.load(std::memory_order_acquire) == 0; };
+        if (!spin_until(finished)) {
+            std::unique_lock<std::mutex> lock(mutex_);
+            caller_sleeping_ = true;
+            done_.wait(lock, finished);
+            caller_sleeping_ = false;
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
         job_ = nullptr;
     }
 
 private:
     void work(int index) {
         std::uint64_t seen = 0;
+        const auto woken = [&] { return generation_.load(std::memory_order_acquire) != seen; };
         for (;;) {
             Job *job = nullptr;
+            spin_until(woken);
             {
                 std::unique_lock<std::mutex> lock(mutex_);
-                wake_.wait(lock, [&] { return generation_ != seen; });
-                seen = generation_;
+                if (!woken()) {
+                    ++sleeping_workers_;
+                    wake_.wait(lock, woken);
+                    --sleeping_workers_;
+                }
+                seen = generation_.load(std::memory_order_relaxed);
                 if (stop_) return;
                 // A worker outside the job's participants (or waking after it ended) sits it
                 // out; decided under the lock, as the job ends without waiting for it.
@@ -133,18 +174,22 @@ private:
             }
             if (job == nullptr) continue;
             execute(*job, index);
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (--pending_ == 0) done_.notify_one();
+            if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                if (caller_sleeping_) done_.notify_one();
+            }
         }
     }
 
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
-    std::uint64_t generation_ = 0;
+    std::atomic<std::uint64_t> generation_{0}; // changed (under mutex_) for each job and stop
     bool stop_ = false;
     Job *job_ = nullptr;
-    int pending_ = 0;
+    std::atomic<int> pending_{0};  // participants besides the caller still running the job
+    int sleeping_workers_ = 0;     // workers blocked on wake_ (under mutex_)
+    bool caller_sleeping_ = false; // the caller blocked on done_ (under mutex_)
 };
 
 void prefer_huge_pages([[maybe_unused]] void *data, [[maybe_unused]] std::size_t bytes) {
