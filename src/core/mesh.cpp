@@ -232,6 +232,17 @@ Topology build_topology(int vertex_count, const Triangles &triangles, int thread
             }
         }
     });
+    if (topology.non_manifold_edge_count == 0) {
+        topology.face_neighbour_triples.resize(3 * static_cast<std::size_t>(m));
+        parallel_for(threads, m, [&](int f) {
+            int *triple = &topology.face_neighbour_triples[3 * static_cast<std::size_t>(f)];
+            int k = 0;
+            for (int s = fn.begin(f); s < fn.end(f); ++s)
+                triple[k++] = fn.items[s];
+            for (; k < 3; ++k)
+                triple[k] = f;
+        });
+    }
     return topology;
 }
 

@@ -75,6 +75,10 @@ struct Topology {
     // Triangles sharing an edge with each triangle; on an edge of more than two, the one before
     // and the one after it in a cycle around the edge (linear size for any input).
     Adjacency face_neighbours;
+    // Without non-manifold edges (empty otherwise): face f's neighbours at [3f, 3f + 3), across
+    // its edges in face_neighbours' order, f itself across a boundary edge. A fixed stride saves
+    // the search window's walk a dependent load per face (geometry/neighbourhood.cpp).
+    FillVector<int> face_neighbour_triples;
     std::vector<std::uint8_t> vertex_flags;
     std::size_t non_manifold_edge_count = 0;
 

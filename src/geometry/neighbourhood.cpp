@@ -95,9 +95,39 @@ void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double r
     const double r2 = radius * radius;
     const Vec3 centre = centres[t];
     const Vec3 *centre_of = centres.data();
-    grow_within(
-        mesh_.topology.face_neighbours, face_stamp_, t, most,
-        [&](int f) { return (centre_of[f] - centre).squaredNorm() <= r2; }, out);
+    const auto within = [&](int f) { return (centre_of[f] - centre).squaredNorm() <= r2; };
+    const FillVector<int> &triples = mesh_.topology.face_neighbour_triples;
+    if (triples.empty()) {
+        grow_within(mesh_.topology.face_neighbours, face_stamp_, t, most, within, out);
+        return;
+    }
+    // The same walk over three neighbours a face (a boundary slot names the face itself, seen
+    // already), unrolled; the cap is checked per face, the slots past it dropped at the end
+    // (room for three), so the window is grow_within's.
+    next_walk();
+    const unsigned stamp = stamp_;
+    unsigned *seen = face_stamp_.data();
+    const std::size_t limit = static_cast<std::size_t>(std::max(most, 1));
+    if (out.size() < limit + 3) out.resize(limit + 3);
+    int *found = out.data();
+    const int *neighbours = triples.data();
+    seen[t] = stamp;
+    found[0] = t;
+    std::size_t count = 1;
+    const auto visit = [&](int next) {
+        const bool fresh = seen[next] != stamp;
+        seen[next] = stamp;
+        found[count] = next;
+        count += static_cast<std::size_t>(fresh & within(next));
+    };
+    for (std::size_t i = 0; i < count && count < limit; ++i) {
+        const int *across = neighbours + 3 * static_cast<std::size_t>(found[i]);
+        const int a = across[0], b = across[1], c = across[2];
+        visit(a);
+        visit(b);
+        visit(c);
+    }
+    out.resize(std::min(count, limit));
 }
 
 void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius, int most,
