@@ -32,8 +32,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     const Points normalized = frame->apply(mesh.positions);
     heartbeat(); // the serial preparation above takes 0.1-0.2 s at 1.66M vertices
     Points result;
-    // The method's share of the fraction; the rest is the copy back to the caller's frame
-    // (page faults of a fresh n x 3 array: about 3% of a default run at 1.66M vertices).
+    // The method's share of the fraction; the rest maps the result back to the caller's frame.
     progress.set_method_range(0.0, kMethodShare);
     method.run(mesh, normalized, fixed, method.max_deviation / frame->scale(), progress, result);
     progress.set_method_range(0.0, 1.0);
@@ -45,11 +44,15 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
             result.row(row) =
                 normalized.row(row) + weights[v] * (result.row(row) - normalized.row(row));
         }
-    Points denoised = frame->undo(result, normalized, mesh.positions, fixed);
+    const int threads = resolve_threads(method.threads);
+    Points &denoised = result;
+    frame->undo(denoised, normalized, mesh.positions, fixed, threads);
     if (method.max_deviation > 0.0)
-        limit_deviation(mesh, mesh.positions, method.max_deviation, resolve_threads(method.threads),
-                        denoised);
-    if (!denoised.allFinite())
+        limit_deviation(mesh, mesh.positions, method.max_deviation, threads, denoised);
+    const int non_finite = parallel_sum(threads, denoised.rows(), 0, [&](std::int64_t v) {
+        return static_cast<int>(!denoised.row(static_cast<Eigen::Index>(v)).allFinite());
+    });
+    if (non_finite > 0)
         throw Error(MDN_ERROR_NUMERICAL,
                     std::string("method ") + method.name + " produced non-finite coordinates");
     progress.enter(1.0, 1.0);

@@ -1,5 +1,7 @@
 #include "core/normalization.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,8 +29,7 @@ std::optional<Normalization> Normalization::of(const Mesh &mesh) {
     return Normalization(0.5 * lo + 0.5 * hi, std::ldexp(1.0, exponent));
 }
 
-// Both copies are fresh n x 3 matrices: on huge pages (core/parallel.hpp), a serial first touch
-// costs little.
+// A fresh n x 3 matrix: on huge pages (core/parallel.hpp), a serial first touch costs little.
 Points Normalization::apply(const Points &positions) const {
     Points out;
     resize_for_fill(out, positions.rows(), positions.cols());
@@ -36,14 +37,14 @@ Points Normalization::apply(const Points &positions) const {
     return out;
 }
 
-Points Normalization::undo(const Points &result, const Points &normalized_input,
-                           const Points &original, const VertexMask &fixed) const {
-    Points out;
-    resize_for_fill(out, original.rows(), original.cols());
-    out = original;
-    for (Eigen::Index v = 0; v < result.rows(); ++v)
-        if (!fixed[v]) out.row(v) += (result.row(v) - normalized_input.row(v)) * scale_;
-    return out;
+void Normalization::undo(Points &result, const Points &normalized_input, const Points &original,
+                         const VertexMask &fixed, int threads) const {
+    parallel_for(threads, original.rows(), [&](Eigen::Index v) {
+        if (fixed[v])
+            result.row(v) = original.row(v);
+        else
+            result.row(v) = original.row(v) + (result.row(v) - normalized_input.row(v)) * scale_;
+    });
 }
 
 } // namespace mdn

@@ -22,11 +22,12 @@ public:
     Points apply(const Points &positions) const;
     // Normalised lengths times scale() are the mesh's lengths.
     double scale() const { return scale_; }
-    // Maps a method's result back as displacements: original + (result - normalized_input) x
-    // scale, so a vertex the method did not move keeps its coordinates bit for bit, and a
-    // fixed one (core/denoise.hpp decides) always does.
-    Points undo(const Points &result, const Points &normalized_input, const Points &original,
-                const VertexMask &fixed) const;
+    // Maps a method's result back as displacements, in place (on threads threads): result
+    // becomes original + (result - normalized_input) x scale, so a vertex the method did not
+    // move keeps its coordinates bit for bit, and a fixed one (core/denoise.hpp decides) always
+    // does. (In place: a fresh n x 3 copy cost a run its page faults, 5% of Taubin's.)
+    void undo(Points &result, const Points &normalized_input, const Points &original,
+              const VertexMask &fixed, int threads) const;
 
 private:
     Normalization(const Vec3 &centre, double scale) : centre_(centre), scale_(scale) {}
