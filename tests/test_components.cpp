@@ -167,11 +167,11 @@ void test_cotangent_laplacian_annihilates_linear_fields_on_a_plane(void **) {
     assert_true(uniform_worst > 1e-3);
 }
 
-// The search window's walk over the fixed-stride neighbour table equals the walk over the
-// general adjacency (the table left empty, as for a mesh with non-manifold edges): the same
-// faces in the same order, on an open grid (boundary slots) and a closed sphere, under a cap
-// that cuts windows short and one that does not.
-void test_face_walk_on_triples_equals_general_walk(void **) {
+// The search window's walk over the fixed-stride neighbour table, alone and as a pair walked
+// together, equals the walk over the general adjacency (the table left empty, as for a mesh
+// with non-manifold edges): the same faces in the same order, on an open grid (boundary slots)
+// and a closed sphere, under a cap that cuts windows short and one that does not.
+void test_face_walks_on_triples_equal_general_walk(void **) {
     for (const MeshData &data :
          {jittered_grid(14, 5), test::noisy(mdn::tools::icosphere(3, 1.0), 0.3, 2)}) {
         const mdn::Mesh mesh = test::to_mesh(data);
@@ -182,7 +182,7 @@ void test_face_walk_on_triples_equals_general_walk(void **) {
         mdn::compute_face_gradients(mesh, mesh.positions, 1, g);
         const double edge = mdn::tools::mean_edge_length(data);
         mdn::NeighbourhoodWalker walker(mesh), general_walker(general);
-        mdn::FillVector<int> window, expected;
+        mdn::FillVector<int> window, expected, second, second_expected;
         std::size_t longest = 0;
         for (int most : {mdn::most_faces_within(3.0), 10})
             for (int t = 0; t < mesh.triangle_count(); ++t) {
@@ -190,6 +190,16 @@ void test_face_walk_on_triples_equals_general_walk(void **) {
                 general_walker.faces_within(t, g.barycenters, 3.0 * edge, most, expected);
                 assert_true(window == expected);
                 longest = std::max(longest, window.size());
+                // The interleaved pair walks (and the general walker's pair, one after the
+                // other) give each face's own window.
+                const int u = (t * 7 + 3) % mesh.triangle_count();
+                if (u == t) continue;
+                general_walker.faces_within(u, g.barycenters, 3.0 * edge, most, second_expected);
+                for (mdn::NeighbourhoodWalker *w : {&walker, &general_walker}) {
+                    w->faces_within_pair(t, u, g.barycenters, 3.0 * edge, most, window, second);
+                    assert_true(window == expected);
+                    assert_true(second == second_expected);
+                }
             }
         assert_true(longest > 10); // windows reach beyond the small cap
     }
@@ -596,7 +606,7 @@ void test_cancel_during_the_ordering(void **) {
 int main() {
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_gradient_of_linear_function_is_constant),
-        cmocka_unit_test(test_face_walk_on_triples_equals_general_walk),
+        cmocka_unit_test(test_face_walks_on_triples_equal_general_walk),
         cmocka_unit_test(test_position_gradient_vector_on_degenerate_faces),
         cmocka_unit_test(test_noise_estimator_keeps_nothing_between_estimates),
         cmocka_unit_test(test_cotangent_laplacian_annihilates_linear_fields_on_a_plane),

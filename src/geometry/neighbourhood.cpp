@@ -90,15 +90,39 @@ full:
     out.resize(count);
 }
 
+namespace {
+
+// One face of a walk over neighbour triples (NeighbourhoodWalker::faces_within): the three
+// faces across face `from`'s edges visited, those fresh and within kept in found. Branch-free,
+// as grow_within: whether a face was seen before and whether it is within are coin flips to
+// the branch predictor. (Plain values and pointers, not an object's members: stores through
+// `seen` may alias an unsigned member, which the compiler then reloads every visit.)
+inline void visit_triple(const int *neighbours, const Vec3 *centres, const Vec3 &centre, double r2,
+                         unsigned stamp, unsigned *seen, int *found, std::size_t &count, int from) {
+    const int *across = neighbours + 3 * static_cast<std::size_t>(from);
+    const int a = across[0], b = across[1], c = across[2];
+    std::size_t n = count;
+    for (const int face : {a, b, c}) {
+        const bool fresh = seen[face] != stamp;
+        seen[face] = stamp;
+        found[n] = face;
+        n += static_cast<std::size_t>(fresh & ((centres[face] - centre).squaredNorm() <= r2));
+    }
+    count = n;
+}
+
+} // namespace
+
 void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double radius, int most,
                                        FillVector<int> &out) {
     const double r2 = radius * radius;
     const Vec3 centre = centres[t];
     const Vec3 *centre_of = centres.data();
-    const auto within = [&](int f) { return (centre_of[f] - centre).squaredNorm() <= r2; };
     const FillVector<int> &triples = mesh_.topology.face_neighbour_triples;
     if (triples.empty()) {
-        grow_within(mesh_.topology.face_neighbours, face_stamp_, t, most, within, out);
+        grow_within(
+            mesh_.topology.face_neighbours, face_stamp_, t, most,
+            [&](int f) { return (centre_of[f] - centre).squaredNorm() <= r2; }, out);
         return;
     }
     // The same walk over three neighbours a face (a boundary slot names the face itself, seen
@@ -110,24 +134,56 @@ void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double r
     const std::size_t limit = static_cast<std::size_t>(std::max(most, 1));
     if (out.size() < limit + 3) out.resize(limit + 3);
     int *found = out.data();
-    const int *neighbours = triples.data();
     seen[t] = stamp;
     found[0] = t;
     std::size_t count = 1;
-    const auto visit = [&](int next) {
-        const bool fresh = seen[next] != stamp;
-        seen[next] = stamp;
-        found[count] = next;
-        count += static_cast<std::size_t>(fresh & within(next));
-    };
-    for (std::size_t i = 0; i < count && count < limit; ++i) {
-        const int *across = neighbours + 3 * static_cast<std::size_t>(found[i]);
-        const int a = across[0], b = across[1], c = across[2];
-        visit(a);
-        visit(b);
-        visit(c);
-    }
+    for (std::size_t i = 0; i < count && count < limit; ++i)
+        visit_triple(triples.data(), centre_of, centre, r2, stamp, seen, found, count, found[i]);
     out.resize(std::min(count, limit));
+}
+
+void NeighbourhoodWalker::faces_within_pair(int t, int u, const Vec3Array &centres, double radius,
+                                            int most, FillVector<int> &out_t,
+                                            FillVector<int> &out_u) {
+    const FillVector<int> &triples = mesh_.topology.face_neighbour_triples;
+    if (triples.empty()) {
+        faces_within(t, centres, radius, most, out_t);
+        faces_within(u, centres, radius, most, out_u);
+        return;
+    }
+    next_walk();
+    // Made on first use; started afresh with the others (next_walk's wrap).
+    if (second_face_stamp_.size() != face_stamp_.size() || stamp_ == 1) {
+        second_face_stamp_.resize(face_stamp_.size());
+        std::fill(second_face_stamp_.begin(), second_face_stamp_.end(), 0u);
+    }
+    const unsigned stamp = stamp_;
+    const std::size_t limit = static_cast<std::size_t>(std::max(most, 1));
+    if (out_t.size() < limit + 3) out_t.resize(limit + 3);
+    if (out_u.size() < limit + 3) out_u.resize(limit + 3);
+    const double r2 = radius * radius;
+    const int *neighbours = triples.data();
+    const Vec3 *centre_of = centres.data();
+    const Vec3 centre_t = centres[t], centre_u = centres[u];
+    unsigned *seen_t = face_stamp_.data(), *seen_u = second_face_stamp_.data();
+    int *found_t = out_t.data(), *found_u = out_u.data();
+    seen_t[t] = stamp, seen_u[u] = stamp;
+    found_t[0] = t, found_u[0] = u;
+    std::size_t count_t = 1, count_u = 1, i = 0, j = 0;
+    while (i < count_t && count_t < limit && j < count_u && count_u < limit) {
+        visit_triple(neighbours, centre_of, centre_t, r2, stamp, seen_t, found_t, count_t,
+                     found_t[i++]);
+        visit_triple(neighbours, centre_of, centre_u, r2, stamp, seen_u, found_u, count_u,
+                     found_u[j++]);
+    }
+    for (; i < count_t && count_t < limit; ++i)
+        visit_triple(neighbours, centre_of, centre_t, r2, stamp, seen_t, found_t, count_t,
+                     found_t[i]);
+    for (; j < count_u && count_u < limit; ++j)
+        visit_triple(neighbours, centre_of, centre_u, r2, stamp, seen_u, found_u, count_u,
+                     found_u[j]);
+    out_t.resize(std::min(count_t, limit));
+    out_u.resize(std::min(count_u, limit));
 }
 
 void NeighbourhoodWalker::vertices_within(int v, const Points &positions, double radius, int most,

@@ -85,7 +85,7 @@ struct Scratch {
     explicit Scratch(const Mesh &mesh) : walker(mesh) {}
     NeighbourhoodWalker walker;
     std::vector<int> items;                // a descriptor's vertex rings
-    FillVector<int> window;                // the filter's search window
+    FillVector<int> window, second_window; // the filter's search windows (a pair of faces)
     FillVector<double> exponents, weights; // the filter's, one per window face
     std::vector<double> heights;
 };
@@ -277,6 +277,24 @@ private:
         progress_.enter(begin + span * from, begin + span * to);
     }
 
+    // Runs body(t, u, scratch) for every pair of faces t, u = t + 1 in parallel (u = -1 for a
+    // chunk's last face when its count is odd), reporting progress between chunks.
+    template <class Body> void for_face_pairs(const char *name, Body &&body) {
+        for_chunks(
+            mesh_.triangle_count(), kChunk,
+            [&](int first, int last) {
+                parallel_for(
+                    threads_, (last - first + 1) / 2,
+                    [&](int i) {
+                        MDN_FAULT_POINT();
+                        const int t = first + 2 * i;
+                        body(t, t + 1 < last ? t + 1 : -1, scratch_[thread_index()]);
+                    },
+                    32);
+            },
+            [&](double done) { progress_.report(done, name); });
+    }
+
     // Runs body(t, scratch) for every face in parallel, reporting progress between chunks.
     template <class Body> void for_faces(const char *name, Body &&body) {
         for_chunks(
@@ -405,8 +423,8 @@ private:
         const bool linear = s_.field_fit == FieldFit::Linear && round_ > 0;
         const double inverse_mean_edge = 1.0 / mean_edge;
         const kernels::Kernels &kernel = kernels::kernels();
-        for_faces("filter", [&](int t, Scratch &scratch) {
-            scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.window);
+        // Face t's filtered field from its search window.
+        const auto weigh = [&](int t, const FillVector<int> &faces, Scratch &scratch) {
             // Patch distances are in mean_edge^2 (PatchTable's unit), so h is too.
             const double h = !s_.patch_similarity        ? 1.0
                              : s_.h_rule == HRule::Noise ? s_.h_scale * round_noise_ / mean_edge
@@ -417,8 +435,8 @@ private:
             // wait on each other): the range term's exponents, the patch term added to those
             // not already negligible, then the weights (t's own is 1) and the window's moments.
             // The range term compares frame normals (see the top of this file).
-            const int count = static_cast<int>(scratch.window.size());
-            const kernels::Window window{scratch.window.data(), count, frames_[0].data(),
+            const int count = static_cast<int>(faces.size());
+            const kernels::Window window{faces.data(), count, frames_[0].data(),
                                          gradient_[0].data(), g.barycenters[0].data()};
             scratch.exponents.resize(static_cast<std::size_t>(count));
             scratch.weights.resize(static_cast<std::size_t>(count));
@@ -444,6 +462,18 @@ private:
                 w = Mat3::Identity() - normal * normal.transpose();
             }
             filtered_[t] = w;
+        };
+        // The windows of two faces at a time: their walks overlap (geometry/neighbourhood.hpp).
+        for_face_pairs("filter", [&](int t, int u, Scratch &scratch) {
+            if (u < 0) {
+                scratch.walker.faces_within(t, g.barycenters, radius, most, scratch.window);
+                weigh(t, scratch.window, scratch);
+                return;
+            }
+            scratch.walker.faces_within_pair(t, u, g.barycenters, radius, most, scratch.window,
+                                             scratch.second_window);
+            weigh(t, scratch.window, scratch);
+            weigh(u, scratch.second_window, scratch);
         });
     }
 
