@@ -1,6 +1,7 @@
 // Each hot kernel's time per instruction-set variant (src/kernels/kernels.hpp), on one thread:
 // the gradient filter's window passes over every face's search window, the conjugate
-// gradients' passes on a mesh Laplacian plus identity (3 right-hand sides), the umbrella step.
+// gradients' passes on a mesh Laplacian plus identity (3 right-hand sides), the fusion model's
+// layers (blocks of 128 faces), the umbrella step.
 // The mesh: a file (default CGAL's armadillo, scripts/fetch_data.sh) subdivided `--subdivide`
 // times, with the paper's noise (0.2 mean edges).
 //
@@ -12,6 +13,7 @@
 #include "geometry/laplacian.hpp"
 #include "geometry/measures.hpp"
 #include "geometry/neighbourhood.hpp"
+#include "methods/fusion_model.hpp"
 #include "tools/mesh_data.hpp"
 
 #include <algorithm>
@@ -156,6 +158,27 @@ int main(int argc, char **argv) {
     const double alpha[3] = {1e-3, 1e-3, 1e-3}, beta[3] = {0.5, 0.5, 0.5};
     Points out(n, 3);
     const Adjacency &nb = mesh.topology.vertex_neighbours;
+    // The fusion model's layers (methods/fusion_model.cpp) over blocks of 128 faces, as the
+    // default evaluates them: units of one block, made-up values (the time does not depend on
+    // them).
+    const fusion_model::Model &model = fusion_model::kModel;
+    constexpr int kModelFaces = 128;
+    int widest = model.inputs;
+    for (int l = 0; l < model.layer_count; ++l)
+        widest = std::max(widest, model.layers[l].outputs);
+    std::vector<double> units(static_cast<std::size_t>(widest) * kModelFaces),
+        next_units(units.size());
+    for (std::size_t i = 0; i < units.size(); ++i)
+        units[i] = 0.01 * static_cast<double>(i % 97) - 0.4;
+    auto model_layers = [&](const kernels::Kernels &k) {
+        for (int b = 0; b < m / kModelFaces; ++b)
+            for (int l = 0; l < model.layer_count; ++l) {
+                const fusion_model::Layer &layer = model.layers[l];
+                k.dense_layer(layer.weights, layer.bias, layer.inputs, layer.outputs, kModelFaces,
+                              units.data(), l + 1 < model.layer_count, next_units.data());
+            }
+        sink += next_units[0];
+    };
 
     const std::vector<Kernel> kernel_list = {
         {"filter window, mean", "window face", window_items,
@@ -178,6 +201,8 @@ int main(int argc, char **argv) {
          [&](const kernels::Kernels &k) {
              k.cg_direction(n, 3, 0, n, beta, r.data(), w.inverse_diagonal.data(), p.data());
          }},
+        {"fusion model layers", "face", static_cast<double>(m / kModelFaces * kModelFaces),
+         model_layers},
         {"umbrella step (uniform)", "vertex", static_cast<double>(n),
          [&](const kernels::Kernels &k) {
              k.umbrella_step(nb.offsets.data(), nb.items.data(), nullptr, nullptr,

@@ -153,13 +153,21 @@ void blend_positions(const Mesh &mesh, const Candidates &candidates,
 
 } // namespace
 
+namespace {
+
+// A face's unit normal (zero for a degenerate face).
+Vec3 unit_normal(const Points &positions, const Triangle &t) {
+    const Vec3 a = area_vector(positions, t);
+    const double norm = a.norm();
+    return norm > 0.0 ? Vec3(a / norm) : Vec3(Vec3::Zero());
+}
+
+} // namespace
+
 void face_normals(const Mesh &mesh, const Points &positions, int threads, Vec3Array &out) {
     out.resize(static_cast<std::size_t>(mesh.triangle_count()));
-    parallel_for(threads, mesh.triangle_count(), [&](int t) {
-        const Vec3 a = area_vector(positions, mesh.triangles[t]);
-        const double norm = a.norm();
-        out[t] = norm > 0.0 ? Vec3(a / norm) : Vec3::Zero();
-    });
+    parallel_for(threads, mesh.triangle_count(),
+                 [&](int t) { out[t] = unit_normal(positions, mesh.triangles[t]); });
 }
 
 void make_candidates(const Mesh &mesh, const Points &input, const VertexMask &fixed,
@@ -351,13 +359,17 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     const double normalled = 0.05 * fused, featured = 0.77 * fused, weighed = 0.98 * fused;
     progress.enter(0.0, normalled);
     progress.report(0.0, "fuse");
-    CandidateNormals normals;
-    candidate_normals(mesh, candidates, threads, normals);
     std::vector<double> weights;
     if (options.shape == gradient_nlm::Shape::Auto) {
         FaceFeatures features;
-        progress.enter(normalled, featured);
-        face_features(mesh, candidates, normals, threads, features, &progress);
+        {
+            // Memory at scale: the candidates' normals (400 MB at 3.3M faces) serve the
+            // features only; the field below makes each face's own again.
+            CandidateNormals normals;
+            candidate_normals(mesh, candidates, threads, normals);
+            progress.enter(normalled, featured);
+            face_features(mesh, candidates, normals, threads, features, &progress);
+        }
         progress.enter(featured, weighed);
         fusion_weights(features, threads, weights, &progress);
         progress.enter(weighed, fused);
@@ -369,11 +381,13 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
     Mat3Array field(static_cast<std::size_t>(m));
     parallel_for(threads, m, [&](int t) {
         const double *w = &weights[static_cast<std::size_t>(t) * kCandidateCount];
+        const Triangle &tri = mesh.triangles[t];
         Vec3 normal = Vec3::Zero();
         for (int k = 0; k < kCandidateCount; ++k)
-            normal += w[k] * normals[k][t];
+            normal += w[k] * unit_normal(candidates.positions[k], tri);
         const double norm = normal.norm();
-        normal = norm > 0.0 ? Vec3(normal / norm) : normals[kAdapted][t];
+        normal =
+            norm > 0.0 ? Vec3(normal / norm) : unit_normal(candidates.positions[kAdapted], tri);
         field[t] = Mat3::Identity() - normal * normal.transpose();
     });
 
@@ -382,10 +396,9 @@ void run(const Mesh &mesh, const Points &input, const VertexMask &fixed,
         // The adapted filter's mesh is the domain, its barycenters the targets and its
         // positions the start: the fused normals decide the shape, the filter's positions
         // anchor it (the smoothers' positions drift along the surface and shrink it unevenly).
-        // Memory at scale: what made the field is not needed by the solve, which is the
-        // run's peak (at 3.3M faces the candidates' normals and weights, the field and the
-        // domain's gradients are about 1.2 GB).
-        CandidateNormals().swap(normals);
+        // Memory at scale: what made the field is not needed by the solve (at 3.3M faces the
+        // weights, the other candidates, the field and the domain's gradients are about
+        // 0.8 GB).
         std::vector<double>().swap(weights);
         for (int k = 0; k < kCandidateCount; ++k)
             if (k != kAdapted) Points().swap(candidates.positions[k]);
