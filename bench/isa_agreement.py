@@ -6,10 +6,13 @@ Writes OUT.md with the largest differences and any case that disagrees.
 
 usage: bench/isa_agreement.py [--tools DIR] [--isas baseline,avx2,avx512]
                               [--variants default,taubin,laplacian,bilateral]
-                              [--out bench/results/isa_agreement]
+                              [--out bench/results/isa_agreement] [--work DIR]
+(--work keeps each variant's bench/ablation.py results there, ISA.csv and ISA.md; default: a
+temporary directory.)
 Needs what bench/ablation.py needs (the CLI and meshdenoise-eval, CGAL's data meshes).
 """
 import argparse
+import contextlib
 import csv
 import math
 import os
@@ -47,8 +50,12 @@ def main():
     ap.add_argument("--isas", default="baseline,avx2,avx512")
     ap.add_argument("--variants", default="default,taubin,laplacian,bilateral")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench/results/isa_agreement"))
+    ap.add_argument("--work", default=None)
     args = ap.parse_args()
-    with tempfile.TemporaryDirectory() as work:
+    if args.work:
+        os.makedirs(args.work, exist_ok=True)
+    with tempfile.TemporaryDirectory() if not args.work else contextlib.nullcontext(
+            args.work) as work:
         results = []
         for isa in args.isas.split(","):
             kernels, rows = run_ablation(args.tools, isa, args.variants,

@@ -139,9 +139,11 @@ void PoissonReconstruction::set_domain(const FaceGradients &domain) {
     const double barycenter = weight_ / 3.0, barycenter2 = barycenter * barycenter;
     const int *normal_outer = normal_.outerIndexPtr(), *normal_inner = normal_.innerIndexPtr();
     double *normal = normal_.valuePtr();
-    std::vector<FillVector<double>> sums(static_cast<std::size_t>(resolve_threads(threads_)));
+    // Per thread, kept between calls (zero between columns: the gather below clears what a
+    // column summed): fresh ones every round cost their page faults and fragment the heap.
+    column_sums_.resize(static_cast<std::size_t>(resolve_threads(threads_)));
     parallel_for(threads_, unknowns, [&](int j) {
-        FillVector<double> &sum = sums[thread_index()];
+        FillVector<double> &sum = column_sums_[thread_index()];
         if (sum.empty()) sum.assign(static_cast<std::size_t>(n), 0.0);
         const int vj = free_vertex_[j];
         // Only free rows are summed: they are the pattern, which the gather clears again.
@@ -232,6 +234,7 @@ void PoissonReconstruction::release_buffers() {
     Points().swap(face_residual_);
     Eigen::MatrixXd().swap(rhs_);
     Eigen::MatrixXd().swap(unknowns_);
+    std::vector<FillVector<double>>().swap(column_sums_);
     solver_.release_buffers();
 }
 

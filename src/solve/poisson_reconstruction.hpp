@@ -56,8 +56,8 @@ public:
     // The right-hand side's arrays are kept for the next solve (fresh ones cost page faults).
     void solve(const Points &divergence, const Vec3Array &targets, const Points &anchor,
                Points &out, const SpdSolver::IterationReport &report = {});
-    // Frees the arrays solve() keeps (they are made again by the next), keeping the patterns:
-    // for a system held while other work needs the memory.
+    // Frees the arrays solve() and set_domain() keep (made again by the next), keeping the
+    // patterns: for a system held while other work needs the memory.
     void release_buffers();
 
 private:
@@ -82,6 +82,7 @@ private:
     SpdSolver solver_;
     Points vertex_residual_, face_residual_;
     Eigen::MatrixXd rhs_, unknowns_;
+    std::vector<FillVector<double>> column_sums_; // set_domain's, per thread: n zeros
 };
 
 } // namespace mdn
