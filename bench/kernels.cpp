@@ -1,7 +1,8 @@
 // Each hot kernel's time per instruction-set variant (src/kernels/kernels.hpp), on one thread:
 // the gradient filter's window passes over every face's search window, the conjugate
 // gradients' passes on a mesh Laplacian plus identity (3 right-hand sides), the fusion model's
-// layers (blocks of 128 faces), the umbrella step.
+// layers (blocks of 128 faces), the umbrella step; then the search window walk (not a kernel:
+// one build for every variant).
 // The mesh: a file (default CGAL's armadillo, scripts/fetch_data.sh) subdivided `--subdivide`
 // times, with the paper's noise (0.2 mean edges).
 //
@@ -246,5 +247,24 @@ int main(int argc, char **argv) {
             std::printf("  (best %.2fx)\n", ratio);
         }
     }
+    // The filter's search window walk (geometry/neighbourhood.hpp): compiled once, not per
+    // variant; one face at a time and two interleaved, as the filter walks them.
+    NeighbourhoodWalker walker(mesh);
+    FillVector<int> window, second;
+    const double radius = 3.0 * mean_edge_length(mesh, mesh.positions, 1);
+    const double single = best_seconds(repeat, [&] {
+        for (int t = 0; t < m; ++t)
+            walker.faces_within(t, w.g.barycenters, radius, most_faces_within(3.0), window);
+        sink += static_cast<double>(window.size());
+    });
+    const double paired = best_seconds(repeat, [&] {
+        for (int t = 0; t + 1 < m; t += 2)
+            walker.faces_within_pair(t, t + 1, w.g.barycenters, radius, most_faces_within(3.0),
+                                     window, second);
+        sink += static_cast<double>(second.size());
+    });
+    std::printf("%ssearch window walk (every variant): %.1f ns a window one face at a time, "
+                "%.1f ns in pairs\n",
+                markdown ? "\n" : "", single * 1e9 / m, paired * 1e9 / (m - m % 2));
     return sink == 12345.678 ? 1 : 0;
 }
