@@ -90,8 +90,8 @@ inline void cpu_relax() {
 // Spins until ready() or about kSpinTime has passed; whether ready() held. A job and the next
 // one are often microseconds apart (a small mesh's loops, the solver's passes), and waking a
 // thread blocked on a condition variable takes tens of microseconds on a VM (futex, scheduler):
-// on the Fandisk most of a run's time between loops. Spinning first keeps the threads ready
-// without keeping a core busy once the work stops.
+// about a tenth of a Fandisk run. Spinning first keeps the threads ready without keeping a
+// core busy once the work stops.
 template <class Ready> bool spin_until(Ready &&ready) {
     constexpr auto kSpinTime = std::chrono::microseconds(200);
     const auto until = std::chrono::steady_clock::now() + kSpinTime;

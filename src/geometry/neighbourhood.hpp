@@ -37,7 +37,7 @@ public:
                       FillVector<int> &out);
     // faces_within of t into out_t and of u into out_u (t != u), the two walks interleaved
     // step by step where the mesh has neighbour triples: each waits on memory, so together
-    // they overlap (about 12% faster than one after the other).
+    // they overlap (633 against 827 ns a window: meshdenoise-bench-kernels at 416k vertices).
     void faces_within_pair(int t, int u, const Vec3Array &centres, double radius, int most,
                            FillVector<int> &out_t, FillVector<int> &out_u);
     // Vertices connected to v through edges that lie within radius of v, v first, at most
