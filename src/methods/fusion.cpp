@@ -60,6 +60,13 @@ Vec3 area_vector(const Points &p, const Triangle &t) {
     return (point(p, t[1]) - p0).cross(point(p, t[2]) - p0);
 }
 
+// A face's unit normal (zero for a degenerate face).
+Vec3 unit_normal(const Points &positions, const Triangle &t) {
+    const Vec3 a = area_vector(positions, t);
+    const double norm = a.norm();
+    return norm > 0.0 ? Vec3(a / norm) : Vec3(Vec3::Zero());
+}
+
 // Per face: the unit area-weighted normal of the faces sharing a vertex with it, the local
 // reference the face's bending is measured against (zero where it vanishes).
 void frame_normals(const Mesh &mesh, const Points &p, int threads, Vec3Array &out) {
@@ -149,17 +156,6 @@ void blend_positions(const Mesh &mesh, const Candidates &candidates,
             sum += w[k] * candidates.positions[k].row(v);
         out.row(v) = sum / static_cast<double>(vf.size(v));
     });
-}
-
-} // namespace
-
-namespace {
-
-// A face's unit normal (zero for a degenerate face).
-Vec3 unit_normal(const Points &positions, const Triangle &t) {
-    const Vec3 a = area_vector(positions, t);
-    const double norm = a.norm();
-    return norm > 0.0 ? Vec3(a / norm) : Vec3(Vec3::Zero());
 }
 
 } // namespace
