@@ -297,18 +297,10 @@ private:
 
     // Runs body(t, scratch) for every face in parallel, reporting progress between chunks.
     template <class Body> void for_faces(const char *name, Body &&body) {
-        for_chunks(
-            mesh_.triangle_count(), kChunk,
-            [&](int first, int last) {
-                parallel_for(
-                    threads_, last - first,
-                    [&](int i) {
-                        MDN_FAULT_POINT();
-                        body(first + i, scratch_[thread_index()]);
-                    },
-                    64);
-            },
-            [&](double done) { progress_.report(done, name); });
+        for_face_pairs(name, [&](int t, int u, Scratch &scratch) {
+            body(t, scratch);
+            if (u >= 0) body(u, scratch);
+        });
     }
 
     // begin, span: the round's part of the fraction; smoothing_cost: the planned cost of a
