@@ -111,6 +111,15 @@ inline void visit_triple(const int *neighbours, const Vec3 *centres, const Vec3 
     count = n;
 }
 
+// Visits the faces of found[next, count) and those they add, until none is left or the window
+// holds limit.
+inline void continue_walk(const int *neighbours, const Vec3 *centres, const Vec3 &centre, double r2,
+                          unsigned stamp, unsigned *seen, int *found, std::size_t &count,
+                          std::size_t next, std::size_t limit) {
+    for (; next < count && count < limit; ++next)
+        visit_triple(neighbours, centres, centre, r2, stamp, seen, found, count, found[next]);
+}
+
 } // namespace
 
 void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double radius, int most,
@@ -137,8 +146,7 @@ void NeighbourhoodWalker::faces_within(int t, const Vec3Array &centres, double r
     seen[t] = stamp;
     found[0] = t;
     std::size_t count = 1;
-    for (std::size_t i = 0; i < count && count < limit; ++i)
-        visit_triple(triples.data(), centre_of, centre, r2, stamp, seen, found, count, found[i]);
+    continue_walk(triples.data(), centre_of, centre, r2, stamp, seen, found, count, 0, limit);
     out.resize(std::min(count, limit));
 }
 
@@ -176,12 +184,8 @@ void NeighbourhoodWalker::faces_within_pair(int t, int u, const Vec3Array &centr
         visit_triple(neighbours, centre_of, centre_u, r2, stamp, seen_u, found_u, count_u,
                      found_u[j++]);
     }
-    for (; i < count_t && count_t < limit; ++i)
-        visit_triple(neighbours, centre_of, centre_t, r2, stamp, seen_t, found_t, count_t,
-                     found_t[i]);
-    for (; j < count_u && count_u < limit; ++j)
-        visit_triple(neighbours, centre_of, centre_u, r2, stamp, seen_u, found_u, count_u,
-                     found_u[j]);
+    continue_walk(neighbours, centre_of, centre_t, r2, stamp, seen_t, found_t, count_t, i, limit);
+    continue_walk(neighbours, centre_of, centre_u, r2, stamp, seen_u, found_u, count_u, j, limit);
     out_t.resize(std::min(count_t, limit));
     out_u.resize(std::min(count_u, limit));
 }
