@@ -135,7 +135,8 @@ int main(int argc, char **argv) {
 
     std::vector<double> exponents(static_cast<std::size_t>(most_faces_within(3.0)));
     std::vector<double> weights(exponents.size());
-    const double inverse_mean_edge = 1.0 / mean_edge_length(mesh, mesh.positions, 1);
+    const double mean_edge = mean_edge_length(mesh, mesh.positions, 1);
+    const double inverse_mean_edge = 1.0 / mean_edge;
     auto windows = [&](const kernels::Kernels &k, bool linear) {
         double total = 0.0;
         for (int t = 0; t < m; ++t) {
@@ -251,7 +252,7 @@ int main(int argc, char **argv) {
     // variant; one face at a time and two interleaved, as the filter walks them.
     NeighbourhoodWalker walker(mesh);
     FillVector<int> window, second;
-    const double radius = 3.0 * mean_edge_length(mesh, mesh.positions, 1);
+    const double radius = 3.0 * mean_edge;
     const double single = best_seconds(repeat, [&] {
         for (int t = 0; t < m; ++t)
             walker.faces_within(t, w.g.barycenters, radius, most_faces_within(3.0), window);

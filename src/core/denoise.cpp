@@ -27,7 +27,8 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
     VertexMask fixed = fixed_vertices(mesh.topology, method.fix_boundary);
     for (std::size_t v = 0; v < weights.size(); ++v)
         if (weights[v] == 0.0) fixed[v] = 1;
-    const TeamScope team(resolve_threads(method.threads));
+    const int threads = resolve_threads(method.threads);
+    const TeamScope team(threads);
     const PulseScope pulse(progress);
     const Points normalized = frame->apply(mesh.positions);
     heartbeat(); // the serial preparation above takes 0.1-0.2 s at 1.66M vertices
@@ -44,20 +45,18 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
             result.row(row) =
                 normalized.row(row) + weights[v] * (result.row(row) - normalized.row(row));
         }
-    const int threads = resolve_threads(method.threads);
-    Points &denoised = result;
-    frame->undo(denoised, normalized, mesh.positions, fixed, threads);
+    frame->undo(result, normalized, mesh.positions, fixed, threads);
     if (method.max_deviation > 0.0)
-        limit_deviation(mesh, mesh.positions, method.max_deviation, threads, denoised);
-    const int non_finite = parallel_sum(threads, denoised.rows(), 0, [&](std::int64_t v) {
-        return static_cast<int>(!denoised.row(static_cast<Eigen::Index>(v)).allFinite());
+        limit_deviation(mesh, mesh.positions, method.max_deviation, threads, result);
+    const int non_finite = parallel_sum(threads, result.rows(), 0, [&](std::int64_t v) {
+        return static_cast<int>(!result.row(static_cast<Eigen::Index>(v)).allFinite());
     });
     if (non_finite > 0)
         throw Error(MDN_ERROR_NUMERICAL,
                     std::string("method ") + method.name + " produced non-finite coordinates");
     progress.enter(1.0, 1.0);
     progress.report(1.0, "done");
-    mesh.positions.swap(denoised); // the only lasting write to the mesh: all or nothing
+    mesh.positions.swap(result); // the only lasting write to the mesh: all or nothing
 }
 
 double measure_noise(const Mesh &mesh) {
