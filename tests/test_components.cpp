@@ -2,6 +2,7 @@
 // exactly, or to rounding, whatever the triangulation.
 #include "support.hpp"
 
+#include "core/array_memory.hpp"
 #include "core/fast_exp.hpp"
 #include "core/progress.hpp"
 #include "geometry/face_gradients.hpp"
@@ -363,6 +364,50 @@ void test_pack_lists_matches_a_serial_loop(void **) {
     }
 }
 
+// Medium arrays come from 2 MB slabs kept while a call runs: a block freed inside a scope is the
+// next allocation's of its size class (no new slab, no new page faults); when the last scope
+// ends the idle slabs are returned, and a block that outlives the scope keeps its slab until it
+// is freed. Every byte of a block is the caller's (written and read back at both ends).
+void test_medium_arrays_reuse_pooled_blocks_during_a_call(void **) {
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+    const std::size_t before = mdn::array_pool_slabs();
+    mdn::FillVector<double> kept;
+    {
+        const mdn::ArrayPoolScope scope;
+        const double *first = nullptr;
+        for (int round = 0; round < 3; ++round) {
+            mdn::FillVector<double> field(20000); // 160 KB: a 256 KB block
+            field.front() = round, field.back() = -round;
+            assert_true(field.front() == round && field.back() == -round);
+            if (round == 0) first = field.data();
+            assert_ptr_equal(field.data(), first);
+            assert_int_equal(mdn::array_pool_slabs(), before + 1);
+        }
+        assert_int_equal(mdn::array_pool_slabs(), before + 1); // idle, kept for the call
+        // Every class from 64 KB to 2 MB (the 256 KB one has its slab), written end to end.
+        std::vector<mdn::FillVector<char>> blocks;
+        for (std::size_t bytes = mdn::kPooledBytes; bytes <= (std::size_t{2} << 20); bytes *= 2) {
+            blocks.emplace_back(bytes); // a class's largest array
+            std::fill(blocks.back().begin(), blocks.back().end(), char(7));
+            assert_int_equal(std::count(blocks.back().begin(), blocks.back().end(), char(7)),
+                             bytes);
+        }
+        assert_int_equal(mdn::array_pool_slabs(), before + 6);
+        kept.resize(30000);
+        kept.back() = 1.0;
+    }
+    assert_int_equal(mdn::array_pool_slabs(), before + 1); // kept's slab
+    assert_true(kept.back() == 1.0);
+    mdn::FillVector<double>().swap(kept);
+    assert_int_equal(mdn::array_pool_slabs(), before);
+    // Outside a call a freed block's slab goes at once.
+    { mdn::FillVector<double> alone(20000); }
+    assert_int_equal(mdn::array_pool_slabs(), before);
+#else
+    skip(); // no pool: medium arrays are heap blocks here
+#endif
+}
+
 // Auto's conjugate gradients on a system small enough to factorise hand over to the
 // factorisation when they have not converged in kHandOverIterations (a 150 x 150 grid Laplacian,
 // condition number ~5000: Jacobi CG needs ~1000 iterations for 1e-12), giving the direct
@@ -616,6 +661,7 @@ int main() {
         cmocka_unit_test(test_auto_hands_over_to_the_factorisation),
         cmocka_unit_test(test_exp_nonpositive_matches_std_exp),
         cmocka_unit_test(test_pack_lists_matches_a_serial_loop),
+        cmocka_unit_test(test_medium_arrays_reuse_pooled_blocks_during_a_call),
         cmocka_unit_test(test_heartbeat_reaches_the_callback_during_a_silent_loop),
         cmocka_unit_test(test_direct_factorisation_beats_the_pulse),
         cmocka_unit_test(test_ordering_is_eigens_amd_and_beats_the_pulse),

@@ -29,6 +29,7 @@ void denoise(Mesh &mesh, const MethodCall &method, const std::vector<double> &we
         if (weights[v] == 0.0) fixed[v] = 1;
     const int threads = resolve_threads(method.threads);
     const TeamScope team(threads);
+    const ArrayPoolScope pool; // a round's medium arrays are the next round's
     const PulseScope pulse(progress);
     const Points normalized = frame->apply(mesh.positions);
     heartbeat(); // the serial preparation above takes 0.1-0.2 s at 1.66M vertices
@@ -64,6 +65,7 @@ double measure_noise(const Mesh &mesh) {
     if (!frame) return 0.0;
     const int team_size = resolve_threads(0);
     const TeamScope team(team_size);
+    const ArrayPoolScope pool;
     return frame->scale() * estimate_noise_sigma(mesh, frame->apply(mesh.positions), team_size);
 }
 

@@ -29,7 +29,7 @@ std::optional<Normalization> Normalization::of(const Mesh &mesh) {
     return Normalization(0.5 * lo + 0.5 * hi, std::ldexp(1.0, exponent));
 }
 
-// A fresh n x 3 matrix: on huge pages (core/parallel.hpp), a serial first touch costs little.
+// A fresh n x 3 matrix: on huge pages (core/array_memory.hpp), a serial first touch costs little.
 Points Normalization::apply(const Points &positions) const {
     Points out;
     resize_for_fill(out, positions.rows(), positions.cols());

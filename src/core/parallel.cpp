@@ -12,11 +12,7 @@
 
 #ifdef __linux__
 #include <sched.h>
-#include <sys/mman.h>
 #endif
-
-#include <cstdlib>
-#include <new>
 
 namespace mdn {
 namespace {
@@ -191,39 +187,6 @@ private:
     int sleeping_workers_ = 0;     // workers blocked on wake_ (under mutex_)
     bool caller_sleeping_ = false; // the caller blocked on done_ (under mutex_)
 };
-
-void prefer_huge_pages([[maybe_unused]] void *data, [[maybe_unused]] std::size_t bytes) {
-#ifdef __linux__
-    // The whole pages inside the range; the kernel backs its 2 MB-aligned stretches by huge
-    // pages. Advice only: refused, the pages are ordinary ones.
-    const std::uintptr_t page = 4096, begin = reinterpret_cast<std::uintptr_t>(data);
-    const std::uintptr_t first = (begin + page - 1) / page * page,
-                         last = (begin + bytes) / page * page;
-    if (last > first) madvise(reinterpret_cast<void *>(first), last - first, MADV_HUGEPAGE);
-#endif
-}
-
-void *allocate_large(std::size_t bytes) {
-#ifdef __linux__
-    // Whole huge pages, aligned to one.
-    constexpr std::size_t kHugePage = std::size_t{2} << 20;
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void *memory = std::aligned_alloc(kHugePage, rounded);
-    if (memory == nullptr) throw std::bad_alloc();
-    prefer_huge_pages(memory, rounded);
-    return memory;
-#else
-    return ::operator new(bytes);
-#endif
-}
-
-void deallocate_large(void *memory, std::size_t) noexcept {
-#ifdef __linux__
-    std::free(memory);
-#else
-    ::operator delete(memory);
-#endif
-}
 
 int resolve_threads(int requested) {
     const int available = processors();

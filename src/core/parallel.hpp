@@ -5,6 +5,8 @@
 // exception the call survives: the loop runs on the threads that did start.
 #pragma once
 
+#include "core/array_memory.hpp"
+
 #include <algorithm>
 #include <cstdint>
 #include <functional>
@@ -118,10 +120,6 @@ T parallel_sum(int threads, std::int64_t count, const T &zero, Term &&term) {
     return total;
 }
 
-// Asks (Linux: madvise) for a fresh buffer that is not yet touched to be backed by transparent
-// huge pages where they are enabled; a no-op elsewhere.
-void prefer_huge_pages(void *data, std::size_t bytes);
-
 // m.resize(rows, cols) for a matrix that a loop fills next: a fresh allocation of kLargeBytes or
 // more is first asked for huge pages (Eigen's matrices do not use UninitializedAllocator, below).
 template <class Matrix, class Index> void resize_for_fill(Matrix &m, Index rows, Index cols);
@@ -136,25 +134,20 @@ template <class Matrix> void copy_rows(int threads, const Matrix &from, Matrix &
 // An allocator whose resize leaves new elements of trivial types uninitialised (default-, not
 // value-initialised): a large array is then first touched by the parallel loop that fills it.
 // std::vector's zero fill runs on one thread, and at scan size its page faults are a fifth of
-// mesh creation (issue #14). On Linux, arrays of several megabytes are also asked to be backed
-// by transparent huge pages: one fault per 2 MB instead of per 4 KB, which halved the time of
-// mesh creation at 1.66M vertices on our VM.
-void *allocate_large(std::size_t bytes);
-void deallocate_large(void *memory, std::size_t bytes) noexcept;
-constexpr std::size_t kLargeBytes = std::size_t{4} << 20;
-
+// mesh creation (issue #14). Arrays of kPooledBytes and more come from core/array_memory.hpp
+// (huge pages, kept for reuse during a call).
 template <class T> struct UninitializedAllocator : std::allocator<T> {
     using value_type = T;
     template <class U> struct rebind { using other = UninitializedAllocator<U>; };
     UninitializedAllocator() = default;
     template <class U> UninitializedAllocator(const UninitializedAllocator<U> &) noexcept {}
     T *allocate(std::size_t n) {
-        if (n >= kLargeBytes / sizeof(T)) return static_cast<T *>(allocate_large(n * sizeof(T)));
+        if (n >= kPooledBytes / sizeof(T)) return static_cast<T *>(allocate_array(n * sizeof(T)));
         return std::allocator<T>::allocate(n);
     }
     void deallocate(T *memory, std::size_t n) noexcept {
-        if (n >= kLargeBytes / sizeof(T))
-            deallocate_large(memory, n * sizeof(T));
+        if (n >= kPooledBytes / sizeof(T))
+            deallocate_array(memory, n * sizeof(T));
         else
             std::allocator<T>::deallocate(memory, n);
     }
