@@ -40,14 +40,14 @@ def main():
 
         def progress(fraction, stage):
             if stage != last[0]:
-                print(f"{time.perf_counter() - start:8.2f} s  {stage:<14} {resident_mib():7.0f} MiB")
+                print(f"{time.perf_counter() - start:8.4f} s  {stage:<14} {resident_mib():7.0f} MiB")
                 last[0] = stage
 
         if args.method:
             mesh.denoise(method=args.method, progress=progress)
         else:
             mesh.denoise(progress=progress)
-        print(f"run {run + 1}: {time.perf_counter() - start:.2f} s")
+        print(f"run {run + 1}: {time.perf_counter() - start:.4f} s")
     print(f"peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB")
 
 
