@@ -55,19 +55,20 @@ PoissonReconstruction::PoissonReconstruction(
     for (int v = 0; v < n; ++v)
         if (fixed_index_[v] >= 0) fixed_positions_.row(fixed_index_[v]) = fixed_positions.row(v);
 
-    // K's pattern: column v holds the corners of the triangles around v (v among them).
-    const Adjacency &vf = mesh.topology.vertex_faces;
+    // K's pattern: column v holds the corners of the triangles around v (v among them), that is
+    // v and its neighbours (sorted already: v goes in its place), none for an isolated vertex.
+    const Adjacency &vf = mesh.topology.vertex_faces, &vn = mesh.topology.vertex_neighbours;
     heartbeat(); // the index arrays are serial allocations: 0.1 s
     Adjacency columns;
     pack_lists(
         threads_, n,
         [&](int v, std::vector<int> &rows) {
-            const std::size_t first = rows.size();
-            for (int s = vf.begin(v); s < vf.end(v); ++s)
-                for (int a : mesh.triangles[vf.items[s]])
-                    rows.push_back(a);
-            std::sort(rows.begin() + first, rows.end());
-            rows.erase(std::unique(rows.begin() + first, rows.end()), rows.end());
+            if (vf.begin(v) == vf.end(v)) return;
+            const int *first = vn.items.data() + vn.begin(v), *last = vn.items.data() + vn.end(v);
+            const int *place = std::lower_bound(first, last, v);
+            rows.insert(rows.end(), first, place);
+            rows.push_back(v);
+            rows.insert(rows.end(), place, last);
         },
         columns);
     compress_pattern(columns, threads_, stiffness_);
