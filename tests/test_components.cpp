@@ -14,6 +14,7 @@
 #include "solve/ordering.hpp"
 #include "solve/spd_solver.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/OrderingMethods>
 
@@ -222,6 +223,54 @@ std::vector<double> describe_centre(const MeshData &m, const mdn::Vec3 &normal) 
     descriptor.describe(mdn::point(mesh.positions, centre), normal, mesh.positions, ring,
                         heights.data());
     return heights;
+}
+
+// top_eigenvector against Eigen's solver: a random rotation of eigenvalues (1, e, f), the
+// filter's near-rank-one case (a projector's complement plus small noise) down to general
+// symmetric matrices with negative eigenvalues; the result is a unit eigenvector of the largest
+// eigenvalue (|a v - lambda v| to rounding over the gap, parallel to Eigen's iterative one). A
+// double largest eigenvalue and a multiple of the identity give a vector of the top eigenspace.
+void test_top_eigenvector_matches_eigens_solver(void **) {
+    std::mt19937 engine(7);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    const auto rotation = [&] {
+        return Eigen::Quaterniond(uniform(engine), uniform(engine), uniform(engine),
+                                  uniform(engine))
+            .normalized()
+            .toRotationMatrix();
+    };
+    double worst_sine = 0.0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        Eigen::Vector3d values;
+        if (trial % 3 == 0)
+            values << 1.0, 0.05 * std::abs(uniform(engine)), 0.01 * uniform(engine);
+        else if (trial % 3 == 1)
+            values << uniform(engine), uniform(engine), uniform(engine);
+        else
+            values << 3.0 * uniform(engine), 1e-3 * uniform(engine), uniform(engine);
+        const Eigen::Matrix3d q = rotation();
+        const Eigen::Matrix3d a = q * values.asDiagonal() * q.transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(a);
+        const Eigen::Vector3d sorted = eigen.eigenvalues();
+        const double gap = sorted[2] - sorted[1];
+        if (!(gap > 1e-3 * a.norm())) continue;
+        const Eigen::Vector3d v = mdn::top_eigenvector(a);
+        assert_true(std::abs(v.norm() - 1.0) < 1e-14);
+        const double residual = (a * v - sorted[2] * v).norm();
+        assert_true(residual < 1e-12 * a.norm() / (gap / a.norm()));
+        // The sine of the angle between them (acos near 1 would only show rounding).
+        worst_sine = std::max(worst_sine, v.cross(eigen.eigenvectors().col(2)).norm());
+    }
+    std::printf("largest sine of the angle to Eigen's: %.2g\n", worst_sine);
+    assert_true(worst_sine < 1e-10);
+    // A double largest eigenvalue: a vector of its plane.
+    const Eigen::Matrix3d q = rotation();
+    const Eigen::Matrix3d twice = q * Eigen::Vector3d(0.5, 2.0, 2.0).asDiagonal() * q.transpose();
+    const Eigen::Vector3d v = mdn::top_eigenvector(twice);
+    assert_true((twice * v - 2.0 * v).norm() < 1e-12);
+    assert_true(std::abs(v.norm() - 1.0) < 1e-14);
+    assert_true((mdn::top_eigenvector(3.0 * Eigen::Matrix3d::Identity()) - Eigen::Vector3d::UnitZ())
+                    .norm() == 0.0);
 }
 
 void test_plane_patch_descriptor_is_zero(void **) {
@@ -655,6 +704,7 @@ int main() {
         cmocka_unit_test(test_position_gradient_vector_on_degenerate_faces),
         cmocka_unit_test(test_noise_estimator_keeps_nothing_between_estimates),
         cmocka_unit_test(test_cotangent_laplacian_annihilates_linear_fields_on_a_plane),
+        cmocka_unit_test(test_top_eigenvector_matches_eigens_solver),
         cmocka_unit_test(test_plane_patch_descriptor_is_zero),
         cmocka_unit_test(test_paraboloid_descriptor_is_rotation_invariant),
         cmocka_unit_test(test_conjugate_gradient_equals_direct_solve),

@@ -2,6 +2,8 @@
 
 #include "core/parallel.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 
@@ -108,6 +110,43 @@ void restore_volume(const Mesh &mesh, const VertexMask &fixed, double target, in
     parallel_for(threads, mesh.vertex_count(), [&](int v) {
         if (!fixed[v]) positions.row(v) += delta * normals[v].transpose();
     });
+}
+
+Vec3 top_eigenvector(const Eigen::Matrix3d &a) {
+    using Mat3 = Eigen::Matrix3d;
+    // Shifted to trace 0 and scaled to entries of at most 1: the characteristic polynomial is
+    // p(x) = x^3 - s x / 2 - det(b) with s = |b|_F^2 = the sum of the squared eigenvalues, whose
+    // largest is then at most sqrt(2 s / 3) (eigenvalues summing to 0).
+    const double shift = a.trace() / 3.0;
+    Mat3 b = a - shift * Mat3::Identity();
+    const double scale = b.cwiseAbs().maxCoeff();
+    if (!(scale > 0.0)) return Vec3::UnitZ(); // a multiple of I: any vector is one (Eigen's)
+    b /= scale;
+    const double s = b.squaredNorm(), det = b.determinant();
+    // p is convex and increasing right of its largest root, so Newton's steps from above
+    // decrease to it; they stop when one no longer does (rounding reached).
+    double x = std::sqrt(2.0 * s / 3.0);
+    for (int step = 0; step < 64; ++step) {
+        const double p = (x * x - 0.5 * s) * x - det, slope = 3.0 * x * x - 0.5 * s;
+        if (!(slope > 0.0)) break;
+        const double next = x - p / slope;
+        if (!(next < x)) break;
+        x = next;
+    }
+    // The longest cross product of two rows of b - x I: it lies along the eigenvector.
+    const Mat3 m = b - x * Mat3::Identity();
+    const Vec3 c01 = m.row(0).cross(m.row(1)), c02 = m.row(0).cross(m.row(2)),
+               c12 = m.row(1).cross(m.row(2));
+    const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
+    const double longest = std::max({n01, n02, n12});
+    // The rows span a plane only when the next eigenvalue is at least ~1e-6 below (in units of
+    // the scaled entries); closer, the direction is Eigen's to settle.
+    if (!(longest > 1e-12)) {
+        Eigen::SelfAdjointEigenSolver<Mat3> eigen;
+        eigen.computeDirect(a);
+        return eigen.eigenvectors().col(2);
+    }
+    return (longest == n01 ? c01 : longest == n02 ? c02 : c12) / std::sqrt(longest);
 }
 
 } // namespace mdn

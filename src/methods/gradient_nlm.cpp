@@ -51,7 +51,6 @@
 #include "geometry/noise_estimate.hpp"
 #include "geometry/patch_descriptor.hpp"
 #include "kernels/kernels.hpp"
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -448,9 +447,8 @@ private:
             Mat3 w = weighted / moments.total; // total >= 1: t itself has weight 1
             if (linear) linear_fit_at_centre(moments, weighted, w);
             if (s_.reproject) {
-                Eigen::SelfAdjointEigenSolver<Mat3> eigen;
-                eigen.computeDirect(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));
-                const Vec3 normal = eigen.eigenvectors().col(2);
+                const Vec3 normal =
+                    top_eigenvector(Mat3(Mat3::Identity() - 0.5 * (w + w.transpose())));
                 w = Mat3::Identity() - normal * normal.transpose();
             }
             filtered_[t] = w;
