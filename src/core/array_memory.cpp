@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
@@ -85,9 +86,13 @@ public:
             // Room for every block of the class up front: deallocate cannot fail.
             const std::size_t blocks = kHugePage >> k;
             free.reserve(blocks_[k - kFirstClass] + blocks);
-            slabs_.reserve(slabs_.size() + 1);
             char *slab = static_cast<char *>(map_slab());
-            slabs_.emplace(reinterpret_cast<std::uintptr_t>(slab), Slab{k, 0});
+            try {
+                slabs_.emplace(reinterpret_cast<std::uintptr_t>(slab), Slab{k, 0});
+            } catch (...) {
+                munmap(slab, kHugePage);
+                throw;
+            }
             blocks_[k - kFirstClass] += blocks;
             // Handed out from the slab's start: the pages touched are the first ones.
             for (std::size_t at = kHugePage; at > 0; at -= std::size_t{1} << k)
@@ -104,7 +109,7 @@ public:
         char *block = static_cast<char *>(memory);
         Slab &slab = slab_of(block);
         free_[slab.size_class - kFirstClass].push_back(block);
-        if (--slab.used == 0 && scopes_ == 0) release(base_of(block));
+        if (--slab.used == 0 && scopes_ == 0) release(slabs_.find(base_of(block)));
     }
 
     void enter() {
@@ -115,11 +120,8 @@ public:
     void leave() noexcept {
         const std::lock_guard<std::mutex> lock(mutex_);
         if (--scopes_ > 0) return;
-        std::vector<std::uintptr_t> idle;
-        for (const auto &[base, slab] : slabs_)
-            if (slab.used == 0) idle.push_back(base);
-        for (const std::uintptr_t base : idle)
-            release(base);
+        for (auto slab = slabs_.begin(); slab != slabs_.end();)
+            slab = slab->second.used == 0 ? release(slab) : std::next(slab);
     }
 
     std::size_t slabs() {
@@ -139,20 +141,23 @@ private:
 
     Slab &slab_of(const char *block) { return slabs_.find(base_of(block))->second; }
 
-    // Unmaps an unused slab and forgets its free blocks.
-    void release(std::uintptr_t base) noexcept {
-        const auto found = slabs_.find(base);
-        std::vector<char *> &free = free_[found->second.size_class - kFirstClass];
+    using Slabs = std::unordered_map<std::uintptr_t, Slab>; // by base address
+
+    // Unmaps an unused slab and forgets its free blocks; the slab after it.
+    Slabs::iterator release(Slabs::iterator slab) noexcept {
+        const std::uintptr_t base = slab->first;
+        const int k = slab->second.size_class;
+        std::vector<char *> &free = free_[k - kFirstClass];
         free.erase(std::remove_if(free.begin(), free.end(),
                                   [&](const char *block) { return base_of(block) == base; }),
                    free.end());
-        blocks_[found->second.size_class - kFirstClass] -= kHugePage >> found->second.size_class;
-        slabs_.erase(found);
+        blocks_[k - kFirstClass] -= kHugePage >> k;
         munmap(reinterpret_cast<void *>(base), kHugePage);
+        return slabs_.erase(slab);
     }
 
     std::mutex mutex_;
-    std::unordered_map<std::uintptr_t, Slab> slabs_;                     // by base address
+    Slabs slabs_;
     std::array<std::vector<char *>, kLastClass - kFirstClass + 1> free_; // per class
     std::array<std::size_t, kLastClass - kFirstClass + 1> blocks_{};     // per class, all slabs'
     int scopes_ = 0;
