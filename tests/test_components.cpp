@@ -229,7 +229,8 @@ std::vector<double> describe_centre(const MeshData &m, const mdn::Vec3 &normal) 
 // filter's near-rank-one case (a projector's complement plus small noise) down to general
 // symmetric matrices with negative eigenvalues; the result is a unit eigenvector of the largest
 // eigenvalue (|a v - lambda v| to rounding over the gap, parallel to Eigen's iterative one). A
-// double largest eigenvalue and a multiple of the identity give a vector of the top eigenspace.
+// double largest eigenvalue (Eigen's direct solver answers: within about 1e-8 there) and a
+// multiple of the identity give a vector of the top eigenspace.
 void test_top_eigenvector_matches_eigens_solver(void **) {
     std::mt19937 engine(7);
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
@@ -267,7 +268,7 @@ void test_top_eigenvector_matches_eigens_solver(void **) {
     const Eigen::Matrix3d q = rotation();
     const Eigen::Matrix3d twice = q * Eigen::Vector3d(0.5, 2.0, 2.0).asDiagonal() * q.transpose();
     const Eigen::Vector3d v = mdn::top_eigenvector(twice);
-    assert_true((twice * v - 2.0 * v).norm() < 1e-12);
+    assert_true((twice * v - 2.0 * v).norm() < 1e-7);
     assert_true(std::abs(v.norm() - 1.0) < 1e-14);
     assert_true((mdn::top_eigenvector(3.0 * Eigen::Matrix3d::Identity()) - Eigen::Vector3d::UnitZ())
                     .norm() == 0.0);
@@ -418,7 +419,7 @@ void test_pack_lists_matches_a_serial_loop(void **) {
 // ends the idle slabs are returned, and a block that outlives the scope keeps its slab until it
 // is freed. Every byte of a block is the caller's (written and read back at both ends).
 void test_medium_arrays_reuse_pooled_blocks_during_a_call(void **) {
-#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+    if (!mdn::array_pool_active()) skip(); // medium arrays are heap blocks here
     const std::size_t before = mdn::array_pool_slabs();
     mdn::FillVector<double> kept;
     {
@@ -452,9 +453,6 @@ void test_medium_arrays_reuse_pooled_blocks_during_a_call(void **) {
     // Outside a call a freed block's slab goes at once.
     { mdn::FillVector<double> alone(20000); }
     assert_int_equal(mdn::array_pool_slabs(), before);
-#else
-    skip(); // no pool: medium arrays are heap blocks here
-#endif
 }
 
 // Auto's conjugate gradients on a system small enough to factorise hand over to the

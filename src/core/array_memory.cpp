@@ -195,6 +195,8 @@ ArrayPoolScope::ArrayPoolScope() { pool().enter(); }
 
 ArrayPoolScope::~ArrayPoolScope() { pool().leave(); }
 
+bool array_pool_active() { return true; }
+
 std::size_t array_pool_slabs() { return pool().slabs(); }
 
 #else
@@ -206,6 +208,8 @@ void deallocate_array(void *memory, std::size_t) noexcept { ::operator delete(me
 ArrayPoolScope::ArrayPoolScope() = default;
 
 ArrayPoolScope::~ArrayPoolScope() = default;
+
+bool array_pool_active() { return false; }
 
 std::size_t array_pool_slabs() { return 0; }
 

@@ -37,7 +37,9 @@ public:
     ArrayPoolScope &operator=(const ArrayPoolScope &) = delete;
 };
 
-// The pool's slabs (2 MB each) now, in use or kept (0 without a pool): for tests.
+// Whether this build pools medium arrays (Linux without AddressSanitizer), and the pool's
+// slabs (2 MB each) now, in use or kept: for tests.
+bool array_pool_active();
 std::size_t array_pool_slabs();
 
 } // namespace mdn
