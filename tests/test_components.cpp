@@ -229,8 +229,9 @@ std::vector<double> describe_centre(const MeshData &m, const mdn::Vec3 &normal) 
 // filter's near-rank-one case (a projector's complement plus small noise) down to general
 // symmetric matrices with negative eigenvalues; the result is a unit eigenvector of the largest
 // eigenvalue (|a v - lambda v| to rounding over the gap, parallel to Eigen's iterative one). A
-// double largest eigenvalue (Eigen's direct solver answers: within about 1e-8 there) and a
-// multiple of the identity give a vector of the top eigenspace.
+// double largest eigenvalue and a multiple of the identity give a vector of the top eigenspace
+// (to about 1e-8 on x86-64 and 1e-6 with arm64's fused multiply-adds, as Eigen's direct
+// solver, which answers there, is).
 void test_top_eigenvector_matches_eigens_solver(void **) {
     std::mt19937 engine(7);
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
@@ -268,7 +269,7 @@ void test_top_eigenvector_matches_eigens_solver(void **) {
     const Eigen::Matrix3d q = rotation();
     const Eigen::Matrix3d twice = q * Eigen::Vector3d(0.5, 2.0, 2.0).asDiagonal() * q.transpose();
     const Eigen::Vector3d v = mdn::top_eigenvector(twice);
-    assert_true((twice * v - 2.0 * v).norm() < 1e-7);
+    assert_true((twice * v - 2.0 * v).norm() < 1e-5); // the bottom one's would be 1.5
     assert_true(std::abs(v.norm() - 1.0) < 1e-14);
     assert_true((mdn::top_eigenvector(3.0 * Eigen::Matrix3d::Identity()) - Eigen::Vector3d::UnitZ())
                     .norm() == 0.0);
