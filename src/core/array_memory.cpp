@@ -72,7 +72,7 @@ void *map_slab() {
     const std::uintptr_t tail = aligned + kHugePage, end = begin + 2 * kHugePage;
     if (end > tail) munmap(reinterpret_cast<void *>(tail), end - tail);
     void *slab = reinterpret_cast<void *>(aligned);
-    madvise(slab, kHugePage, MADV_HUGEPAGE);
+    prefer_huge_pages(slab, kHugePage);
     return slab;
 }
 

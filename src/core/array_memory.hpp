@@ -1,7 +1,7 @@
 // Memory for the library's arrays (UninitializedAllocator in core/parallel.hpp): where a fresh
 // page costs more than the work done on it. On our VM a first touch of a 4 KB page costs about
-// 9 us and of a 2 MB huge page about 150 us (7x less per byte), so
-// - large arrays (kLargeBytes and up) are aligned to huge pages and asked to be backed by them;
+// 9 us and of a 2 MB huge page about 150 us (30x less per byte), so
+// - large arrays (over 2 MB) are aligned to huge pages and asked to be backed by them;
 // - medium arrays (kPooledBytes up to 2 MB, rounded up to a power of two) are blocks of 2 MB
 //   slabs on huge pages, kept while a library call runs (ArrayPoolScope): an array freed in a
 //   round is the next round's, without new faults. From glibc's heap they were mmap'd or trimmed
@@ -19,6 +19,7 @@ namespace mdn {
 void prefer_huge_pages(void *data, std::size_t bytes);
 
 constexpr std::size_t kPooledBytes = std::size_t{64} << 10;
+// From this size resize_for_fill (core/parallel.hpp) asks huge pages for Eigen's matrices too.
 constexpr std::size_t kLargeBytes = std::size_t{4} << 20;
 
 // bytes >= kPooledBytes (smaller arrays belong to the ordinary heap). Throws std::bad_alloc.

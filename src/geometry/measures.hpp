@@ -49,7 +49,8 @@ void fan_normals(const Mesh &mesh, int threads, FaceVector &&face_vector, Fallba
 // chosen). Newton's method on the characteristic polynomial from an upper bound of the largest
 // root (monotone: no trigonometry), then the longest cross product of two rows of a - lambda I;
 // a largest eigenvalue too close to the next for that (the rows nearly parallel) goes to
-// Eigen's direct solver. Accurate to rounding over the gap: the filter's re-projection.
+// Eigen's direct solver. Accurate to about rounding over the product of the largest
+// eigenvalue's gaps to the other two: the filter's re-projection.
 Vec3 top_eigenvector(const Eigen::Matrix3d &a);
 
 // Signed enclosed volume by the divergence theorem, sum of p0 . (p1 x p2) / 6; meaningful for

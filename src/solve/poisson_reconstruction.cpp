@@ -57,14 +57,14 @@ PoissonReconstruction::PoissonReconstruction(
 
     // K's pattern: column v holds the corners of the triangles around v (v among them), that is
     // v and its neighbours (sorted already: v goes in its place), none for an isolated vertex.
-    const Adjacency &vf = mesh.topology.vertex_faces, &vn = mesh.topology.vertex_neighbours;
+    const Adjacency &vn = mesh.topology.vertex_neighbours;
     heartbeat(); // the index arrays are serial allocations: 0.1 s
     Adjacency columns;
     pack_lists(
         threads_, n,
         [&](int v, std::vector<int> &rows) {
-            if (vf.begin(v) == vf.end(v)) return;
             const int *first = vn.items.data() + vn.begin(v), *last = vn.items.data() + vn.end(v);
+            if (first == last) return; // isolated
             const int *place = std::lower_bound(first, last, v);
             rows.insert(rows.end(), first, place);
             rows.push_back(v);
